@@ -1,0 +1,22 @@
+//! The driving stack under test: the MPPI controller, its dynamics models and running costs, and
+//! the identification of a dynamics model from driving data.
+//!
+//! The controller is one composition of three parts, each behind a trait (after MPPI-Generic):
+//! [`Dynamics`], [`Cost`] and [`Sampler`]; `Mppi<SingleTrack, PaperCost, GaussianSampler>` is the
+//! paper's controller. The stack sees only messages and a map: it depends on `msgs` and `tracks`,
+//! never on the simulator.
+#![deny(missing_docs)]
+
+pub mod cost;
+pub mod dynamics;
+mod fastmath;
+pub mod identify;
+mod model_state;
+mod mppi;
+mod sampling;
+
+pub use cost::{Cost, CostWeights, PaperCost, SpeedObjective};
+pub use dynamics::{Dynamics, SingleTrack, SingleTrackParams};
+pub use model_state::{ModelControl, ModelState};
+pub use mppi::{Mppi, MppiConfig, MppiError, MppiStats};
+pub use sampling::{GaussianSampler, Sampler};

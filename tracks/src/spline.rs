@@ -1,0 +1,139 @@
+//! A periodic interpolating cubic spline: C2 everywhere, through every control point.
+
+/// A closed C2 cubic spline through points, parameterised by cumulative chord length.
+#[derive(Debug, Clone)]
+pub struct PeriodicSpline {
+    /// Knot parameters t_0 = 0 < t_1 < ... < t_n = period.
+    knots: Vec<f64>,
+    /// Per coordinate, the values at the knots (n of them; periodic).
+    values: Vec<Vec<f64>>,
+    /// Per coordinate, the second derivatives at the knots.
+    second: Vec<Vec<f64>>,
+}
+
+impl PeriodicSpline {
+    /// Fits a spline through `points` (each of `dim` coordinates); the parameter spacing is the
+    /// chord length of the first two coordinates. Needs at least 3 points, no two coincident.
+    pub fn fit(points: &[Vec<f64>], dim: usize) -> Self {
+        let n = points.len();
+        let mut knots = Vec::with_capacity(n + 1);
+        knots.push(0.0);
+        for i in 0..n {
+            let a = &points[i];
+            let b = &points[(i + 1) % n];
+            let h = (b[0] - a[0]).hypot(b[1] - a[1]).max(1e-9);
+            knots.push(knots[i] + h);
+        }
+        let h: Vec<f64> = (0..n).map(|i| knots[i + 1] - knots[i]).collect();
+        let mut values = Vec::with_capacity(dim);
+        let mut second = Vec::with_capacity(dim);
+        for d in 0..dim {
+            let y: Vec<f64> = points.iter().map(|p| p[d]).collect();
+            second.push(solve_periodic_second_derivatives(&h, &y));
+            values.push(y);
+        }
+        PeriodicSpline { knots, values, second }
+    }
+
+    /// The parameter period (total chord length).
+    pub fn period(&self) -> f64 {
+        *self.knots.last().unwrap()
+    }
+
+    /// Value and first and second derivatives of coordinate `d` at parameter `t`.
+    pub fn eval(&self, d: usize, t: f64) -> (f64, f64, f64) {
+        let n = self.knots.len() - 1;
+        let t = t.rem_euclid(self.period());
+        let i = match self.knots.binary_search_by(|k| k.partial_cmp(&t).unwrap()) {
+            Ok(i) => i.min(n - 1),
+            Err(i) => i.saturating_sub(1).min(n - 1),
+        };
+        let h = self.knots[i + 1] - self.knots[i];
+        let a = (self.knots[i + 1] - t) / h;
+        let b = (t - self.knots[i]) / h;
+        let (y0, y1) = (self.values[d][i], self.values[d][(i + 1) % n]);
+        let (m0, m1) = (self.second[d][i], self.second[d][(i + 1) % n]);
+        let v = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
+        let dv = (y1 - y0) / h - (3.0 * a * a - 1.0) / 6.0 * h * m0 + (3.0 * b * b - 1.0) / 6.0 * h * m1;
+        let ddv = a * m0 + b * m1;
+        (v, dv, ddv)
+    }
+}
+
+/// Solves the cyclic tridiagonal system for the second derivatives of a periodic cubic spline
+/// (Sherman-Morrison on the Thomas algorithm).
+fn solve_periodic_second_derivatives(h: &[f64], y: &[f64]) -> Vec<f64> {
+    let n = y.len();
+    // Row i couples M_{i-1}, M_i, M_{i+1} (indices mod n), with h_{i-1} before knot i.
+    let mut a = vec![0.0; n]; // sub-diagonal
+    let mut b = vec![0.0; n]; // diagonal
+    let mut c = vec![0.0; n]; // super-diagonal
+    let mut r = vec![0.0; n];
+    for i in 0..n {
+        let hp = h[(i + n - 1) % n];
+        let hn = h[i];
+        a[i] = hp / 6.0;
+        b[i] = (hp + hn) / 3.0;
+        c[i] = hn / 6.0;
+        r[i] = (y[(i + 1) % n] - y[i]) / hn - (y[i] - y[(i + n - 1) % n]) / hp;
+    }
+    let alpha = c[n - 1]; // bottom-left corner
+    let beta = a[0]; // top-right corner
+    let gamma = -b[0];
+    let mut bb = b.clone();
+    bb[0] = b[0] - gamma;
+    bb[n - 1] = b[n - 1] - alpha * beta / gamma;
+    let x = thomas(&a, &bb, &c, &r);
+    let mut u = vec![0.0; n];
+    u[0] = gamma;
+    u[n - 1] = alpha;
+    let z = thomas(&a, &bb, &c, &u);
+    let fact = (x[0] + beta * x[n - 1] / gamma) / (1.0 + z[0] + beta * z[n - 1] / gamma);
+    x.iter().zip(&z).map(|(xi, zi)| xi - fact * zi).collect()
+}
+
+fn thomas(a: &[f64], b: &[f64], c: &[f64], r: &[f64]) -> Vec<f64> {
+    let n = b.len();
+    let mut cp = vec![0.0; n];
+    let mut dp = vec![0.0; n];
+    cp[0] = c[0] / b[0];
+    dp[0] = r[0] / b[0];
+    for i in 1..n {
+        let m = b[i] - a[i] * cp[i - 1];
+        cp[i] = c[i] / m;
+        dp[i] = (r[i] - a[i] * dp[i - 1]) / m;
+    }
+    let mut x = vec![0.0; n];
+    x[n - 1] = dp[n - 1];
+    for i in (0..n - 1).rev() {
+        x[i] = dp[i] - cp[i] * x[i + 1];
+    }
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolates_and_is_c2_at_knots() {
+        let pts: Vec<Vec<f64>> = (0..8)
+            .map(|i| {
+                let a = i as f64 / 8.0 * std::f64::consts::TAU;
+                vec![5.0 * a.cos(), 3.0 * a.sin()]
+            })
+            .collect();
+        let s = PeriodicSpline::fit(&pts, 2);
+        for (i, p) in pts.iter().enumerate() {
+            let t = s.knots[i];
+            assert!((s.eval(0, t).0 - p[0]).abs() < 1e-9);
+            assert!((s.eval(1, t).0 - p[1]).abs() < 1e-9);
+            // Continuity of first and second derivatives across the knot.
+            let e = 1e-7;
+            let (_, d0, dd0) = s.eval(0, t - e);
+            let (_, d1, dd1) = s.eval(0, t + e);
+            assert!((d0 - d1).abs() < 1e-5, "first derivative jumps at knot {i}");
+            assert!((dd0 - dd1).abs() < 1e-4, "second derivative jumps at knot {i}");
+        }
+    }
+}
