@@ -1,1 +1,168 @@
-fn main() {}
+//! The `rally` command line. Exit codes: 0 the run passed, 1 a crash, a time-out or a failed
+//! assertion, 2 an error (bad input, missing file).
+
+use anyhow::Context;
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use rally::identify::{run_identification, CollectionPlan, IdentificationRecord, ModelFile};
+use rally::report::{draw_track, write_atomic, write_run, Summary};
+use rally::runner::ClosedLoop;
+use rally::scenario::Scenario;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// The scenario `rally` runs when given no command.
+const DEFAULT_SCENARIO: &str = "scenarios/gtarf-6ms-truth.yaml";
+
+/// rally: simulation-in-the-loop test harness for vision-based aggressive driving.
+///
+/// With no command, runs the default scenario (scenarios/gtarf-6ms-truth.yaml).
+/// Exit codes: 0 passed, 1 a crash, time-out or failed assertion, 2 an error.
+#[derive(Parser)]
+#[command(name = "rally", version, about, long_about)]
+struct Cli {
+    /// Threads for the controller's rollouts (default: all cores). Results do not depend on it.
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Runs one scenario closed-loop and writes results/<name>/ (summary.json, trace.csv,
+    /// trajectory.png).
+    Run {
+        /// The scenario file.
+        scenario: PathBuf,
+        /// Directory for results (overrides the scenario's output.dir).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Track tools.
+    Track {
+        #[command(subcommand)]
+        command: TrackCommand,
+    },
+    /// Collects driving data on a skid pad and identifies the planning model's parameters.
+    Identify {
+        /// Simulated seconds of driving data.
+        #[arg(long, default_value_t = 240.0)]
+        seconds: f64,
+        /// Seed of the random driving.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Maximum evaluations of the fit.
+        #[arg(long, default_value_t = 4000)]
+        evals: usize,
+        /// Where to write the model file.
+        #[arg(long, default_value = "vehicles/autorally-single-track.yaml")]
+        out: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum TrackCommand {
+    /// Loads a track, prints its figures and draws it (surface shaded by the cost map,
+    /// barriers, centreline, start line).
+    Show {
+        /// The track file.
+        file: PathBuf,
+        /// Where to write the picture.
+        #[arg(long)]
+        png: Option<PathBuf>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    if let Some(n) = cli.threads {
+        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
+    }
+    match cli.command {
+        None => {
+            let path = if Path::new(DEFAULT_SCENARIO).exists() { PathBuf::from(DEFAULT_SCENARIO) } else { Path::new(env!("CARGO_MANIFEST_DIR")).join(DEFAULT_SCENARIO) };
+            run_scenario(&path, None, false)
+        }
+        Some(Command::Run { scenario, out, quiet }) => run_scenario(&scenario, out, quiet),
+        Some(Command::Track { command: TrackCommand::Show { file, png } }) => {
+            let track = tracks::Track::load(&file)?;
+            let c = track.centreline();
+            let b = c.bounds();
+            println!("track {}: {:.1} m of centreline, {:.1} x {:.1} m (centreline box), width {:.2}..{:.2} m, control points run {:?}",
+                track.name(), c.length(), b[2] - b[0], b[3] - b[1], c.min_width(), c.max_width(), track.forward_direction());
+            if let Some(png) = png {
+                write_atomic(&png, &draw_track(&track).png_bytes())?;
+                println!("wrote {}", png.display());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Some(Command::Identify { seconds, seed, evals, out }) => {
+            let limits = stack::MppiConfig::default().throttle_limits;
+            let plan = CollectionPlan { seconds, seed, vehicle: sim::VehicleParams::default(), throttle_limits: [limits[0] as f64, limits[1] as f64] };
+            eprintln!("collecting {seconds} s of driving on the skid pad and fitting the single-track model...");
+            let found = run_identification(&plan, evals)?;
+            let file = ModelFile {
+                params: found.params,
+                identification: Some(IdentificationRecord {
+                    command: format!("rally identify --seconds {seconds} --seed {seed} --evals {evals}"),
+                    samples: found.samples,
+                    rms_before: found.rms_before,
+                    rms_after: found.rms_after,
+                }),
+            };
+            let text = format!("# Planning model identified from simulator data; regenerate with the command below.\n{}", serde_yaml::to_string(&file)?);
+            write_atomic(&out, text.as_bytes())?;
+            println!("prediction RMS over {} steps of 0.02 s:", rally::identify::IDENTIFICATION_HORIZON);
+            println!("   {:.4} -> {:.4} ({} samples); wrote {}", found.rms_before, found.rms_after, found.samples, out.display());
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+fn run_scenario(path: &Path, out: Option<PathBuf>, quiet: bool) -> anyhow::Result<ExitCode> {
+    let scenario = Scenario::load(path)?;
+    let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new((scenario.duration_s * 10.0) as u64) };
+    bar.set_style(ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {elapsed_precise}").expect("valid template").progress_chars("=> "));
+    let laps = scenario.file.laps;
+    let closed_loop = ClosedLoop::new(&scenario)?;
+    let result = closed_loop.run(|t, l| {
+        bar.set_position((t * 10.0) as u64);
+        bar.set_message(match laps {
+            Some(n) => format!("{}: t={t:.1} s, lap {l}/{n}", scenario.name),
+            None => format!("{}: t={t:.1} s", scenario.name),
+        });
+    });
+    bar.finish_and_clear();
+    let summary = Summary::new(&scenario, &result);
+    let dir = out.unwrap_or_else(|| scenario.file.output.dir.clone()).join(&scenario.name);
+    write_run(&dir, &scenario, &result, &summary)?;
+    print_summary(&summary, &dir);
+    Ok(if summary.passed { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
+fn print_summary(s: &Summary, dir: &Path) {
+    let laps: Vec<String> = s.lap_times_s.iter().map(|t| format!("{t:.2}")).collect();
+    println!("{} on {} ({:?}, seed {}): {:?}, {}", s.scenario, s.track, s.direction, s.seed, s.outcome, if s.passed { "PASS" } else { "FAIL" });
+    println!("  laps {} [{}] s, best {}", s.laps_completed, laps.join(", "), s.best_lap_s.map(|b| format!("{b:.2} s")).unwrap_or_else(|| "-".into()));
+    println!("  speed top {:.2} m/s, mean {:.2} m/s; max body slip {:.1} deg", s.top_speed_mps, s.mean_speed_mps, s.max_body_slip_deg);
+    for c in &s.crashes {
+        println!("  crash {:?} at t={:.2} s, s={:.1} m, lateral {:.2} m, {:.1} m/s", c.kind, c.time_s, c.s_m, c.lateral_m, c.speed_mps);
+    }
+    let stages: Vec<String> = s.compute.stage_ms.iter().map(|(k, v)| format!("{k:?} {v:.3}")).collect();
+    println!("  {:.1} s simulated in {:.1} s wall: real-time factor {:.2}; ms per call: {}", s.sim_time_s, s.compute.wall_s, s.compute.real_time_factor, stages.join(", "));
+    println!("  results in {}", dir.display());
+}

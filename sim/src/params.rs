@@ -83,7 +83,7 @@ pub struct SuspensionParams {
 
 impl Default for SuspensionParams {
     fn default() -> Self {
-        SuspensionParams { stiffness: 2000.0, damping: 120.0, static_compression: 0.03, travel: 0.06 }
+        SuspensionParams { stiffness: 4000.0, damping: 160.0, static_compression: 0.015, travel: 0.05 }
     }
 }
 
@@ -142,7 +142,7 @@ pub struct MotorParams {
 
 impl Default for MotorParams {
     fn default() -> Self {
-        MotorParams { max_torque: 14.0, no_load_speed: 28.0, coast_drag: 0.004, max_brake_torque: 22.0, brake_front_share: 0.6 }
+        MotorParams { max_torque: 30.0, no_load_speed: 28.0, coast_drag: 0.004, max_brake_torque: 22.0, brake_front_share: 0.6 }
     }
 }
 

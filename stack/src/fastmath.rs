@@ -35,7 +35,8 @@ pub fn cos(x: f32) -> f32 {
 #[inline(always)]
 pub fn wrap_pi(x: f32) -> f32 {
     let tau = std::f32::consts::TAU;
-    x - tau * (x / tau).round()
+    // floor, not round: it maps to one vector instruction where the CPU has them.
+    x - tau * (x * (1.0 / tau) + 0.5).floor()
 }
 
 #[cfg(test)]

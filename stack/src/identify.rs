@@ -44,13 +44,14 @@ pub struct Identified {
 }
 
 /// The parameters identification adjusts (by name), in the order of the search vector.
-const FREE: [&str; 9] = ["mu", "tire_b", "tire_c", "drive_force", "no_load_speed", "brake_force", "drag", "yaw_inertia", "steer_rate"];
+const FREE: [&str; 10] = ["mu", "tire_b", "tire_c", "slide_ratio", "drive_force", "no_load_speed", "brake_force", "drag", "yaw_inertia", "steer_rate"];
 
 fn get(p: &SingleTrackParams, name: &str) -> f32 {
     match name {
         "mu" => p.mu,
         "tire_b" => p.tire_b,
         "tire_c" => p.tire_c,
+        "slide_ratio" => p.slide_ratio,
         "drive_force" => p.drive_force,
         "no_load_speed" => p.no_load_speed,
         "brake_force" => p.brake_force,
@@ -66,6 +67,7 @@ fn set(p: &mut SingleTrackParams, name: &str, v: f32) {
         "mu" => p.mu = v,
         "tire_b" => p.tire_b = v,
         "tire_c" => p.tire_c = v.min(1.95),
+        "slide_ratio" => p.slide_ratio = v.min(1.0),
         "drive_force" => p.drive_force = v,
         "no_load_speed" => p.no_load_speed = v,
         "brake_force" => p.brake_force = v,
@@ -83,6 +85,11 @@ pub fn prediction_error(params: &SingleTrackParams, runs: &[Vec<Sample>], dt: f3
     for run in runs {
         let mut start = 0;
         while start + horizon < run.len() {
+            // Standstill is not where the planner needs the model: skip windows starting slow.
+            if run[start].state[3] < 1.5 {
+                start += 1;
+                continue;
+            }
             let mut x = run[start].model_state();
             for k in 0..horizon {
                 model.step(&mut x, run[start + k].model_control(), dt);

@@ -11,12 +11,14 @@ pub mod cost;
 pub mod dynamics;
 mod fastmath;
 pub mod identify;
+mod lanes;
 mod model_state;
 mod mppi;
 mod sampling;
 
 pub use cost::{Cost, CostWeights, PaperCost, SpeedObjective};
 pub use dynamics::{Dynamics, SingleTrack, SingleTrackParams};
+pub use lanes::{LaneControl, LaneState, LANES};
 pub use model_state::{ModelControl, ModelState};
 pub use mppi::{Mppi, MppiConfig, MppiError, MppiStats};
 pub use sampling::{GaussianSampler, Sampler};

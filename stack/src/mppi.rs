@@ -1,11 +1,11 @@
-use crate::{Cost, Dynamics, ModelControl, ModelState, Sampler};
+use crate::{Cost, Dynamics, LaneControl, LaneState, ModelControl, ModelState, Sampler, LANES};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// The 5-point Savitzky-Golay smoothing filter applied to the control sequence.
 const SAVITZKY_GOLAY: [f32; 5] = [-3.0 / 35.0, 12.0 / 35.0, 17.0 / 35.0, 12.0 / 35.0, -3.0 / 35.0];
-/// Rollouts processed together by one task (keeps scheduling overhead small).
-const ROLLOUTS_PER_TASK: usize = 32;
+/// Lane groups processed by one task (keeps scheduling overhead small).
+const GROUPS_PER_TASK: usize = 4;
 
 /// Settings of the MPPI controller (AutoRally's defaults).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -29,6 +29,11 @@ pub struct MppiConfig {
     pub throttle_limits: [f32; 2],
     /// Optimisation iterations per control step.
     pub iterations: usize,
+    /// Floor on the effective number of rollouts, as a fraction of the rollouts: when the
+    /// weights at `gamma` would concentrate on fewer, gamma is lowered until they do not
+    /// (0 keeps gamma fixed, exactly as the paper). Without it one sample's noise becomes the
+    /// command whenever the costs spread widely, as they do in race mode.
+    pub min_effective_fraction: f32,
 }
 
 impl Default for MppiConfig {
@@ -43,6 +48,7 @@ impl Default for MppiConfig {
             steering_limits: [-0.99, 0.99],
             throttle_limits: [-0.99, 0.65],
             iterations: 1,
+            min_effective_fraction: 0.01,
         }
     }
 }
@@ -68,6 +74,8 @@ pub struct MppiStats {
     pub min_cost: f32,
     /// Effective number of rollouts (1 / sum of squared normalised weights).
     pub effective_samples: f32,
+    /// The inverse temperature used.
+    pub gamma: f32,
 }
 
 /// Model predictive path integral control, generic over dynamics, cost and sampling.
@@ -108,10 +116,14 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
                 return bad(field, format!("need -1 <= min < max <= 1, got {l:?}"));
             }
         }
+        if !(0.0..=0.5).contains(&config.min_effective_fraction) {
+            return bad("min_effective_fraction", format!("must be in 0..0.5, got {}", config.min_effective_fraction));
+        }
         if config.iterations == 0 {
             return bad("iterations", "must be at least 1".into());
         }
-        let n = config.rollouts;
+        // Rollouts run in groups of LANES; the count is padded up and the padding ignored.
+        let n = config.rollouts.div_ceil(LANES) * LANES;
         let h = config.horizon;
         Ok(Mppi { nominal: vec![ModelControl::default(); h], noise: vec![0.0; n * h * 2], costs: vec![0.0; n], config, dynamics, cost, sampler, seed, iteration: 0 })
     }
@@ -157,43 +169,39 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
 
     fn optimise(&mut self, x0: &ModelState) -> MppiStats {
         let h = self.config.horizon;
-        let (cfg, dynamics, cost, sampler, nominal) = (&self.config, &self.dynamics, &self.cost, &self.sampler, &self.nominal);
-        let (seed, iteration) = (self.seed, self.iteration);
+        let k_real = self.config.rollouts;
+        let job = RolloutJob {
+            dynamics: &self.dynamics,
+            cost: &self.cost,
+            sampler: &self.sampler,
+            nominal: &self.nominal,
+            x0: *x0,
+            seed: self.seed,
+            iteration: self.iteration,
+            steering_limits: self.config.steering_limits,
+            throttle_limits: self.config.throttle_limits,
+            dt: self.config.dt,
+        };
         self.iteration += 1;
-        let [s_lo, s_hi] = cfg.steering_limits;
-        let [t_lo, t_hi] = cfg.throttle_limits;
-        let dt = cfg.dt;
+        let [s_lo, s_hi] = self.config.steering_limits;
+        let [t_lo, t_hi] = self.config.throttle_limits;
 
-        // Rollouts: each writes only its own noise (made feasible) and its own cost.
+        // Rollouts: each group of LANES writes only its own noise (made feasible) and costs.
         self.noise
-            .par_chunks_mut(2 * h * ROLLOUTS_PER_TASK)
-            .zip(self.costs.par_chunks_mut(ROLLOUTS_PER_TASK))
+            .par_chunks_mut(2 * h * LANES * GROUPS_PER_TASK)
+            .zip(self.costs.par_chunks_mut(LANES * GROUPS_PER_TASK))
             .enumerate()
             .for_each(|(task, (noise, costs))| {
-                for (j, (eps, out)) in noise.chunks_exact_mut(2 * h).zip(costs.iter_mut()).enumerate() {
-                    let k = task * ROLLOUTS_PER_TASK + j;
-                    sampler.fill(seed, iteration, k, eps);
-                    let mut x = *x0;
-                    let mut total = 0.0f32;
-                    for t in 0..h {
-                        let n = nominal[t];
-                        let u = ModelControl {
-                            steering: (n.steering + eps[2 * t]).clamp(s_lo, s_hi),
-                            throttle: (n.throttle + eps[2 * t + 1]).clamp(t_lo, t_hi),
-                        };
-                        // Store the noise actually applied, so the update stays feasible.
-                        eps[2 * t] = u.steering - n.steering;
-                        eps[2 * t + 1] = u.throttle - n.throttle;
-                        dynamics.step(&mut x, u, dt);
-                        total += cost.running(&x, u, t);
-                    }
-                    *out = if total.is_finite() { total } else { f32::MAX };
+                for (g, (eps, out)) in noise.chunks_mut(2 * h * LANES).zip(costs.chunks_mut(LANES)).enumerate() {
+                    job.run_group((task * GROUPS_PER_TASK + g) * LANES, eps, out);
                 }
             });
+        // Padding rollouts (beyond the count asked for) get no weight.
+        self.costs[k_real..].iter_mut().for_each(|c| *c = f32::INFINITY);
 
         // Weights in a fixed order.
         let min_cost = self.costs.iter().cloned().fold(f32::INFINITY, f32::min);
-        let gamma = cfg.gamma;
+        let gamma = effective_gamma(&self.costs[..k_real], min_cost, self.config.gamma, self.config.min_effective_fraction * k_real as f32);
         let weights: Vec<f32> = self.costs.iter().map(|&c| (-(gamma * (c - min_cost))).exp()).collect();
         let norm: f32 = weights.iter().sum();
         let ess = norm * norm / weights.iter().map(|w| w * w).sum::<f32>();
@@ -204,7 +212,7 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
             .into_par_iter()
             .map(|t| {
                 let (mut ds, mut dth) = (0.0f32, 0.0f32);
-                for (k, w) in weights.iter().enumerate() {
+                for (k, w) in weights.iter().enumerate().take(k_real) {
                     if *w > 1e-12 {
                         ds += w * noise[k * 2 * h + 2 * t];
                         dth += w * noise[k * 2 * h + 2 * t + 1];
@@ -224,6 +232,102 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
             }
             self.nominal[t] = ModelControl { steering: s.steering.clamp(s_lo, s_hi), throttle: s.throttle.clamp(t_lo, t_hi) };
         }
-        MppiStats { min_cost, effective_samples: ess }
+        MppiStats { min_cost, effective_samples: ess, gamma }
     }
+}
+
+/// Everything one group of rollouts reads.
+struct RolloutJob<'a, D, C, S> {
+    dynamics: &'a D,
+    cost: &'a C,
+    sampler: &'a S,
+    nominal: &'a [ModelControl],
+    x0: ModelState,
+    seed: u64,
+    iteration: u64,
+    steering_limits: [f32; 2],
+    throttle_limits: [f32; 2],
+    dt: f32,
+}
+
+impl<D: Dynamics, C: Cost, S: Sampler> RolloutJob<'_, D, C, S> {
+    /// Runs rollouts `first..first + LANES`: fills their noise into `eps` (LANES blocks of
+    /// 2 * horizon), rolls them out in lock-step and writes their costs.
+    fn run_group(&self, first: usize, eps: &mut [f32], costs: &mut [f32]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                // SAFETY: the CPU was just checked for the features the function enables.
+                unsafe { self.run_group_avx2(first, eps, costs) };
+                return;
+            }
+        }
+        self.run_group_portable(first, eps, costs);
+    }
+
+    /// The same code compiled with AVX2 and FMA enabled (picked at run time). Floating-point
+    /// results equal the portable path: Rust never contracts a * b + c into an FMA on its own.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn run_group_avx2(&self, first: usize, eps: &mut [f32], costs: &mut [f32]) {
+        self.run_group_portable(first, eps, costs);
+    }
+
+    #[inline(always)]
+    fn run_group_portable(&self, first: usize, eps: &mut [f32], costs: &mut [f32]) {
+        let h = self.nominal.len();
+        for (i, block) in eps.chunks_exact_mut(2 * h).enumerate() {
+            self.sampler.fill(self.seed, self.iteration, first + i, block);
+        }
+        let [s_lo, s_hi] = self.steering_limits;
+        let [t_lo, t_hi] = self.throttle_limits;
+        let mut x = LaneState::splat(&self.x0);
+        let mut totals = [0.0f32; LANES];
+        let mut u = LaneControl::default();
+        for t in 0..h {
+            let n = self.nominal[t];
+            for i in 0..LANES {
+                let e = &mut eps[i * 2 * h + 2 * t..i * 2 * h + 2 * t + 2];
+                let steering = (n.steering + e[0]).clamp(s_lo, s_hi);
+                let throttle = (n.throttle + e[1]).clamp(t_lo, t_hi);
+                // Keep the noise actually applied, so the update stays within the limits.
+                e[0] = steering - n.steering;
+                e[1] = throttle - n.throttle;
+                u.steering[i] = steering;
+                u.throttle[i] = throttle;
+            }
+            self.dynamics.step_lanes(&mut x, &u, self.dt);
+            self.cost.running_lanes(&x, &u, t, &mut totals);
+        }
+        for (c, t) in costs.iter_mut().zip(totals) {
+            *c = if t.is_finite() { t } else { f32::MAX };
+        }
+    }
+}
+
+/// The largest inverse temperature, at most `gamma`, whose weights keep an effective sample size
+/// of at least `min_ess` (bisection in log space; deterministic).
+fn effective_gamma(costs: &[f32], min_cost: f32, gamma: f32, min_ess: f32) -> f32 {
+    let ess = |g: f32| {
+        let (mut s, mut s2) = (0.0f64, 0.0f64);
+        for &c in costs {
+            let w = (-(g * (c - min_cost))).exp() as f64;
+            s += w;
+            s2 += w * w;
+        }
+        (s * s / s2) as f32
+    };
+    if min_ess <= 1.0 || ess(gamma) >= min_ess {
+        return gamma;
+    }
+    let (mut lo, mut hi) = ((gamma * 1e-6).ln(), gamma.ln());
+    for _ in 0..24 {
+        let mid = 0.5 * (lo + hi);
+        if ess(mid.exp()) >= min_ess {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo.exp()
 }

@@ -22,13 +22,41 @@ impl Sampler for GaussianSampler {
             ^ SplitMix64::mix((rollout as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15).wrapping_add(7));
         let mut g = SplitMix64::new(key);
         for pair in out.chunks_exact_mut(2) {
-            // Box-Muller gives two normals per two uniforms: one for each channel.
-            let u1 = 1.0 - g.next_f64();
-            let u2 = g.next_f64();
-            let r = (-2.0 * u1.ln()).sqrt();
-            let (s, c) = (std::f64::consts::TAU * u2).sin_cos();
-            pair[0] = (r * c) as f32 * self.steering_std;
-            pair[1] = (r * s) as f32 * self.throttle_std;
+            pair[0] = irwin_hall_normal(g.next_u64()) * self.steering_std;
+            pair[1] = irwin_hall_normal(g.next_u64()) * self.throttle_std;
         }
+    }
+}
+
+/// A standard normal number from 64 random bits: the sum of four 16-bit uniforms, centred and
+/// scaled to unit variance (Irwin-Hall). Tails stop at +-3.46 sigma, which exploration noise
+/// does not miss, and it costs one generator call instead of a logarithm and a cosine.
+#[inline(always)]
+fn irwin_hall_normal(bits: u64) -> f32 {
+    let sum = (bits & 0xffff) + ((bits >> 16) & 0xffff) + ((bits >> 32) & 0xffff) + (bits >> 48);
+    // Each uniform is (k + 0.5) / 65536; four of them have mean 2 and variance 1/3.
+    let u = (sum as f32 + 2.0) * (1.0 / 65536.0);
+    (u - 2.0) * 1.732_050_8
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn noise_has_the_requested_spread_and_depends_only_on_its_key() {
+        let s = GaussianSampler { steering_std: 0.3, throttle_std: 0.5 };
+        let mut a = vec![0.0f32; 20000];
+        s.fill(3, 4, 5, &mut a);
+        let mut b = vec![0.0f32; 20000];
+        s.fill(3, 4, 5, &mut b);
+        assert_eq!(a, b);
+        let var = |v: Vec<f32>| v.iter().map(|x| (x * x) as f64).sum::<f64>() / v.len() as f64;
+        let steer: Vec<f32> = a.iter().step_by(2).cloned().collect();
+        let thr: Vec<f32> = a.iter().skip(1).step_by(2).cloned().collect();
+        assert!((var(steer).sqrt() - 0.3).abs() < 0.01);
+        assert!((var(thr).sqrt() - 0.5).abs() < 0.015);
+        s.fill(3, 4, 6, &mut b);
+        assert_ne!(a, b, "another rollout draws other numbers");
     }
 }

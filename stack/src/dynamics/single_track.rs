@@ -1,6 +1,6 @@
 use super::Dynamics;
 use crate::fastmath;
-use crate::{ModelControl, ModelState};
+use crate::{LaneControl, LaneState, ModelControl, ModelState, LANES};
 use serde::{Deserialize, Serialize};
 
 /// Gravity, m/s^2.
@@ -28,6 +28,8 @@ pub struct SingleTrackParams {
     pub tire_b: f32,
     /// Tyre shape factor C.
     pub tire_c: f32,
+    /// Force of a spinning or locked tyre as a share of its peak (friction falls past the peak).
+    pub slide_ratio: f32,
     /// Drive force at standstill and full throttle, N.
     pub drive_force: f32,
     /// Speed at which the drive force falls to zero, m/s.
@@ -58,7 +60,8 @@ impl SingleTrackParams {
             mu: 0.9,
             tire_b: 10.0,
             tire_c: 1.5,
-            drive_force: 140.0,
+            slide_ratio: 0.8,
+            drive_force: 300.0,
             no_load_speed: 28.0,
             brake_force: 200.0,
             brake_front_share: 0.6,
@@ -109,11 +112,11 @@ impl SingleTrack {
         let shape = |alpha: f32| fastmath::sin(p.tire_c * fastmath::atan(p.tire_b * alpha));
         let cap_f = (p.mu * fz_f).max(0.0);
         let cap_r = (p.mu * fz_r).max(0.0);
-        // Friction circle: longitudinal force uses up the rear tyre's lateral capacity.
-        let fx_r = fx_r.clamp(-cap_r, cap_r);
-        let fx_f = fx_f.clamp(-cap_f, cap_f);
-        let lat_r = (cap_r * cap_r - fx_r * fx_r).max(0.0).sqrt();
-        let lat_f = (cap_f * cap_f - fx_f * fx_f).max(0.0).sqrt();
+        // Friction circle: longitudinal force uses up the tyre's lateral capacity. A demand above
+        // the peak spins (or locks) the wheel: the tyre then slides at a lower force and has no
+        // lateral grip left, which is what power oversteer is.
+        let (fx_r, lat_r) = self.friction_circle(fx_r, cap_r);
+        let (fx_f, lat_f) = self.friction_circle(fx_f, cap_f);
         let fy_f = -lat_f * shape(alpha_f);
         let fy_r = -lat_r * shape(alpha_r);
         let (sd, cd) = (fastmath::sin(delta), fastmath::cos(delta));
@@ -125,22 +128,54 @@ impl SingleTrack {
     }
 }
 
+impl SingleTrack {
+    /// Longitudinal force delivered and lateral capacity left for a demanded force `fx` on a
+    /// tyre whose peak force is `cap`.
+    #[inline(always)]
+    fn friction_circle(&self, fx: f32, cap: f32) -> (f32, f32) {
+        let sliding = fx.abs() > cap;
+        let delivered = if sliding { (cap * self.p.slide_ratio).copysign(fx) } else { fx };
+        let lateral = if sliding { 0.0 } else { (cap * cap - fx * fx).max(0.0).sqrt() };
+        (delivered, lateral)
+    }
+
+    /// One explicit Euler substep of `h` seconds.
+    #[inline(always)]
+    fn substep(&self, s: &mut ModelState, u: ModelControl, h: f32) {
+        let max_step = self.p.steer_rate * h;
+        s.steer += (u.steering - s.steer).clamp(-max_step, max_step);
+        let [ax, ay, yaw_acc, _] = self.derivatives(s, u);
+        let (sy, cy) = (fastmath::sin(s.yaw), fastmath::cos(s.yaw));
+        s.x += (s.vx * cy - s.vy * sy) * h;
+        s.y += (s.vx * sy + s.vy * cy) * h;
+        s.yaw = fastmath::wrap_pi(s.yaw + s.yaw_rate * h);
+        s.vx += ax * h;
+        s.vy += ay * h;
+        s.yaw_rate += yaw_acc * h;
+    }
+}
+
 impl Dynamics for SingleTrack {
     #[inline(always)]
     fn step(&self, s: &mut ModelState, u: ModelControl, dt: f32) {
         let n = self.p.substeps.max(1);
         let h = dt / n as f32;
         for _ in 0..n {
-            let max_step = self.p.steer_rate * h;
-            s.steer += (u.steering - s.steer).clamp(-max_step, max_step);
-            let [ax, ay, yaw_acc, _] = self.derivatives(s, u);
-            let (sy, cy) = (fastmath::sin(s.yaw), fastmath::cos(s.yaw));
-            s.x += (s.vx * cy - s.vy * sy) * h;
-            s.y += (s.vx * sy + s.vy * cy) * h;
-            s.yaw = fastmath::wrap_pi(s.yaw + s.yaw_rate * h);
-            s.vx += ax * h;
-            s.vy += ay * h;
-            s.yaw_rate += yaw_acc * h;
+            self.substep(s, u, h);
+        }
+    }
+
+    #[inline(always)]
+    fn step_lanes(&self, states: &mut LaneState, u: &LaneControl, dt: f32) {
+        let n = self.p.substeps.max(1);
+        let h = dt / n as f32;
+        // Substeps outside, lanes inside: the innermost loop is the one that vectorises.
+        for _ in 0..n {
+            for i in 0..LANES {
+                let mut s = states.get(i);
+                self.substep(&mut s, u.get(i), h);
+                states.set(i, s);
+            }
         }
     }
 }

@@ -1,0 +1,89 @@
+//! The harness's error type.
+
+use std::path::PathBuf;
+
+/// Why the harness could not do what it was asked. Every variant names the file involved.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RallyError {
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// A scenario or model file did not parse or match its schema.
+    #[error("{path}:{line}:{column}: {message}")]
+    Syntax {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A value in a file parsed but is not acceptable.
+    #[error("{path}:{line}:{column}: field `{field}`: {message}")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// Dotted path of the field.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A track file is bad.
+    #[error(transparent)]
+    Track(#[from] tracks::TrackError),
+    /// The simulator rejected its settings.
+    #[error("{path}: {source}")]
+    Sim {
+        /// The scenario.
+        path: PathBuf,
+        /// The simulator's error.
+        source: sim::SimError,
+    },
+    /// The controller rejected its settings.
+    #[error("{path}: {source}")]
+    Controller {
+        /// The scenario.
+        path: PathBuf,
+        /// The controller's error.
+        source: stack::MppiError,
+    },
+    /// An output could not be encoded.
+    #[error("{path}: {message}")]
+    Output {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+impl RallyError {
+    /// An I/O error on `path`.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        RallyError::Io { path: path.into(), source }
+    }
+
+    /// A serde_yaml error on `path`, with its line and column.
+    pub fn yaml(path: impl Into<PathBuf>, e: &serde_yaml::Error) -> Self {
+        let (line, column) = e.location().map(|l| (l.line(), l.column())).unwrap_or((1, 1));
+        RallyError::Syntax { path: path.into(), line, column, message: e.to_string() }
+    }
+
+    /// An invalid field of the YAML file `text` read from `path`.
+    pub fn invalid(path: impl Into<PathBuf>, text: &str, field: &str, message: impl Into<String>) -> Self {
+        let (line, column) = tracks::yaml::locate(text, field);
+        RallyError::Invalid { path: path.into(), line, column, field: field.to_owned(), message: message.into() }
+    }
+}

@@ -1,0 +1,180 @@
+//! `rally identify`: collects driving data from the simulator on a flat skid pad and fits the
+//! planning model's parameters to it (the fit itself is `stack::identify`).
+
+use crate::RallyError;
+use msgs::{derive_seed, Control, Pose2, SplitMix64};
+use serde::{Deserialize, Serialize};
+use sim::{SimConfig, Simulator, VehicleParams};
+use stack::identify::{identify, Identified, Sample};
+use stack::SingleTrackParams;
+use std::path::Path;
+use std::sync::Arc;
+use tracks::{BarrierSpec, Direction, StartSpec, TerrainSpec, Track, TrackFile};
+
+/// Prediction horizon of the fit, model steps (0.2 s).
+pub const IDENTIFICATION_HORIZON: usize = 10;
+
+/// A planning-model file: the parameters and how they were obtained.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelFile {
+    /// The single-track model's parameters.
+    pub params: SingleTrackParams,
+    /// How they were identified (absent for hand-written files).
+    #[serde(default)]
+    pub identification: Option<IdentificationRecord>,
+}
+
+/// A record of an identification run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IdentificationRecord {
+    /// The command that produced the file.
+    pub command: String,
+    /// Samples used (at 50 Hz).
+    pub samples: usize,
+    /// Prediction RMS error (v_x, v_y, yaw rate / 2) over the fit's horizon, nominal parameters.
+    pub rms_before: f32,
+    /// The same for the identified parameters.
+    pub rms_after: f32,
+}
+
+impl ModelFile {
+    /// Reads a model file.
+    pub fn load(path: &Path) -> Result<ModelFile, RallyError> {
+        let text = std::fs::read_to_string(path).map_err(|e| RallyError::io(path, e))?;
+        Self::from_yaml_str(&text, path)
+    }
+
+    /// Parses a model file's text; `path` names errors.
+    pub fn from_yaml_str(text: &str, path: &Path) -> Result<ModelFile, RallyError> {
+        let m: ModelFile = serde_yaml::from_str(text).map_err(|e| RallyError::yaml(path, &e))?;
+        let p = &m.params;
+        for (field, v) in [("params.mass", p.mass), ("params.yaw_inertia", p.yaw_inertia), ("params.mu", p.mu), ("params.tire_b", p.tire_b), ("params.tire_c", p.tire_c), ("params.no_load_speed", p.no_load_speed), ("params.max_steer", p.max_steer), ("params.steer_rate", p.steer_rate)] {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(RallyError::invalid(path, text, field, format!("must be positive, got {v}")));
+            }
+        }
+        Ok(m)
+    }
+}
+
+/// Settings of a data collection.
+#[derive(Debug, Clone)]
+pub struct CollectionPlan {
+    /// Simulated seconds of driving.
+    pub seconds: f64,
+    /// Seed of the random driving.
+    pub seed: u64,
+    /// The car.
+    pub vehicle: VehicleParams,
+    /// Throttle limits of the controller the model is for.
+    pub throttle_limits: [f64; 2],
+}
+
+/// A flat circular skid pad, wide enough to drive at the limit and slide.
+pub fn skid_pad() -> Arc<Track> {
+    let (radius, n) = (22.0, 40);
+    let centreline = (0..n)
+        .map(|i| {
+            let a = i as f64 / n as f64 * std::f64::consts::TAU;
+            vec![radius * a.cos(), radius * a.sin()]
+        })
+        .collect();
+    let file = TrackFile {
+        name: "skid-pad".into(),
+        description: "flat circular pad for identification".into(),
+        centreline,
+        width: 14.0,
+        friction: 0.9,
+        patches: vec![],
+        barrier: BarrierSpec { height: 0.5, offset: 0.5, thickness: 0.2 },
+        start: StartSpec { s: 0.0 },
+        nominal_direction: Direction::CounterClockwise,
+        terrain: TerrainSpec::default(),
+        map_px_per_m: 4.0,
+    };
+    Arc::new(Track::from_file(file, Path::new("skid-pad (built in)"), "").expect("the built-in skid pad is valid"))
+}
+
+/// An Ornstein-Uhlenbeck process: smooth random excitation.
+struct Ou {
+    x: f64,
+    tau: f64,
+    std: f64,
+}
+
+impl Ou {
+    fn step(&mut self, dt: f64, rng: &mut SplitMix64) -> f64 {
+        let a = (-dt / self.tau).exp();
+        self.x = a * self.x + self.std * (1.0 - a * a).sqrt() * rng.next_normal();
+        self.x
+    }
+}
+
+/// Drives the car around the pad with a pure-pursuit steering law and a speed controller, both
+/// perturbed by smooth random excitation and random speed targets, and logs samples at 50 Hz.
+/// Runs are split at crashes (the car is put back on the pad).
+pub fn collect(plan: &CollectionPlan) -> Result<Vec<Vec<Sample>>, RallyError> {
+    let track = skid_pad();
+    let start = Pose2 { x: 22.0, y: 0.0, yaw: std::f64::consts::FRAC_PI_2 };
+    let mut sim = Simulator::new(track.clone(), plan.vehicle.clone(), SimConfig::default(), start, plan.seed).map_err(|source| RallyError::Sim { path: "identify".into(), source })?;
+    let mut rng = SplitMix64::new(derive_seed(plan.seed, "identify.excitation"));
+    let mut steer_noise = Ou { x: 0.0, tau: 0.4, std: 0.35 };
+    let mut throttle_noise = Ou { x: 0.0, tau: 0.5, std: 0.35 };
+    let per_sample = (sim.dt().recip() / 50.0).round() as usize;
+    let samples = (plan.seconds * 50.0) as usize;
+    let mut runs = vec![Vec::new()];
+    let mut target = 4.0;
+    let mut slow_for = 0;
+    let c = track.centreline();
+    for k in 0..samples {
+        if k % 150 == 0 {
+            target = 2.0 + 11.0 * rng.next_f64();
+        }
+        let t = sim.true_state();
+        let s = &t.state;
+        // Pure pursuit on the pad's centreline, 3 m ahead, driving counter-clockwise.
+        let ahead = c.point_at(t.s + 3.0 + s.vx.max(0.0) * 0.3);
+        let (dx, dy) = (ahead[0] - s.pose.x, ahead[1] - s.pose.y);
+        let local_y = -s.pose.yaw.sin() * dx + s.pose.yaw.cos() * dy;
+        let d2 = dx * dx + dy * dy;
+        let curvature = 2.0 * local_y / d2.max(1.0);
+        let steer = (curvature * 0.57).atan() / 21f64.to_radians() + steer_noise.step(0.02, &mut rng);
+        // Gentle speed control: full throttle from standstill only spins the car on the spot.
+        let throttle = (0.08 * (target - s.vx) + 0.15).clamp(-0.6, 0.5) + throttle_noise.step(0.02, &mut rng);
+        // Commands within the controller's limits: the model must be right where it is used.
+        let u = Control { steering: steer.clamp(-1.0, 1.0), throttle: throttle.clamp(plan.throttle_limits[0], plan.throttle_limits[1]) };
+        runs.last_mut().unwrap().push(Sample {
+            state: [s.pose.x as f32, s.pose.y as f32, s.pose.yaw as f32, s.vx as f32, s.vy as f32, s.yaw_rate as f32, s.steering as f32],
+            control: [u.steering as f32, u.throttle as f32],
+        });
+        let mut crashed = false;
+        for _ in 0..per_sample {
+            crashed |= !sim.step(u).is_empty();
+        }
+        // A car spinning on the spot or pinned at the edge teaches the model nothing.
+        slow_for = if s.speed() < 1.0 { slow_for + 1 } else { 0 };
+        if crashed || t.lateral.abs() > 6.0 || slow_for > 100 {
+            slow_for = 0;
+            let p = c.point_at(t.s);
+            sim.teleport(Pose2 { x: p[0], y: p[1], yaw: c.heading_at(t.s) });
+            runs.push(Vec::new());
+        }
+    }
+    runs.retain(|r| r.len() > 20);
+    Ok(runs)
+}
+
+/// Collects data and identifies the model from the nominal parameters.
+pub fn run_identification(plan: &CollectionPlan, max_evals: usize) -> Result<Identified, RallyError> {
+    let runs = collect(plan)?;
+    let mut nominal = SingleTrackParams::nominal();
+    let c = &plan.vehicle.chassis;
+    nominal.mass = c.mass as f32;
+    nominal.lf = c.cg_to_front as f32;
+    nominal.lr = (c.wheelbase - c.cg_to_front) as f32;
+    nominal.cg_height = c.cg_height as f32;
+    nominal.max_steer = (plan.vehicle.steering.max_angle_deg as f32).to_radians();
+    Ok(identify(&nominal, &runs, 0.02, IDENTIFICATION_HORIZON, max_evals))
+}

@@ -1,0 +1,14 @@
+//! rally: a simulation-in-the-loop test harness for vision-based aggressive driving.
+//!
+//! This package owns what sees both the simulator and the stack: the scenario schema, the
+//! closed-loop runner and its clock, scoring, reports and the `rally` command line.
+#![deny(missing_docs)]
+
+pub mod error;
+pub mod identify;
+pub mod report;
+pub mod runner;
+pub mod scenario;
+pub mod scoring;
+
+pub use error::RallyError;

@@ -1,0 +1,92 @@
+use crate::runner::{Outcome, RunResult, Stage};
+use crate::scenario::Scenario;
+use serde::Serialize;
+use sim::CrashEvent;
+use std::collections::BTreeMap;
+
+/// `summary.json`: everything but `compute` is a pure function of binary, scenario and seed.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Track name.
+    pub track: String,
+    /// Driving direction.
+    pub direction: tracks::Direction,
+    /// Seed.
+    pub seed: u64,
+    /// How the run ended.
+    pub outcome: Outcome,
+    /// Whether the run passed (completed with no crash).
+    pub passed: bool,
+    /// Laps completed.
+    pub laps_completed: usize,
+    /// Lap times, s.
+    pub lap_times_s: Vec<f64>,
+    /// Fastest lap, s.
+    pub best_lap_s: Option<f64>,
+    /// Mean lap time, s.
+    pub mean_lap_s: Option<f64>,
+    /// Crash events.
+    pub crashes: Vec<CrashEvent>,
+    /// Highest speed, m/s.
+    pub top_speed_mps: f64,
+    /// Mean speed, m/s.
+    pub mean_speed_mps: f64,
+    /// Largest body slip angle above 2 m/s, degrees.
+    pub max_body_slip_deg: f64,
+    /// Net distance along the track, m.
+    pub progress_m: f64,
+    /// Simulated time, s.
+    pub sim_time_s: f64,
+    /// Wall-clock figures: vary from run to run and machine to machine.
+    pub compute: Compute,
+}
+
+/// Wall-clock compute figures of a run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Compute {
+    /// Wall time of the loop, s.
+    pub wall_s: f64,
+    /// Simulated seconds per wall second.
+    pub real_time_factor: f64,
+    /// Mean milliseconds per call of each stage.
+    pub stage_ms: BTreeMap<Stage, f64>,
+    /// Calls of each stage.
+    pub stage_calls: BTreeMap<Stage, u64>,
+    /// Threads in the worker pool.
+    pub threads: usize,
+}
+
+impl Summary {
+    /// The summary of a run.
+    pub fn new(scenario: &Scenario, r: &RunResult) -> Self {
+        let s = &r.scores;
+        let mean_lap_s = if s.lap_times_s.is_empty() { None } else { Some(s.lap_times_s.iter().sum::<f64>() / s.lap_times_s.len() as f64) };
+        Summary {
+            scenario: scenario.name.clone(),
+            track: scenario.track.name().to_owned(),
+            direction: scenario.direction,
+            seed: scenario.file.seed,
+            outcome: r.outcome,
+            passed: r.outcome == Outcome::Completed && s.crashes.is_empty(),
+            laps_completed: s.laps_completed,
+            lap_times_s: s.lap_times_s.clone(),
+            best_lap_s: s.best_lap_s,
+            mean_lap_s,
+            crashes: s.crashes.clone(),
+            top_speed_mps: s.top_speed_mps,
+            mean_speed_mps: s.mean_speed_mps,
+            max_body_slip_deg: s.max_body_slip_deg,
+            progress_m: s.progress_m,
+            sim_time_s: r.sim_time_s,
+            compute: Compute {
+                wall_s: r.wall_s,
+                real_time_factor: r.sim_time_s / r.wall_s.max(1e-9),
+                stage_ms: r.timer.mean_ms(),
+                stage_calls: r.timer.calls(),
+                threads: rayon::current_num_threads(),
+            },
+        }
+    }
+}

@@ -1,0 +1,243 @@
+use super::{DelayLine, GroundTruthEstimator, Rate, Stage, StageTimer};
+use crate::scenario::{CrashPolicy, Scenario};
+use crate::scoring::{LapScorer, Scores};
+use crate::RallyError;
+use msgs::{derive_seed, Control, Pose2, SimTime, VehicleState};
+use serde::Serialize;
+use sim::{Simulator, TrueState};
+use stack::cost::MapView;
+use stack::{GaussianSampler, ModelState, Mppi, MppiStats, PaperCost, SingleTrack};
+use std::time::Instant;
+use tracks::GlobalCostMap;
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// All laps done (or the time limit reached when no laps were asked for).
+    Completed,
+    /// A crash ended the run.
+    Crashed,
+    /// The time limit came before the laps were done.
+    TimedOut,
+}
+
+/// One row of the time-series trace.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct TraceRow {
+    /// Simulated time, s.
+    pub t: f64,
+    /// True map x, m.
+    pub x: f64,
+    /// True map y, m.
+    pub y: f64,
+    /// True heading, rad.
+    pub yaw: f64,
+    /// Body-frame longitudinal velocity, m/s.
+    pub vx: f64,
+    /// Body-frame lateral velocity, m/s.
+    pub vy: f64,
+    /// Speed, m/s.
+    pub speed: f64,
+    /// Yaw rate, rad/s.
+    pub yaw_rate: f64,
+    /// Body slip angle, degrees.
+    pub slip_deg: f64,
+    /// Roll, degrees.
+    pub roll_deg: f64,
+    /// Track progress, m.
+    pub s: f64,
+    /// Lateral offset, m.
+    pub lateral: f64,
+    /// Laps completed.
+    pub lap: usize,
+    /// Steering command applied.
+    pub steering: f64,
+    /// Throttle command applied.
+    pub throttle: f64,
+    /// Estimated x, m.
+    pub est_x: f64,
+    /// Estimated y, m.
+    pub est_y: f64,
+    /// Estimated heading, rad.
+    pub est_yaw: f64,
+    /// Rear wheels' mean surface speed, m/s.
+    pub rear_wheel_speed: f64,
+    /// Lowest MPPI rollout cost of the latest optimisation.
+    pub mppi_min_cost: f64,
+    /// Effective rollouts of the latest optimisation.
+    pub mppi_ess: f64,
+    /// Inverse temperature of the latest optimisation.
+    pub mppi_gamma: f64,
+}
+
+/// Everything a run produced.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// The scores.
+    pub scores: Scores,
+    /// Simulated time, s.
+    pub sim_time_s: f64,
+    /// Wall time, s.
+    pub wall_s: f64,
+    /// The trace.
+    pub trace: Vec<TraceRow>,
+    /// Stage timings.
+    pub timer: StageTimer,
+}
+
+/// A closed loop built from a scenario: simulator, estimator, controller and scorer.
+pub struct ClosedLoop {
+    scenario: Scenario,
+    sim: Simulator,
+    mppi: Mppi<SingleTrack, PaperCost, GaussianSampler>,
+    estimator: GroundTruthEstimator,
+    scorer: LapScorer,
+}
+
+impl ClosedLoop {
+    /// Builds the loop a scenario describes.
+    pub fn new(scenario: &Scenario) -> Result<Self, RallyError> {
+        let f = &scenario.file;
+        let track = scenario.track.clone();
+        let sign = track.progress_sign(scenario.direction);
+        let c = track.centreline();
+        let s0 = c.wrap(track.start_s() + sign * f.start.offset_m);
+        let p = c.point_at(s0);
+        let t = c.tangent_at(s0);
+        let lateral = f.start.lateral_m * sign;
+        let yaw = c.heading_at(s0) + if sign < 0.0 { std::f64::consts::PI } else { 0.0 };
+        let start = Pose2 { x: p[0] - t[1] * lateral, y: p[1] + t[0] * lateral, yaw };
+        let mut sim = Simulator::new(track.clone(), f.vehicle.clone(), f.sim.clone(), start, f.seed).map_err(|source| RallyError::Sim { path: scenario.path.clone(), source })?;
+        if f.start.speed_mps > 0.0 {
+            sim.set_forward_speed(f.start.speed_mps);
+        }
+        let map = MapView::new(&GlobalCostMap::from_track(&track));
+        let cfg = f.controller.mppi.clone();
+        let cost = PaperCost::new(map, f.controller.costs.clone(), scenario.objective, cfg.horizon);
+        let sampler = GaussianSampler { steering_std: cfg.steering_std, throttle_std: cfg.throttle_std };
+        let mppi = Mppi::new(cfg, SingleTrack::new(scenario.model.clone()), cost, sampler, derive_seed(f.seed, "controller.mppi"))
+            .map_err(|source| RallyError::Controller { path: scenario.path.clone(), source })?;
+        let e = &f.estimation;
+        let estimator = GroundTruthEstimator::new(f.seed, e.position_noise_m, e.heading_noise_rad, e.velocity_noise_mps);
+        let scorer = LapScorer::new(&track, s0, sign);
+        Ok(ClosedLoop { scenario: scenario.clone(), sim, mppi, estimator, scorer })
+    }
+
+    /// Runs to the end; `progress(sim_time_s, laps)` is called about ten times a simulated second.
+    pub fn run(mut self, mut progress: impl FnMut(f64, usize)) -> RunResult {
+        let f = self.scenario.file.clone();
+        let wall0 = Instant::now();
+        let mut timer = StageTimer::default();
+        let mut imu_rate = Rate::new(200.0);
+        let mut wheel_rate = Rate::new(70.0);
+        let mut estimate_rate = Rate::new(f.estimation.rate_hz);
+        let mut plan_rate = Rate::new(f.controller.rate_hz);
+        let mut trace_rate = Rate::new(f.output.trace_hz);
+        let mut progress_rate = Rate::new(10.0);
+        let mut estimates: DelayLine<VehicleState> = DelayLine::new(f.estimation.latency_ms);
+        let mut commands: DelayLine<Control> = DelayLine::new(f.controller.latency_ms);
+        let mut estimate: Option<VehicleState> = None;
+        let mut applied = Control::default();
+        let mut stats = MppiStats::default();
+        let mut trace = Vec::new();
+        let limit = SimTime::from_secs_f64(self.scenario.duration_s);
+        let laps = f.laps.map(|l| l as usize);
+        let outcome = loop {
+            let now = self.sim.time();
+            // sense: sensors are sampled at their rates (consumed by later estimators).
+            let truth = timer.time(Stage::Sense, || {
+                if imu_rate.fire(now) {
+                    self.sim.imu_sample();
+                }
+                if wheel_rate.fire(now) {
+                    self.sim.wheel_speeds();
+                }
+                self.sim.true_state()
+            });
+            // estimate
+            timer.time(Stage::Estimate, || {
+                if estimate_rate.fire(now) {
+                    estimates.push(now, self.estimator.estimate(&truth));
+                }
+                if let Some(e) = estimates.pop_latest(now) {
+                    estimate = Some(e);
+                }
+            });
+            // plan
+            if plan_rate.fire(now) {
+                if let Some(e) = estimate {
+                    let (u, s) = timer.time(Stage::Plan, || self.mppi.compute(&ModelState::from(&e)));
+                    stats = s;
+                    commands.push(now, Control { steering: u.steering as f64, throttle: u.throttle as f64 });
+                }
+            }
+            // actuate
+            timer.time(Stage::Actuate, || {
+                if let Some(c) = commands.pop_latest(now) {
+                    applied = c;
+                }
+            });
+            // physics
+            let crashes = timer.time(Stage::Physics, || self.sim.step(applied));
+            // score
+            let t = self.sim.time();
+            let truth = self.sim.true_state();
+            let crashed = timer.time(Stage::Score, || {
+                self.scorer.update(t.as_secs_f64(), &truth);
+                let any = !crashes.is_empty();
+                for c in crashes {
+                    self.scorer.crash(c);
+                }
+                if f.output.trace && trace_rate.fire(t) {
+                    trace.push(trace_row(t, &truth, &applied, estimate.as_ref(), self.scorer.laps(), &stats));
+                }
+                any
+            });
+            if progress_rate.fire(t) {
+                progress(t.as_secs_f64(), self.scorer.laps());
+            }
+            if crashed && f.crash_policy == CrashPolicy::End {
+                break Outcome::Crashed;
+            }
+            if laps.is_some_and(|l| self.scorer.laps() >= l) {
+                break Outcome::Completed;
+            }
+            if t >= limit {
+                break if laps.is_some() { Outcome::TimedOut } else { Outcome::Completed };
+            }
+        };
+        RunResult { outcome, scores: self.scorer.scores(), sim_time_s: self.sim.time().as_secs_f64(), wall_s: wall0.elapsed().as_secs_f64(), trace, timer }
+    }
+}
+
+fn trace_row(t: SimTime, truth: &TrueState, applied: &Control, estimate: Option<&VehicleState>, lap: usize, stats: &MppiStats) -> TraceRow {
+    let s = &truth.state;
+    let e = estimate.copied().unwrap_or(*s);
+    TraceRow {
+        t: t.as_secs_f64(),
+        x: s.pose.x,
+        y: s.pose.y,
+        yaw: s.pose.yaw,
+        vx: s.vx,
+        vy: s.vy,
+        speed: s.speed(),
+        yaw_rate: s.yaw_rate,
+        slip_deg: s.body_slip().to_degrees(),
+        roll_deg: s.roll.to_degrees(),
+        s: truth.s,
+        lateral: truth.lateral,
+        lap,
+        steering: applied.steering,
+        throttle: applied.throttle,
+        est_x: e.pose.x,
+        est_y: e.pose.y,
+        est_yaw: e.pose.yaw,
+        rear_wheel_speed: 0.5 * (truth.wheel_surface_speed[2] + truth.wheel_surface_speed[3]),
+        mppi_min_cost: stats.min_cost as f64,
+        mppi_ess: stats.effective_samples as f64,
+        mppi_gamma: stats.gamma as f64,
+    }
+}

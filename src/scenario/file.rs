@@ -1,0 +1,174 @@
+use serde::{Deserialize, Serialize};
+use sim::{SimConfig, VehicleParams};
+use stack::{CostWeights, MppiConfig};
+use std::path::PathBuf;
+use tracks::Direction;
+
+/// A scenario file exactly as written (the "low" form).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Name of the run; results go to `<output.dir>/<name>/`. Defaults to the file's stem.
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Free text: what the scenario shows.
+    #[serde(default)]
+    pub description: String,
+    /// Track file, relative to the scenario file.
+    pub track: PathBuf,
+    /// Driving direction; defaults to the track's nominal direction.
+    #[serde(default)]
+    pub direction: Option<Direction>,
+    /// Seed of every random stream of the run.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Laps to drive; the run ends when they are done.
+    #[serde(default)]
+    pub laps: Option<u32>,
+    /// Time limit of the run in simulated seconds (defaults to 60 s per lap, at least 30 s).
+    #[serde(default)]
+    pub duration_s: Option<f64>,
+    /// Where the car starts.
+    #[serde(default)]
+    pub start: StartFile,
+    /// Overrides of the car's physical parameters.
+    #[serde(default)]
+    pub vehicle: VehicleParams,
+    /// Overrides of the simulator's settings (rates, sensor noise).
+    #[serde(default)]
+    pub sim: SimConfig,
+    /// The controller.
+    #[serde(default)]
+    pub controller: ControllerFile,
+    /// What the controller drives for.
+    pub objective: ObjectiveFile,
+    /// Where the controller's state comes from.
+    #[serde(default)]
+    pub estimation: EstimationFile,
+    /// What a crash does to the run.
+    #[serde(default)]
+    pub crash_policy: CrashPolicy,
+    /// What the run writes.
+    #[serde(default)]
+    pub output: OutputFile,
+}
+
+fn default_seed() -> u64 {
+    1
+}
+
+/// The start position, relative to the start/finish line.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StartFile {
+    /// Distance from the line, metres along the driving direction (negative: behind it).
+    pub offset_m: f64,
+    /// Lateral offset from the centreline, metres (positive left of the driving direction).
+    pub lateral_m: f64,
+    /// Initial forward speed, m/s.
+    pub speed_mps: f64,
+}
+
+impl Default for StartFile {
+    fn default() -> Self {
+        StartFile { offset_m: -2.0, lateral_m: 0.0, speed_mps: 0.0 }
+    }
+}
+
+/// The MPPI controller's settings.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ControllerFile {
+    /// Control rate, Hz.
+    pub rate_hz: f64,
+    /// Modelled compute latency: a command takes effect this long after the state it used, ms.
+    pub latency_ms: f64,
+    /// The sampler and optimiser.
+    pub mppi: MppiConfig,
+    /// Weights of the running cost.
+    pub costs: CostWeights,
+    /// Planning model file (identified single-track parameters), relative to the scenario;
+    /// defaults to the model shipped in `vehicles/`.
+    pub model: Option<PathBuf>,
+}
+
+impl Default for ControllerFile {
+    fn default() -> Self {
+        ControllerFile { rate_hz: 50.0, latency_ms: 0.0, mppi: MppiConfig::default(), costs: CostWeights::default(), model: None }
+    }
+}
+
+/// The speed objective: exactly one of `target_speed_mps` or `race`.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectiveFile {
+    /// Drive at this speed, m/s (squared-difference cost).
+    #[serde(default)]
+    pub target_speed_mps: Option<f64>,
+    /// Race mode: the absolute-difference cost against a speed above reach, m/s (the paper: 25).
+    #[serde(default)]
+    pub race: Option<f64>,
+}
+
+/// Where the controller's state estimate comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EstimationMode {
+    /// The simulator's true state, with optional noise (the GPS-based baseline).
+    GroundTruth,
+}
+
+/// Settings of the estimator.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EstimationFile {
+    /// Which estimator.
+    pub mode: EstimationMode,
+    /// Rate of the estimate, Hz.
+    pub rate_hz: f64,
+    /// Modelled latency of the estimate, ms.
+    pub latency_ms: f64,
+    /// Ground truth: white noise on position, m.
+    pub position_noise_m: f64,
+    /// Ground truth: white noise on heading, rad.
+    pub heading_noise_rad: f64,
+    /// Ground truth: white noise on velocities, m/s.
+    pub velocity_noise_mps: f64,
+}
+
+impl Default for EstimationFile {
+    fn default() -> Self {
+        EstimationFile { mode: EstimationMode::GroundTruth, rate_hz: 200.0, latency_ms: 0.0, position_noise_m: 0.0, heading_noise_rad: 0.0, velocity_noise_mps: 0.0 }
+    }
+}
+
+/// What a crash does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CrashPolicy {
+    /// The first crash ends the run (and fails it).
+    #[default]
+    End,
+    /// Crashes are counted and the run goes on (it fails if any happened).
+    Count,
+}
+
+/// Outputs of a run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputFile {
+    /// Directory under which `<name>/` is written, relative to the working directory.
+    pub dir: PathBuf,
+    /// Write the CSV trace.
+    pub trace: bool,
+    /// Rate of the trace, Hz.
+    pub trace_hz: f64,
+    /// Write the trajectory PNG.
+    pub plot: bool,
+}
+
+impl Default for OutputFile {
+    fn default() -> Self {
+        OutputFile { dir: PathBuf::from("results"), trace: true, trace_hz: 50.0, plot: true }
+    }
+}

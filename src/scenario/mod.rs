@@ -1,0 +1,8 @@
+//! Scenario files: the YAML schema (every field documented in `scenarios/README.md`) and its
+//! resolution into the typed settings the runner uses.
+
+mod file;
+mod load;
+
+pub use file::{CrashPolicy, EstimationFile, EstimationMode, ObjectiveFile, OutputFile, ScenarioFile, StartFile, ControllerFile};
+pub use load::Scenario;

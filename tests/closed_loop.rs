@@ -1,0 +1,65 @@
+//! Short closed loops on the oval: MPPI on the true state completes laps without crashing, in
+//! both directions, and the result does not depend on the thread count.
+use rally::report::Summary;
+use rally::runner::{ClosedLoop, Outcome};
+use rally::scenario::Scenario;
+use std::path::Path;
+
+fn scenario(extra: &str) -> Scenario {
+    let text = format!("track: ../tracks/oval.yaml\nseed: 3\nobjective: {{ target_speed_mps: 5.0 }}\noutput: {{ plot: false }}\n{extra}");
+    Scenario::from_yaml_str(&text, &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/test.yaml")).unwrap()
+}
+
+#[test]
+fn mppi_on_the_true_state_laps_the_oval_counter_clockwise() {
+    let s = scenario("laps: 2\ndirection: counter_clockwise\n");
+    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {});
+    assert_eq!(r.outcome, Outcome::Completed, "crashes: {:?}", r.scores.crashes);
+    assert_eq!(r.scores.laps_completed, 2);
+    assert!(r.scores.crashes.is_empty());
+    for t in &r.scores.lap_times_s {
+        // 69 m at a 5 m/s target: about 14-16 s; anything near that means the laps are real.
+        assert!((10.0..25.0).contains(t), "lap time {t}");
+    }
+}
+
+#[test]
+fn mppi_on_the_true_state_laps_the_oval_clockwise() {
+    let s = scenario("laps: 1\ndirection: clockwise\n");
+    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {});
+    assert_eq!(r.outcome, Outcome::Completed, "crashes: {:?}", r.scores.crashes);
+    assert_eq!(r.scores.laps_completed, 1);
+    assert!(r.scores.progress_m > 69.0, "net progress {}", r.scores.progress_m);
+}
+
+#[test]
+fn a_run_that_cannot_finish_times_out_and_fails() {
+    let s = scenario("laps: 3\nduration_s: 4\n");
+    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {});
+    assert_eq!(r.outcome, Outcome::TimedOut);
+    assert!(r.scores.laps_completed < 3);
+}
+
+/// Everything of a run that must not depend on the machine: the summary without `compute`,
+/// and the trace.
+fn deterministic_bytes(threads: usize) -> (String, Vec<u8>) {
+    let s = scenario("duration_s: 6\n");
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let r = pool.install(|| ClosedLoop::new(&s).unwrap().run(|_, _| {}));
+    let mut json = serde_json::to_value(Summary::new(&s, &r)).unwrap();
+    json.as_object_mut().unwrap().remove("compute");
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for row in &r.trace {
+        w.serialize(row).unwrap();
+    }
+    (json.to_string(), w.into_inner().unwrap())
+}
+
+#[test]
+fn results_are_byte_identical_for_one_and_two_threads() {
+    let (a_json, a_trace) = deterministic_bytes(1);
+    let (b_json, b_trace) = deterministic_bytes(2);
+    assert!(a_trace.len() > 1000);
+    assert_eq!(a_json, b_json);
+    assert!(a_trace == b_trace, "traces differ between 1 and 2 threads");
+}
