@@ -9,7 +9,8 @@ use rand_distr::StandardNormal;
 /// The true specific force and angular rate are computed at every physics step and passed
 /// through two cascaded first-order low-pass filters at the sensor's bandwidth (its
 /// anti-aliasing filter), so that the one-step spikes of rigid contacts come out as the short,
-/// bounded bumps a real sensor reports. A sample adds white noise and a bias that walks.
+/// bounded bumps a real sensor reports. A sample adds white noise and a bias that walks, and
+/// saturates at the sensor's full-scale range.
 #[derive(Debug, Clone)]
 pub struct ImuModel {
     params: ImuParams,
@@ -69,8 +70,9 @@ impl ImuModel {
         for i in 0..3 {
             self.accel_bias[i] += walk_a * self.normal();
             self.gyro_bias[i] += walk_g * self.normal();
-            accel[i] = self.stage2[i] + self.accel_bias[i] + self.params.accel_noise * self.normal();
-            gyro[i] = self.stage2[3 + i] + self.gyro_bias[i] + self.params.gyro_noise * self.normal();
+            let (ar, gr) = (self.params.accel_range, self.params.gyro_range);
+            accel[i] = (self.stage2[i] + self.accel_bias[i] + self.params.accel_noise * self.normal()).clamp(-ar, ar);
+            gyro[i] = (self.stage2[3 + i] + self.gyro_bias[i] + self.params.gyro_noise * self.normal()).clamp(-gr, gr);
         }
         ImuSample { stamp, accel, gyro }
     }

@@ -180,6 +180,10 @@ pub struct ImuParams {
     pub gyro_bias_walk: f64,
     /// Corner frequency of the sensor's anti-aliasing filter, Hz.
     pub bandwidth_hz: f64,
+    /// Full-scale range of the accelerometer, m/s^2 (readings saturate there).
+    pub accel_range: f64,
+    /// Full-scale range of the gyro, rad/s.
+    pub gyro_range: f64,
 }
 
 impl Default for ImuParams {
@@ -192,6 +196,8 @@ impl Default for ImuParams {
             accel_bias_walk: 0.002,
             gyro_bias_walk: 0.0002,
             bandwidth_hz: 40.0,
+            accel_range: 16.0 * 9.81,
+            gyro_range: 2000f64.to_radians(),
         }
     }
 }

@@ -35,22 +35,30 @@ fn full_throttle_reaches_12_mps_in_plausible_time_and_distance() {
 
 #[test]
 fn steady_circles_show_a_lateral_limit_near_mu_g() {
-    // Slowly rising throttle at a fixed steering angle: the lateral acceleration climbs, then
-    // saturates as the tyres reach the friction limit.
+    // The classic steady-state cornering test: fixed steering, speed held by a throttle loop at
+    // rising targets; the settled lateral acceleration climbs, then saturates at the tyres' limit.
     let mu_g = 0.9 * 9.81;
-    for steer in [0.4, 0.8] {
-        let mut sim = pad_sim(SimConfig::default());
-        let mut max_ay: f64 = 0.0;
-        for k in 0..6000 {
-            sim.step(Control { steering: steer, throttle: k as f64 / 6000.0 * 0.4 });
-            let s = sim.true_state().state;
-            if s.speed() > 3.0 {
-                // Smoothed over the tick by using the steady-state relation a_y = v * r.
-                max_ay = max_ay.max(s.speed() * s.yaw_rate.abs());
+    let track = common::circle_track(60.0, 50.0);
+    let start = Pose2 { x: 60.0, y: 0.0, yaw: std::f64::consts::FRAC_PI_2 };
+    for steer in [0.5, 1.0] {
+        let mut best: f64 = 0.0;
+        for target in [3.0, 5.0, 7.0, 9.0, 11.0] {
+            let mut sim = Simulator::new(track.clone(), VehicleParams::default(), SimConfig::default(), start, 7).unwrap();
+            let mut sum = 0.0;
+            let mut n = 0;
+            for k in 0..3200 {
+                let s = sim.true_state().state;
+                let throttle = (0.3 * (target - s.vx)).clamp(-0.3, 0.5);
+                assert!(sim.step(Control { steering: steer, throttle }).is_empty(), "the circle stays clear of the barriers");
+                assert!(sim.true_state().up_z > 0.8, "the car must not tip over");
+                if k >= 2800 {
+                    sum += s.speed() * s.yaw_rate.abs();
+                    n += 1;
+                }
             }
-            assert!(sim.true_state().up_z > 0.8, "the car must not tip over");
+            best = best.max(sum / n as f64);
         }
-        assert!(max_ay > 0.7 * mu_g && max_ay < 1.1 * mu_g, "steer {steer}: max lateral acceleration {max_ay:.2} vs mu g {mu_g:.2}");
+        assert!(best > 0.7 * mu_g && best < 1.05 * mu_g, "steer {steer}: settled lateral acceleration {best:.2} vs mu g {mu_g:.2}");
     }
 }
 
@@ -75,12 +83,10 @@ fn power_oversteer_makes_the_car_slide() {
 #[test]
 fn a_barrier_hit_is_detected_with_time_and_place() {
     let mut sim = pad_sim(SimConfig::default());
-    // Straight ahead from the pad's centreline: the outer barrier is 15.5 m away.
+    // Straight ahead from the centreline of a circular pad: the outer barrier comes at the side.
     let mut events = Vec::new();
-    for _ in 0..4000 {
-        let s = sim.true_state();
-        let steer = if s.lateral > -10.0 { -0.6 } else { 0.0 };
-        events.extend(sim.step(Control { steering: steer, throttle: 0.5 }));
+    for _ in 0..8000 {
+        events.extend(sim.step(Control { steering: 0.0, throttle: 0.3 }));
         if !events.is_empty() {
             break;
         }
@@ -129,19 +135,20 @@ fn the_imu_reads_gravity_at_rest_and_stays_bounded_through_an_impact() {
     assert!((imu.accel[2] - 9.81).abs() < 0.2 && imu.accel[0].abs() < 0.3, "{:?}", imu.accel);
     let mut peak: f64 = 0.0;
     let mut hit = false;
-    for k in 0..4000 {
-        let s = sim.true_state();
-        let steer = if s.lateral > -10.0 { -0.6 } else { 0.0 };
-        hit |= !sim.step(Control { steering: steer, throttle: 0.6 }).is_empty();
+    for k in 0..8000 {
+        hit |= !sim.step(Control { steering: 0.0, throttle: 0.4 }).is_empty();
         if k % 2 == 0 {
-            peak = peak.max(sim.imu_sample().accel[0].abs());
+            let a = sim.imu_sample().accel;
+            peak = peak.max(a[0].hypot(a[1]));
         }
-        if hit && k > 3000 {
+        if hit && k > 7000 {
             break;
         }
     }
     assert!(hit, "the car must reach the barrier");
-    assert!(peak < 400.0, "band-limited IMU peak {peak:.0} m/s^2");
+    // The impact shows, band-limited, and never beyond the sensor's range (16 g per axis).
+    assert!(peak > 2.0 * 9.81, "the impact must show in the IMU: peak {peak:.0} m/s^2");
+    assert!(peak <= 16.0 * 9.81 * 2f64.sqrt() + 1e-9, "IMU peak {peak:.0} m/s^2 beyond its range");
 }
 
 #[test]
