@@ -1,7 +1,10 @@
 //! One MPPI iteration at the paper's size (1920 rollouts x 100 steps) on gtarf, and its parts.
 use criterion::{criterion_group, criterion_main, Criterion};
 use stack::cost::MapView;
-use stack::{Cost, CostWeights, Dynamics, GaussianSampler, ModelControl, ModelState, Mppi, MppiConfig, PaperCost, Sampler, SingleTrack, SpeedObjective};
+use stack::{
+    Cost, CostWeights, Dynamics, GaussianSampler, ModelControl, ModelState, Mppi, MppiConfig,
+    PaperCost, Sampler, SingleTrack, SpeedObjective,
+};
 use std::hint::black_box;
 use tracks::{GlobalCostMap, Track};
 
@@ -9,7 +12,16 @@ fn setup() -> (Track, ModelState) {
     let track = Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/tracks/gtarf.yaml")).unwrap();
     let p = track.centreline().point_at(20.0);
     let yaw = track.centreline().heading_at(20.0) as f32;
-    (track, ModelState { x: p[0] as f32, y: p[1] as f32, yaw, vx: 6.0, ..Default::default() })
+    (
+        track,
+        ModelState {
+            x: p[0] as f32,
+            y: p[1] as f32,
+            yaw,
+            vx: 6.0,
+            ..Default::default()
+        },
+    )
 }
 
 fn model() -> SingleTrack {
@@ -22,12 +34,22 @@ fn bench(c: &mut Criterion) {
     let (track, x0) = setup();
     let map = MapView::new(&GlobalCostMap::from_track(&track));
     let cfg = MppiConfig::default();
-    let cost = PaperCost::new(map, CostWeights::default(), SpeedObjective::Target(6.0), cfg.horizon);
-    let sampler = GaussianSampler { steering_std: cfg.steering_std, throttle_std: cfg.throttle_std };
+    let cost = PaperCost::new(
+        map,
+        CostWeights::default(),
+        SpeedObjective::Target(6.0),
+        cfg.horizon,
+    );
+    let sampler = GaussianSampler {
+        steering_std: cfg.steering_std,
+        throttle_std: cfg.throttle_std,
+    };
     let mut mppi = Mppi::new(cfg.clone(), model(), cost.clone(), sampler.clone(), 1).unwrap();
     let mut g = c.benchmark_group("mppi");
     g.sample_size(20);
-    g.bench_function("iteration_1920x100", |b| b.iter(|| black_box(mppi.compute(&x0))));
+    g.bench_function("iteration_1920x100", |b| {
+        b.iter(|| black_box(mppi.compute(&x0)))
+    });
     g.bench_function("noise_1920x100", |b| {
         let mut buf = vec![0.0f32; 200];
         b.iter(|| {
@@ -43,7 +65,10 @@ fn bench(c: &mut Criterion) {
             let mut acc = 0.0;
             for k in 0..1920 {
                 let mut x = x0;
-                let u = ModelControl { steering: (k as f32 * 1e-3).sin(), throttle: 0.3 };
+                let u = ModelControl {
+                    steering: (k as f32 * 1e-3).sin(),
+                    throttle: 0.3,
+                };
                 for _ in 0..100 {
                     m.step(&mut x, u, 0.02);
                 }
@@ -56,7 +81,10 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let mut acc = 0.0;
             for k in 0..1920 {
-                let x = ModelState { x: x0.x + k as f32 * 1e-3, ..x0 };
+                let x = ModelState {
+                    x: x0.x + k as f32 * 1e-3,
+                    ..x0
+                };
                 for t in 0..100 {
                     acc += cost.running(&x, ModelControl::default(), t);
                 }

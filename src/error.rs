@@ -72,18 +72,40 @@ pub enum RallyError {
 impl RallyError {
     /// An I/O error on `path`.
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        RallyError::Io { path: path.into(), source }
+        RallyError::Io {
+            path: path.into(),
+            source,
+        }
     }
 
     /// A serde_yaml error on `path`, with its line and column.
     pub fn yaml(path: impl Into<PathBuf>, e: &serde_yaml::Error) -> Self {
-        let (line, column) = e.location().map(|l| (l.line(), l.column())).unwrap_or((1, 1));
-        RallyError::Syntax { path: path.into(), line, column, message: e.to_string() }
+        let (line, column) = e
+            .location()
+            .map(|l| (l.line(), l.column()))
+            .unwrap_or((1, 1));
+        RallyError::Syntax {
+            path: path.into(),
+            line,
+            column,
+            message: e.to_string(),
+        }
     }
 
     /// An invalid field of the YAML file `text` read from `path`.
-    pub fn invalid(path: impl Into<PathBuf>, text: &str, field: &str, message: impl Into<String>) -> Self {
+    pub fn invalid(
+        path: impl Into<PathBuf>,
+        text: &str,
+        field: &str,
+        message: impl Into<String>,
+    ) -> Self {
         let (line, column) = tracks::yaml::locate(text, field);
-        RallyError::Invalid { path: path.into(), line, column, field: field.to_owned(), message: message.into() }
+        RallyError::Invalid {
+            path: path.into(),
+            line,
+            column,
+            field: field.to_owned(),
+            message: message.into(),
+        }
     }
 }

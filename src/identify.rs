@@ -50,9 +50,23 @@ impl ModelFile {
     pub fn from_yaml_str(text: &str, path: &Path) -> Result<ModelFile, RallyError> {
         let m: ModelFile = serde_yaml::from_str(text).map_err(|e| RallyError::yaml(path, &e))?;
         let p = &m.params;
-        for (field, v) in [("params.mass", p.mass), ("params.yaw_inertia", p.yaw_inertia), ("params.mu", p.mu), ("params.tire_b", p.tire_b), ("params.tire_c", p.tire_c), ("params.no_load_speed", p.no_load_speed), ("params.max_steer", p.max_steer), ("params.steer_rate", p.steer_rate)] {
+        for (field, v) in [
+            ("params.mass", p.mass),
+            ("params.yaw_inertia", p.yaw_inertia),
+            ("params.mu", p.mu),
+            ("params.tire_b", p.tire_b),
+            ("params.tire_c", p.tire_c),
+            ("params.no_load_speed", p.no_load_speed),
+            ("params.max_steer", p.max_steer),
+            ("params.steer_rate", p.steer_rate),
+        ] {
             if !(v > 0.0 && v.is_finite()) {
-                return Err(RallyError::invalid(path, text, field, format!("must be positive, got {v}")));
+                return Err(RallyError::invalid(
+                    path,
+                    text,
+                    field,
+                    format!("must be positive, got {v}"),
+                ));
             }
         }
         Ok(m)
@@ -88,13 +102,20 @@ pub fn skid_pad() -> Arc<Track> {
         width: 14.0,
         friction: 0.9,
         patches: vec![],
-        barrier: BarrierSpec { height: 0.5, offset: 0.5, thickness: 0.2 },
+        barrier: BarrierSpec {
+            height: 0.5,
+            offset: 0.5,
+            thickness: 0.2,
+        },
         start: StartSpec { s: 0.0 },
         nominal_direction: Direction::CounterClockwise,
         terrain: TerrainSpec::default(),
         map_px_per_m: 4.0,
     };
-    Arc::new(Track::from_file(file, Path::new("skid-pad (built in)"), "").expect("the built-in skid pad is valid"))
+    Arc::new(
+        Track::from_file(file, Path::new("skid-pad (built in)"), "")
+            .expect("the built-in skid pad is valid"),
+    )
 }
 
 /// An Ornstein-Uhlenbeck process: smooth random excitation.
@@ -117,11 +138,33 @@ impl Ou {
 /// Runs are split at crashes (the car is put back on the pad).
 pub fn collect(plan: &CollectionPlan) -> Result<Vec<Vec<Sample>>, RallyError> {
     let track = skid_pad();
-    let start = Pose2 { x: 22.0, y: 0.0, yaw: std::f64::consts::FRAC_PI_2 };
-    let mut sim = Simulator::new(track.clone(), plan.vehicle.clone(), SimConfig::default(), start, plan.seed).map_err(|source| RallyError::Sim { path: "identify".into(), source })?;
+    let start = Pose2 {
+        x: 22.0,
+        y: 0.0,
+        yaw: std::f64::consts::FRAC_PI_2,
+    };
+    let mut sim = Simulator::new(
+        track.clone(),
+        plan.vehicle.clone(),
+        SimConfig::default(),
+        start,
+        plan.seed,
+    )
+    .map_err(|source| RallyError::Sim {
+        path: "identify".into(),
+        source,
+    })?;
     let mut rng = SplitMix64::new(derive_seed(plan.seed, "identify.excitation"));
-    let mut steer_noise = Ou { x: 0.0, tau: 0.4, std: 0.35 };
-    let mut throttle_noise = Ou { x: 0.0, tau: 0.5, std: 0.35 };
+    let mut steer_noise = Ou {
+        x: 0.0,
+        tau: 0.4,
+        std: 0.35,
+    };
+    let mut throttle_noise = Ou {
+        x: 0.0,
+        tau: 0.5,
+        std: 0.35,
+    };
     let per_sample = (sim.dt().recip() / 50.0).round() as usize;
     let samples = (plan.seconds * 50.0) as usize;
     let mut runs = vec![Vec::new()];
@@ -140,13 +183,26 @@ pub fn collect(plan: &CollectionPlan) -> Result<Vec<Vec<Sample>>, RallyError> {
         let local_y = -s.pose.yaw.sin() * dx + s.pose.yaw.cos() * dy;
         let d2 = dx * dx + dy * dy;
         let curvature = 2.0 * local_y / d2.max(1.0);
-        let steer = (curvature * 0.57).atan() / 21f64.to_radians() + steer_noise.step(0.02, &mut rng);
+        let steer =
+            (curvature * 0.57).atan() / 21f64.to_radians() + steer_noise.step(0.02, &mut rng);
         // Gentle speed control: full throttle from standstill only spins the car on the spot.
-        let throttle = (0.08 * (target - s.vx) + 0.15).clamp(-0.6, 0.5) + throttle_noise.step(0.02, &mut rng);
+        let throttle =
+            (0.08 * (target - s.vx) + 0.15).clamp(-0.6, 0.5) + throttle_noise.step(0.02, &mut rng);
         // Commands within the controller's limits: the model must be right where it is used.
-        let u = Control { steering: steer.clamp(-1.0, 1.0), throttle: throttle.clamp(plan.throttle_limits[0], plan.throttle_limits[1]) };
+        let u = Control {
+            steering: steer.clamp(-1.0, 1.0),
+            throttle: throttle.clamp(plan.throttle_limits[0], plan.throttle_limits[1]),
+        };
         runs.last_mut().unwrap().push(Sample {
-            state: [s.pose.x as f32, s.pose.y as f32, s.pose.yaw as f32, s.vx as f32, s.vy as f32, s.yaw_rate as f32, s.steering as f32],
+            state: [
+                s.pose.x as f32,
+                s.pose.y as f32,
+                s.pose.yaw as f32,
+                s.vx as f32,
+                s.vy as f32,
+                s.yaw_rate as f32,
+                s.steering as f32,
+            ],
             control: [u.steering as f32, u.throttle as f32],
         });
         let mut crashed = false;
@@ -158,7 +214,11 @@ pub fn collect(plan: &CollectionPlan) -> Result<Vec<Vec<Sample>>, RallyError> {
         if crashed || t.lateral.abs() > 6.0 || slow_for > 100 {
             slow_for = 0;
             let p = c.point_at(t.s);
-            sim.teleport(Pose2 { x: p[0], y: p[1], yaw: c.heading_at(t.s) });
+            sim.teleport(Pose2 {
+                x: p[0],
+                y: p[1],
+                yaw: c.heading_at(t.s),
+            });
             runs.push(Vec::new());
         }
     }
@@ -167,7 +227,10 @@ pub fn collect(plan: &CollectionPlan) -> Result<Vec<Vec<Sample>>, RallyError> {
 }
 
 /// Collects data and identifies the model from the nominal parameters.
-pub fn run_identification(plan: &CollectionPlan, max_evals: usize) -> Result<Identified, RallyError> {
+pub fn run_identification(
+    plan: &CollectionPlan,
+    max_evals: usize,
+) -> Result<Identified, RallyError> {
     let runs = collect(plan)?;
     let mut nominal = SingleTrackParams::nominal();
     let c = &plan.vehicle.chassis;
@@ -176,5 +239,11 @@ pub fn run_identification(plan: &CollectionPlan, max_evals: usize) -> Result<Ide
     nominal.lr = (c.wheelbase - c.cg_to_front) as f32;
     nominal.cg_height = c.cg_height as f32;
     nominal.max_steer = (plan.vehicle.steering.max_angle_deg as f32).to_radians();
-    Ok(identify(&nominal, &runs, 0.02, IDENTIFICATION_HORIZON, max_evals))
+    Ok(identify(
+        &nominal,
+        &runs,
+        0.02,
+        IDENTIFICATION_HORIZON,
+        max_evals,
+    ))
 }

@@ -90,15 +90,28 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     if let Some(n) = cli.threads {
-        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .context("setting up the thread pool")?;
     }
     match cli.command {
         None => {
-            let path = if Path::new(DEFAULT_SCENARIO).exists() { PathBuf::from(DEFAULT_SCENARIO) } else { Path::new(env!("CARGO_MANIFEST_DIR")).join(DEFAULT_SCENARIO) };
+            let path = if Path::new(DEFAULT_SCENARIO).exists() {
+                PathBuf::from(DEFAULT_SCENARIO)
+            } else {
+                Path::new(env!("CARGO_MANIFEST_DIR")).join(DEFAULT_SCENARIO)
+            };
             run_scenario(&path, None, false)
         }
-        Some(Command::Run { scenario, out, quiet }) => run_scenario(&scenario, out, quiet),
-        Some(Command::Track { command: TrackCommand::Show { file, png } }) => {
+        Some(Command::Run {
+            scenario,
+            out,
+            quiet,
+        }) => run_scenario(&scenario, out, quiet),
+        Some(Command::Track {
+            command: TrackCommand::Show { file, png },
+        }) => {
             let track = tracks::Track::load(&file)?;
             let c = track.centreline();
             let b = c.bounds();
@@ -110,15 +123,27 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             }
             Ok(ExitCode::SUCCESS)
         }
-        Some(Command::Identify { seconds, seed, evals, out }) => {
+        Some(Command::Identify {
+            seconds,
+            seed,
+            evals,
+            out,
+        }) => {
             let limits = stack::MppiConfig::default().throttle_limits;
-            let plan = CollectionPlan { seconds, seed, vehicle: sim::VehicleParams::default(), throttle_limits: [limits[0] as f64, limits[1] as f64] };
+            let plan = CollectionPlan {
+                seconds,
+                seed,
+                vehicle: sim::VehicleParams::default(),
+                throttle_limits: [limits[0] as f64, limits[1] as f64],
+            };
             eprintln!("collecting {seconds} s of driving on the skid pad and fitting the single-track model...");
             let found = run_identification(&plan, evals)?;
             let file = ModelFile {
                 params: found.params,
                 identification: Some(IdentificationRecord {
-                    command: format!("rally identify --seconds {seconds} --seed {seed} --evals {evals}"),
+                    command: format!(
+                        "rally identify --seconds {seconds} --seed {seed} --evals {evals}"
+                    ),
                     samples: found.samples,
                     rms_before: found.rms_before,
                     rms_after: found.rms_after,
@@ -126,8 +151,17 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             };
             let text = format!("# Planning model identified from simulator data; regenerate with the command below.\n{}", serde_yaml::to_string(&file)?);
             write_atomic(&out, text.as_bytes())?;
-            println!("prediction RMS over {} steps of 0.02 s:", rally::identify::IDENTIFICATION_HORIZON);
-            println!("   {:.4} -> {:.4} ({} samples); wrote {}", found.rms_before, found.rms_after, found.samples, out.display());
+            println!(
+                "prediction RMS over {} steps of 0.02 s:",
+                rally::identify::IDENTIFICATION_HORIZON
+            );
+            println!(
+                "   {:.4} -> {:.4} ({} samples); wrote {}",
+                found.rms_before,
+                found.rms_after,
+                found.samples,
+                out.display()
+            );
             Ok(ExitCode::SUCCESS)
         }
     }
@@ -135,8 +169,16 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
 
 fn run_scenario(path: &Path, out: Option<PathBuf>, quiet: bool) -> anyhow::Result<ExitCode> {
     let scenario = Scenario::load(path)?;
-    let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new((scenario.duration_s * 10.0) as u64) };
-    bar.set_style(ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {elapsed_precise}").expect("valid template").progress_chars("=> "));
+    let bar = if quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new((scenario.duration_s * 10.0) as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {elapsed_precise}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
     let laps = scenario.file.laps;
     let closed_loop = ClosedLoop::new(&scenario)?;
     let result = closed_loop.run(|t, l| {
@@ -148,21 +190,59 @@ fn run_scenario(path: &Path, out: Option<PathBuf>, quiet: bool) -> anyhow::Resul
     });
     bar.finish_and_clear();
     let summary = Summary::new(&scenario, &result);
-    let dir = out.unwrap_or_else(|| scenario.file.output.dir.clone()).join(&scenario.name);
+    let dir = out
+        .unwrap_or_else(|| scenario.file.output.dir.clone())
+        .join(&scenario.name);
     write_run(&dir, &scenario, &result, &summary)?;
     print_summary(&summary, &dir);
-    Ok(if summary.passed { ExitCode::SUCCESS } else { ExitCode::from(1) })
+    Ok(if summary.passed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }
 
 fn print_summary(s: &Summary, dir: &Path) {
     let laps: Vec<String> = s.lap_times_s.iter().map(|t| format!("{t:.2}")).collect();
-    println!("{} on {} ({:?}, seed {}): {:?}, {}", s.scenario, s.track, s.direction, s.seed, s.outcome, if s.passed { "PASS" } else { "FAIL" });
-    println!("  laps {} [{}] s, best {}", s.laps_completed, laps.join(", "), s.best_lap_s.map(|b| format!("{b:.2} s")).unwrap_or_else(|| "-".into()));
-    println!("  speed top {:.2} m/s, mean {:.2} m/s; max body slip {:.1} deg", s.top_speed_mps, s.mean_speed_mps, s.max_body_slip_deg);
+    println!(
+        "{} on {} ({:?}, seed {}): {:?}, {}",
+        s.scenario,
+        s.track,
+        s.direction,
+        s.seed,
+        s.outcome,
+        if s.passed { "PASS" } else { "FAIL" }
+    );
+    println!(
+        "  laps {} [{}] s, best {}",
+        s.laps_completed,
+        laps.join(", "),
+        s.best_lap_s
+            .map(|b| format!("{b:.2} s"))
+            .unwrap_or_else(|| "-".into())
+    );
+    println!(
+        "  speed top {:.2} m/s, mean {:.2} m/s; max body slip {:.1} deg",
+        s.top_speed_mps, s.mean_speed_mps, s.max_body_slip_deg
+    );
     for c in &s.crashes {
-        println!("  crash {:?} at t={:.2} s, s={:.1} m, lateral {:.2} m, {:.1} m/s", c.kind, c.time_s, c.s_m, c.lateral_m, c.speed_mps);
+        println!(
+            "  crash {:?} at t={:.2} s, s={:.1} m, lateral {:.2} m, {:.1} m/s",
+            c.kind, c.time_s, c.s_m, c.lateral_m, c.speed_mps
+        );
     }
-    let stages: Vec<String> = s.compute.stage_ms.iter().map(|(k, v)| format!("{k:?} {v:.3}")).collect();
-    println!("  {:.1} s simulated in {:.1} s wall: real-time factor {:.2}; ms per call: {}", s.sim_time_s, s.compute.wall_s, s.compute.real_time_factor, stages.join(", "));
+    let stages: Vec<String> = s
+        .compute
+        .stage_ms
+        .iter()
+        .map(|(k, v)| format!("{k:?} {v:.3}"))
+        .collect();
+    println!(
+        "  {:.1} s simulated in {:.1} s wall: real-time factor {:.2}; ms per call: {}",
+        s.sim_time_s,
+        s.compute.wall_s,
+        s.compute.real_time_factor,
+        stages.join(", ")
+    );
     println!("  results in {}", dir.display());
 }

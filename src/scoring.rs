@@ -77,7 +77,9 @@ impl LapScorer {
         self.speed_sum += speed;
         self.samples += 1;
         if speed > 2.0 {
-            self.max_slip = self.max_slip.max(truth.state.body_slip().abs().to_degrees());
+            self.max_slip = self
+                .max_slip
+                .max(truth.state.body_slip().abs().to_degrees());
         }
         let p = self.progress.progress();
         match self.timing_started_at {
@@ -125,7 +127,11 @@ impl LapScorer {
             best_lap_s: self.lap_times.iter().cloned().reduce(f64::min),
             progress_m: self.progress.progress(),
             top_speed_mps: self.top_speed,
-            mean_speed_mps: if self.samples > 0 { self.speed_sum / self.samples as f64 } else { 0.0 },
+            mean_speed_mps: if self.samples > 0 {
+                self.speed_sum / self.samples as f64
+            } else {
+                0.0
+            },
             max_body_slip_deg: self.max_slip,
             crashes: self.crashes.clone(),
         }

@@ -7,14 +7,23 @@ use std::path::Path;
 
 fn scenario(extra: &str) -> Scenario {
     let text = format!("track: ../tracks/oval.yaml\nseed: 3\nobjective: {{ target_speed_mps: 5.0 }}\noutput: {{ plot: false }}\n{extra}");
-    Scenario::from_yaml_str(&text, &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/test.yaml")).unwrap()
+    Scenario::from_yaml_str(
+        &text,
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/test.yaml"),
+    )
+    .unwrap()
 }
 
 #[test]
 fn mppi_on_the_true_state_laps_the_oval_counter_clockwise() {
     let s = scenario("laps: 2\ndirection: counter_clockwise\n");
     let r = ClosedLoop::new(&s).unwrap().run(|_, _| {});
-    assert_eq!(r.outcome, Outcome::Completed, "crashes: {:?}", r.scores.crashes);
+    assert_eq!(
+        r.outcome,
+        Outcome::Completed,
+        "crashes: {:?}",
+        r.scores.crashes
+    );
     assert_eq!(r.scores.laps_completed, 2);
     assert!(r.scores.crashes.is_empty());
     for t in &r.scores.lap_times_s {
@@ -27,9 +36,18 @@ fn mppi_on_the_true_state_laps_the_oval_counter_clockwise() {
 fn mppi_on_the_true_state_laps_the_oval_clockwise() {
     let s = scenario("laps: 1\ndirection: clockwise\n");
     let r = ClosedLoop::new(&s).unwrap().run(|_, _| {});
-    assert_eq!(r.outcome, Outcome::Completed, "crashes: {:?}", r.scores.crashes);
+    assert_eq!(
+        r.outcome,
+        Outcome::Completed,
+        "crashes: {:?}",
+        r.scores.crashes
+    );
     assert_eq!(r.scores.laps_completed, 1);
-    assert!(r.scores.progress_m > 69.0, "net progress {}", r.scores.progress_m);
+    assert!(
+        r.scores.progress_m > 69.0,
+        "net progress {}",
+        r.scores.progress_m
+    );
 }
 
 #[test]
@@ -44,7 +62,10 @@ fn a_run_that_cannot_finish_times_out_and_fails() {
 /// and the trace.
 fn deterministic_bytes(threads: usize) -> (String, Vec<u8>) {
     let s = scenario("duration_s: 6\n");
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     let r = pool.install(|| ClosedLoop::new(&s).unwrap().run(|_, _| {}));
     let mut json = serde_json::to_value(Summary::new(&s, &r)).unwrap();
     json.as_object_mut().unwrap().remove("compute");

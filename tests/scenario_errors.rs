@@ -7,7 +7,9 @@ fn path() -> PathBuf {
 }
 
 fn error(text: &str) -> String {
-    Scenario::from_yaml_str(text, &path()).unwrap_err().to_string()
+    Scenario::from_yaml_str(text, &path())
+        .unwrap_err()
+        .to_string()
 }
 
 const GOOD: &str = "track: ../tracks/oval.yaml\nlaps: 1\nobjective:\n  target_speed_mps: 6.0\n";
@@ -40,26 +42,44 @@ fn a_wrong_type_names_its_line() {
 #[test]
 fn a_missing_track_file_is_named() {
     let e = error("track: ../tracks/nowhere.yaml\nlaps: 1\nobjective:\n  target_speed_mps: 6.0\n");
-    assert!(e.contains("bad.yaml:1:1") && e.contains("nowhere.yaml") && e.contains("does not exist"), "{e}");
+    assert!(
+        e.contains("bad.yaml:1:1") && e.contains("nowhere.yaml") && e.contains("does not exist"),
+        "{e}"
+    );
 }
 
 #[test]
 fn an_objective_needs_exactly_one_mode() {
-    let e = error("track: ../tracks/oval.yaml\nlaps: 1\nobjective:\n  target_speed_mps: 6.0\n  race: 25\n");
-    assert!(e.contains("bad.yaml:3:1") && e.contains("exactly one"), "{e}");
+    let e = error(
+        "track: ../tracks/oval.yaml\nlaps: 1\nobjective:\n  target_speed_mps: 6.0\n  race: 25\n",
+    );
+    assert!(
+        e.contains("bad.yaml:3:1") && e.contains("exactly one"),
+        "{e}"
+    );
 }
 
 #[test]
 fn out_of_range_values_name_their_field() {
     let e = error(&format!("{GOOD}controller:\n  rate_hz: -5\n"));
-    assert!(e.contains("bad.yaml:6:3") && e.contains("controller.rate_hz"), "{e}");
+    assert!(
+        e.contains("bad.yaml:6:3") && e.contains("controller.rate_hz"),
+        "{e}"
+    );
     let e = error("track: ../tracks/oval.yaml\nlaps: 0\nobjective:\n  target_speed_mps: 6.0\n");
     assert!(e.contains("bad.yaml:2:1") && e.contains("laps"), "{e}");
 }
 
 #[test]
 fn a_bad_controller_setting_is_reported_when_the_loop_is_built() {
-    let s = Scenario::from_yaml_str(&format!("{GOOD}controller:\n  mppi:\n    rollouts: 0\n"), &path()).unwrap();
-    let e = rally::runner::ClosedLoop::new(&s).err().expect("zero rollouts must be refused").to_string();
+    let s = Scenario::from_yaml_str(
+        &format!("{GOOD}controller:\n  mppi:\n    rollouts: 0\n"),
+        &path(),
+    )
+    .unwrap();
+    let e = rally::runner::ClosedLoop::new(&s)
+        .err()
+        .expect("zero rollouts must be refused")
+        .to_string();
     assert!(e.contains("rollouts"), "{e}");
 }

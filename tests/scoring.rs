@@ -8,14 +8,23 @@ fn oval() -> Track {
 }
 
 fn at(s: f64) -> TrueState {
-    let mut t = TrueState::default();
-    t.s = s;
+    let mut t = TrueState {
+        s,
+        ..TrueState::default()
+    };
     t.state.vx = 5.0;
     t
 }
 
 /// Drives `distance` metres from `s0` with sign `sign` in 1 cm steps at 5 m/s; returns the laps.
-fn drive(scorer: &mut LapScorer, len: f64, s0: f64, sign: f64, distance: f64, t0: &mut f64) -> usize {
+fn drive(
+    scorer: &mut LapScorer,
+    len: f64,
+    s0: f64,
+    sign: f64,
+    distance: f64,
+    t0: &mut f64,
+) -> usize {
     let steps = (distance / 0.01) as usize;
     let mut laps = 0;
     for k in 1..=steps {
@@ -38,7 +47,11 @@ fn laps_count_in_the_driving_direction_only() {
     assert_eq!(drive(&mut fwd, len, s0, 1.0, 2.5 * len, &mut t), 2);
     let laps = fwd.scores();
     assert_eq!(laps.laps_completed, 2);
-    assert!((laps.lap_times_s[0] - len / 5.0).abs() < 0.01, "{:?}", laps.lap_times_s);
+    assert!(
+        (laps.lap_times_s[0] - len / 5.0).abs() < 0.01,
+        "{:?}",
+        laps.lap_times_s
+    );
 
     // The same motion scored for the other direction counts nothing.
     let mut t = 0.0;
@@ -76,5 +89,9 @@ fn a_teleport_is_not_progress() {
     drive(&mut scorer, len, 0.0, 1.0, 5.0, &mut t);
     // Jump 20 m ahead in one step.
     scorer.update(t + 0.01, &at(25.0));
-    assert!((scorer.progress_m() - 5.0).abs() < 0.05, "progress {}", scorer.progress_m());
+    assert!(
+        (scorer.progress_m() - 5.0).abs() < 0.05,
+        "progress {}",
+        scorer.progress_m()
+    );
 }

@@ -1,6 +1,8 @@
 name: gtarf
 description: >-
-  After the Georgia Tech Autonomous Racing Facility dirt track: a 32 m straight, a sweeping right-hand corner, an S curve, two hairpins and a tight return; width 3.1 to 4.6 m, black barriers on both sides.
+  After the Georgia Tech Autonomous Racing Facility dirt track: a 32 m straight with the start
+  line, a long left-hand sweeper, an S curve, two left hairpins and a right-hand hairpin; width
+  3.1 to 4.6 m, black barriers on both sides.
 nominal_direction: counter_clockwise
 width: 3.8
 friction: 0.9

@@ -1,24 +1,25 @@
 # Planning model identified from simulator data; regenerate with the command below.
 params:
   mass: 23.9
-  yaw_inertia: 1.5897136
+  yaw_inertia: 1.3309662
   lf: 0.31
   lr: 0.26
   cg_height: 0.14
-  mu: 0.73859584
-  tire_b: 10.14328
-  tire_c: 1.6380957
-  slide_ratio: 0.80060923
-  drive_force: 195.66869
-  no_load_speed: 29.349407
-  brake_force: 177.61064
+  mu: 0.71080214
+  tire_b: 11.406526
+  tire_c: 1.5782058
+  slide_ratio: 0.51843023
+  spin_slip: 0.31934884
+  drive_force: 175.31393
+  no_load_speed: 39.841858
+  brake_force: 167.35617
   brake_front_share: 0.6
-  drag: 0.025166975
+  drag: 0.029396888
   max_steer: 0.36651915
-  steer_rate: 13.503556
+  steer_rate: 14.064643
   substeps: 2
 identification:
   command: rally identify --seconds 240 --seed 1 --evals 4000
   samples: 12000
-  rms_before: 0.37313724
-  rms_after: 0.27516073
+  rms_before: 0.52049536
+  rms_after: 0.27625865

@@ -4,7 +4,9 @@ use serde::{Deserialize, Serialize};
 ///
 /// Integer time keeps every rate exact: a 400 Hz physics step is exactly 2 500 000 ns and events
 /// at other rates are scheduled by integer arithmetic, never by accumulating floats.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
+)]
 pub struct SimTime(pub u64);
 
 impl SimTime {

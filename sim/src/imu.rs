@@ -27,7 +27,16 @@ impl ImuModel {
     /// An IMU with these error parameters; noise and bias walk draw from `rng`.
     pub fn new(params: ImuParams, rng: ChaCha8Rng) -> Self {
         let (accel_bias, gyro_bias) = (params.accel_bias, params.gyro_bias);
-        ImuModel { params, stage1: [0.0; 6], stage2: [0.0; 6], accel_bias, gyro_bias, primed: false, last_sample_time: None, rng }
+        ImuModel {
+            params,
+            stage1: [0.0; 6],
+            stage2: [0.0; 6],
+            accel_bias,
+            gyro_bias,
+            primed: false,
+            last_sample_time: None,
+            rng,
+        }
     }
 
     /// Feeds the true body-frame specific force and angular rate over one physics step `dt`.
@@ -40,8 +49,8 @@ impl ImuModel {
             return;
         }
         let a = 1.0 - (-std::f64::consts::TAU * self.params.bandwidth_hz * dt).exp();
-        for i in 0..6 {
-            self.stage1[i] += a * (x[i] - self.stage1[i]);
+        for (i, &xi) in x.iter().enumerate() {
+            self.stage1[i] += a * (xi - self.stage1[i]);
             self.stage2[i] += a * (self.stage1[i] - self.stage2[i]);
         }
     }
@@ -61,7 +70,10 @@ impl ImuModel {
 
     /// Takes a sample at `stamp`: the filtered signal plus bias and white noise.
     pub fn sample(&mut self, stamp: SimTime) -> ImuSample {
-        let dt = self.last_sample_time.map(|t| (stamp.0 - t.0) as f64 / 1e9).unwrap_or(0.0);
+        let dt = self
+            .last_sample_time
+            .map(|t| (stamp.0 - t.0) as f64 / 1e9)
+            .unwrap_or(0.0);
         self.last_sample_time = Some(stamp);
         let walk_a = self.params.accel_bias_walk * dt.sqrt();
         let walk_g = self.params.gyro_bias_walk * dt.sqrt();
@@ -71,8 +83,12 @@ impl ImuModel {
             self.accel_bias[i] += walk_a * self.normal();
             self.gyro_bias[i] += walk_g * self.normal();
             let (ar, gr) = (self.params.accel_range, self.params.gyro_range);
-            accel[i] = (self.stage2[i] + self.accel_bias[i] + self.params.accel_noise * self.normal()).clamp(-ar, ar);
-            gyro[i] = (self.stage2[3 + i] + self.gyro_bias[i] + self.params.gyro_noise * self.normal()).clamp(-gr, gr);
+            accel[i] =
+                (self.stage2[i] + self.accel_bias[i] + self.params.accel_noise * self.normal())
+                    .clamp(-ar, ar);
+            gyro[i] =
+                (self.stage2[3 + i] + self.gyro_bias[i] + self.params.gyro_noise * self.normal())
+                    .clamp(-gr, gr);
         }
         ImuSample { stamp, accel, gyro }
     }

@@ -20,7 +20,10 @@ mod world;
 pub use crash::{CrashEvent, CrashKind};
 pub use imu::ImuModel;
 pub use motor::Motor;
-pub use params::{ChassisParams, ImuParams, MotorParams, SteeringParams, SuspensionParams, TireParams, VehicleParams};
+pub use params::{
+    ChassisParams, ImuParams, MotorParams, SteeringParams, SuspensionParams, TireParams,
+    VehicleParams,
+};
 pub use simulator::{SimConfig, SimError, Simulator, TrueState};
 pub use tire::{combined_slip_force, TireForce};
 pub use world::TrackWorld;

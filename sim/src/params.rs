@@ -2,7 +2,7 @@ use serde::{Deserialize, Serialize};
 
 /// Every physical parameter of the car. Defaults are the AutoRally platform's figures; a
 /// scenario may override any field.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct VehicleParams {
     /// Mass, inertia and geometry.
@@ -15,18 +15,6 @@ pub struct VehicleParams {
     pub motor: MotorParams,
     /// The steering servo.
     pub steering: SteeringParams,
-}
-
-impl Default for VehicleParams {
-    fn default() -> Self {
-        VehicleParams {
-            chassis: ChassisParams::default(),
-            suspension: SuspensionParams::default(),
-            tire: TireParams::default(),
-            motor: MotorParams::default(),
-            steering: SteeringParams::default(),
-        }
-    }
 }
 
 /// Mass properties and geometry of the chassis (wheels lumped into the one rigid body; their
@@ -83,7 +71,12 @@ pub struct SuspensionParams {
 
 impl Default for SuspensionParams {
     fn default() -> Self {
-        SuspensionParams { stiffness: 4000.0, damping: 160.0, static_compression: 0.015, travel: 0.05 }
+        SuspensionParams {
+            stiffness: 4000.0,
+            damping: 160.0,
+            static_compression: 0.015,
+            travel: 0.05,
+        }
     }
 }
 
@@ -142,7 +135,13 @@ pub struct MotorParams {
 
 impl Default for MotorParams {
     fn default() -> Self {
-        MotorParams { max_torque: 30.0, no_load_speed: 28.0, coast_drag: 0.004, max_brake_torque: 22.0, brake_front_share: 0.6 }
+        MotorParams {
+            max_torque: 30.0,
+            no_load_speed: 28.0,
+            coast_drag: 0.004,
+            max_brake_torque: 22.0,
+            brake_front_share: 0.6,
+        }
     }
 }
 
@@ -158,7 +157,10 @@ pub struct SteeringParams {
 
 impl Default for SteeringParams {
     fn default() -> Self {
-        SteeringParams { max_angle_deg: 21.0, max_rate_deg_s: 240.0 }
+        SteeringParams {
+            max_angle_deg: 21.0,
+            max_rate_deg_s: 240.0,
+        }
     }
 }
 

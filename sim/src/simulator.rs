@@ -30,7 +30,12 @@ pub struct SimConfig {
 
 impl Default for SimConfig {
     fn default() -> Self {
-        SimConfig { physics_hz: 400.0, wheel_substeps: 8, imu: ImuParams::default(), wheel_speed_noise: 0.02 }
+        SimConfig {
+            physics_hz: 400.0,
+            wheel_substeps: 8,
+            imu: ImuParams::default(),
+            wheel_speed_noise: 0.02,
+        }
     }
 }
 
@@ -90,20 +95,41 @@ pub struct Simulator {
 
 impl Simulator {
     /// Builds the world of `track` and places the car at `start` (x, y, yaw) at rest.
-    pub fn new(track: Arc<Track>, params: VehicleParams, config: SimConfig, start: Pose2, seed: u64) -> Result<Self, SimError> {
+    pub fn new(
+        track: Arc<Track>,
+        params: VehicleParams,
+        config: SimConfig,
+        start: Pose2,
+        seed: u64,
+    ) -> Result<Self, SimError> {
         if !(config.physics_hz >= 100.0 && config.physics_hz <= 2000.0) {
-            return Err(SimError::Config { field: "physics_hz", message: format!("must be in 100..2000 Hz, got {}", config.physics_hz) });
+            return Err(SimError::Config {
+                field: "physics_hz",
+                message: format!("must be in 100..2000 Hz, got {}", config.physics_hz),
+            });
         }
         if !(1..=64).contains(&config.wheel_substeps) {
-            return Err(SimError::Config { field: "wheel_substeps", message: format!("must be in 1..64, got {}", config.wheel_substeps) });
+            return Err(SimError::Config {
+                field: "wheel_substeps",
+                message: format!("must be in 1..64, got {}", config.wheel_substeps),
+            });
         }
         let dt = 1.0 / config.physics_hz;
         let mut world = TrackWorld::new(&track, dt);
         let ground = track.terrain().height(start.x, start.y);
-        let vehicle = Vehicle::spawn(&mut world.physics, params, [start.x, start.y, start.yaw], ground, config.wheel_substeps);
+        let vehicle = Vehicle::spawn(
+            &mut world.physics,
+            params,
+            [start.x, start.y, start.yaw],
+            ground,
+            config.wheel_substeps,
+        );
         // Ray casts find nothing before the broad phase has run once.
         world.physics.detect_collisions(&(), &());
-        let imu = ImuModel::new(config.imu.clone(), ChaCha8Rng::seed_from_u64(derive_seed(seed, "sim.imu")));
+        let imu = ImuModel::new(
+            config.imu.clone(),
+            ChaCha8Rng::seed_from_u64(derive_seed(seed, "sim.imu")),
+        );
         let wheel_rng = ChaCha8Rng::seed_from_u64(derive_seed(seed, "sim.wheels"));
         Ok(Simulator {
             track,
@@ -159,7 +185,8 @@ impl Simulator {
             let proj = track.centreline().project([x as f64, y as f64]);
             track.friction_at(proj.s) as f32
         };
-        self.vehicle.apply_forces(&mut self.world.physics, control, self.dt as f32, mu_at);
+        self.vehicle
+            .apply_forces(&mut self.world.physics, control, self.dt as f32, mu_at);
         self.world.physics.step();
         self.tick += 1;
 
@@ -168,21 +195,36 @@ impl Simulator {
         let body = &self.world.physics.bodies[self.vehicle.body];
         let v = body.linvel();
         let q = body.position().rotation;
-        let accel_world = (v - self.last_linvel) / self.dt as f32 - Vector::new(0.0, 0.0, -G as f32);
+        let accel_world =
+            (v - self.last_linvel) / self.dt as f32 - Vector::new(0.0, 0.0, -G as f32);
         self.last_linvel = v;
         let a = q.inverse() * accel_world;
         let w = q.inverse() * body.angvel();
-        self.imu.feed([a.x as f64, a.y as f64, a.z as f64], [w.x as f64, w.y as f64, w.z as f64], self.dt);
+        self.imu.feed(
+            [a.x as f64, a.y as f64, a.z as f64],
+            [w.x as f64, w.y as f64, w.z as f64],
+            self.dt,
+        );
 
         self.detect_crashes()
     }
 
     fn detect_crashes(&mut self) -> Vec<CrashEvent> {
         let physics = &self.world.physics;
-        let barrier_contact = physics.contact_pairs_with(self.vehicle.collider).any(|pair| {
-            let other = if pair.collider1 == self.vehicle.collider { pair.collider2 } else { pair.collider1 };
-            pair.has_any_active_contact() && physics.colliders.get(other).is_some_and(|c| c.user_data == TAG_BARRIER)
-        });
+        let barrier_contact = physics
+            .contact_pairs_with(self.vehicle.collider)
+            .any(|pair| {
+                let other = if pair.collider1 == self.vehicle.collider {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                pair.has_any_active_contact()
+                    && physics
+                        .colliders
+                        .get(other)
+                        .is_some_and(|c| c.user_data == TAG_BARRIER)
+            });
         let t = self.true_state();
         let limit = self.track.barrier_distance_at(t.s) + self.track.spec().barrier.thickness + 0.5;
         let inputs = CrashInputs {
@@ -241,7 +283,11 @@ impl Simulator {
         TrueState {
             state: VehicleState {
                 stamp: self.time(),
-                pose: Pose2 { x: p.x as f64, y: p.y as f64, yaw },
+                pose: Pose2 {
+                    x: p.x as f64,
+                    y: p.y as f64,
+                    yaw,
+                },
                 vx,
                 vy,
                 yaw_rate: w.z as f64,
@@ -271,9 +317,13 @@ impl Simulator {
         let mut speeds = [0.0; 4];
         for (i, s) in speeds.iter_mut().enumerate() {
             let n: f64 = StandardNormal.sample(&mut self.wheel_rng);
-            *s = (self.vehicle.omega[i] as f64 * r + self.config.wheel_speed_noise * n) * self.wheel_speed_scale;
+            *s = (self.vehicle.omega[i] as f64 * r + self.config.wheel_speed_noise * n)
+                * self.wheel_speed_scale;
         }
-        WheelSpeeds { stamp: self.time(), speeds }
+        WheelSpeeds {
+            stamp: self.time(),
+            speeds,
+        }
     }
 
     /// Moves the car to `pose` at rest (used by kidnapping faults and tests).
@@ -281,7 +331,13 @@ impl Simulator {
         let ground = self.track.terrain().height(pose.x, pose.y);
         let z = ground + self.vehicle.params.chassis.cg_height;
         let body = &mut self.world.physics.bodies[self.vehicle.body];
-        body.set_position(Pose::from_parts(Vector::new(pose.x as f32, pose.y as f32, z as f32), Rotation::from_rotation_z(pose.yaw as f32)), true);
+        body.set_position(
+            Pose::from_parts(
+                Vector::new(pose.x as f32, pose.y as f32, z as f32),
+                Rotation::from_rotation_z(pose.yaw as f32),
+            ),
+            true,
+        );
         body.set_linvel(Vector::ZERO, true);
         body.set_angvel(Vector::ZERO, true);
         self.vehicle.omega = [0.0; 4];

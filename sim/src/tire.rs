@@ -17,7 +17,14 @@ pub struct TireForce {
 /// tan(alpha) = v_lat / max(|v_long|, low_speed); the resultant follows the magic formula on
 /// s = |(kappa, tan alpha)| and is split along the slip direction, so the friction circle holds.
 #[inline]
-pub fn combined_slip_force(p: &TireParams, v_long: f32, v_lat: f32, surface_speed: f32, load: f32, mu: f32) -> TireForce {
+pub fn combined_slip_force(
+    p: &TireParams,
+    v_long: f32,
+    v_lat: f32,
+    surface_speed: f32,
+    load: f32,
+    mu: f32,
+) -> TireForce {
     if load <= 0.0 {
         return TireForce::default();
     }
@@ -29,7 +36,10 @@ pub fn combined_slip_force(p: &TireParams, v_long: f32, v_lat: f32, surface_spee
         return TireForce::default();
     }
     let f = mu * load * (p.c as f32 * (p.b as f32 * s).atan()).sin();
-    TireForce { longitudinal: f * kappa / s, lateral: -f * tan_alpha / s }
+    TireForce {
+        longitudinal: f * kappa / s,
+        lateral: -f * tan_alpha / s,
+    }
 }
 
 #[cfg(test)]
@@ -51,11 +61,22 @@ mod tests {
     #[test]
     fn lateral_force_opposes_sideslip_and_peaks_then_falls() {
         let p = TireParams::default();
-        let at = |deg: f32| combined_slip_force(&p, 10.0, 10.0 * deg.to_radians().tan(), 10.0, 100.0, 1.0).lateral;
+        let at = |deg: f32| {
+            combined_slip_force(&p, 10.0, 10.0 * deg.to_radians().tan(), 10.0, 100.0, 1.0).lateral
+        };
         assert!(at(5.0) < 0.0);
-        let peak_deg = (1..80).map(|d| d as f32).min_by(|a, b| at(*a).partial_cmp(&at(*b)).unwrap()).unwrap();
-        assert!((5.0..20.0).contains(&peak_deg), "peak slip angle {peak_deg} deg");
-        assert!(at(45.0) > at(peak_deg) * 1.0, "force should fall past the peak");
+        let peak_deg = (1..80)
+            .map(|d| d as f32)
+            .min_by(|a, b| at(*a).partial_cmp(&at(*b)).unwrap())
+            .unwrap();
+        assert!(
+            (5.0..20.0).contains(&peak_deg),
+            "peak slip angle {peak_deg} deg"
+        );
+        assert!(
+            at(45.0) > at(peak_deg) * 1.0,
+            "force should fall past the peak"
+        );
         assert!((at(peak_deg) + 100.0).abs() < 1.0, "peak equals mu*Fz");
     }
 }

@@ -40,7 +40,13 @@ pub(crate) struct Vehicle {
 
 impl Vehicle {
     /// Places a car at `pose` (x, y, yaw) with its wheels on the ground at height `ground_z`.
-    pub fn spawn(physics: &mut PhysicsWorld, params: VehicleParams, pose: [f64; 3], ground_z: f64, substeps: usize) -> Self {
+    pub fn spawn(
+        physics: &mut PhysicsWorld,
+        params: VehicleParams,
+        pose: [f64; 3],
+        ground_z: f64,
+        substeps: usize,
+    ) -> Self {
         let c = &params.chassis;
         let r = params.tire.radius as f32;
         // The suspension hardpoints sit at the height of the centre of mass; the ray from each
@@ -49,11 +55,24 @@ impl Vehicle {
         let rest_length = static_length + params.suspension.static_compression as f32;
         let (lf, lr) = (c.cg_to_front as f32, (c.wheelbase - c.cg_to_front) as f32);
         let hw = (c.track_width / 2.0) as f32;
-        let hardpoints = [Vector::new(lf, hw, 0.0), Vector::new(lf, -hw, 0.0), Vector::new(-lr, hw, 0.0), Vector::new(-lr, -hw, 0.0)];
-        let inertia = Vector::new(c.inertia[0] as f32, c.inertia[1] as f32, c.inertia[2] as f32);
+        let hardpoints = [
+            Vector::new(lf, hw, 0.0),
+            Vector::new(lf, -hw, 0.0),
+            Vector::new(-lr, hw, 0.0),
+            Vector::new(-lr, -hw, 0.0),
+        ];
+        let inertia = Vector::new(
+            c.inertia[0] as f32,
+            c.inertia[1] as f32,
+            c.inertia[2] as f32,
+        );
         let body = RigidBodyBuilder::dynamic()
             .pose(Pose::from_parts(
-                Vector::new(pose[0] as f32, pose[1] as f32, (ground_z + c.cg_height) as f32),
+                Vector::new(
+                    pose[0] as f32,
+                    pose[1] as f32,
+                    (ground_z + c.cg_height) as f32,
+                ),
                 Rotation::from_rotation_z(pose[2] as f32),
             ))
             .additional_mass_properties(MassProperties::new(Vector::ZERO, c.mass as f32, inertia))
@@ -89,7 +108,13 @@ impl Vehicle {
 
     /// Computes and applies suspension, tyre and drag forces for one physics step of `dt`
     /// seconds, and advances the wheel-spin states. `mu_at(x, y)` is the surface friction.
-    pub fn apply_forces(&mut self, physics: &mut PhysicsWorld, control: Control, dt: f32, mu_at: impl Fn(f32, f32) -> f32) {
+    pub fn apply_forces(
+        &mut self,
+        physics: &mut PhysicsWorld,
+        control: Control,
+        dt: f32,
+        mu_at: impl Fn(f32, f32) -> f32,
+    ) {
         let p = &self.params;
         let control = control.clamped();
         // Steering servo: rate-limited towards the commanded angle.
@@ -106,23 +131,36 @@ impl Vehicle {
         let filter = QueryFilter::default().exclude_rigid_body(self.body);
 
         let throttle = control.throttle as f32;
-        let (drive_cmd, brake_cmd) = if throttle >= 0.0 { (throttle, 0.0) } else { (0.0, -throttle) };
+        let (drive_cmd, brake_cmd) = if throttle >= 0.0 {
+            (throttle, 0.0)
+        } else {
+            (0.0, -throttle)
+        };
         let r = p.tire.radius as f32;
         let rear_speed = 0.5 * (self.omega[2] + self.omega[3]) * r;
-        let drive = self.motor.drive_torque(drive_cmd, rear_speed, 0.5 * (self.omega[2] + self.omega[3]));
+        let drive =
+            self.motor
+                .drive_torque(drive_cmd, rear_speed, 0.5 * (self.omega[2] + self.omega[3]));
 
         let mut forces: [(Vector, Vector); WHEELS] = [(Vector::ZERO, Vector::ZERO); WHEELS];
+        // NOTE: indexed by wheel: omega, contacts, hardpoints and forces are parallel arrays.
+        #[allow(clippy::needless_range_loop)]
         for w in 0..WHEELS {
             let origin = pose.transform_point(self.hardpoints[w]);
             let ray = Ray::new(origin, -up);
             let hit = physics.cast_ray_and_get_normal(&ray, ray_len, true, filter);
             let front = w < 2;
-            let inertia = if front { p.tire.front_inertia } else { p.tire.rear_inertia } as f32;
+            let inertia = if front {
+                p.tire.front_inertia
+            } else {
+                p.tire.rear_inertia
+            } as f32;
             let drive_torque = if front { 0.0 } else { drive };
             let brake_torque = self.motor.brake_torque(brake_cmd, front);
             let Some((_, hit)) = hit else {
                 // In the air: the wheel spins up or down under drive and brake alone.
-                self.omega[w] = integrate_spin(self.omega[w], drive_torque, brake_torque, inertia, dt);
+                self.omega[w] =
+                    integrate_spin(self.omega[w], drive_torque, brake_torque, inertia, dt);
                 self.last_compression[w] = 0.0;
                 self.contacts[w] = WheelContact::default();
                 continue;
@@ -138,7 +176,11 @@ impl Vehicle {
             let contact = origin - up * toi;
 
             // Wheel axes in the ground plane.
-            let heading = if front { Rotation::from_axis_angle(up, self.steer) * body_fwd } else { body_fwd };
+            let heading = if front {
+                Rotation::from_axis_angle(up, self.steer) * body_fwd
+            } else {
+                body_fwd
+            };
             let long = (heading - normal * normal.dot(heading)).normalize_or_zero();
             let lat = normal.cross(long);
             let v = physics.bodies[self.body].velocity_at_point(contact);
@@ -161,7 +203,10 @@ impl Vehicle {
             self.omega[w] = omega;
             let n = self.substeps as f32;
             let (fx, fy) = (fx_sum / n, fy_sum / n);
-            self.contacts[w] = WheelContact { load, slip_angle: v_lat.atan2(v_long.abs().max(0.1)) };
+            self.contacts[w] = WheelContact {
+                load,
+                slip_angle: v_lat.atan2(v_long.abs().max(0.1)),
+            };
             forces[w] = (normal * load + long * fx + lat * fy, contact);
         }
 

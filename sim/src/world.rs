@@ -41,7 +41,11 @@ impl TrackWorld {
                 barrier_pieces += 1;
             }
         }
-        TrackWorld { physics, ground, barrier_pieces }
+        TrackWorld {
+            physics,
+            ground,
+            barrier_pieces,
+        }
     }
 }
 
@@ -52,7 +56,10 @@ fn terrain_collider(track: &Track) -> ColliderBuilder {
     let (sx, sy) = (b[2] - b[0] + 2.0 * pad, b[3] - b[1] + 2.0 * pad);
     let ncols = (sx / TERRAIN_CELL_M).ceil() as usize + 1; // along world x
     let nrows = (sy / TERRAIN_CELL_M).ceil() as usize + 1; // along world y
-    let (sx, sy) = ((ncols - 1) as f64 * TERRAIN_CELL_M, (nrows - 1) as f64 * TERRAIN_CELL_M);
+    let (sx, sy) = (
+        (ncols - 1) as f64 * TERRAIN_CELL_M,
+        (nrows - 1) as f64 * TERRAIN_CELL_M,
+    );
     let (cx, cy) = (x0 + sx / 2.0, y0 + sy / 2.0);
     // parry's heightfield is y-up over x-z, centred on its origin, rows along z. Rotating it by
     // +pi/2 about x maps local y to world z and local z to world -y, so row i sits at
@@ -101,14 +108,22 @@ fn barrier_colliders(track: &Track, side: f64) -> Vec<ColliderBuilder> {
             let ground = track.terrain().height(mid[0], mid[1]);
             // Pieces overlap by a thickness so the wall has no gaps on the outside of bends.
             Some(
-                ColliderBuilder::cuboid((len / 2.0 + spec.thickness / 2.0) as Real, (spec.thickness / 2.0) as Real, (spec.height / 2.0 + 0.1) as Real)
-                    .position(Pose::from_parts(
-                        Vector::new(mid[0] as Real, mid[1] as Real, (ground + spec.height / 2.0 - 0.1) as Real),
-                        Rotation::from_rotation_z(yaw as Real),
-                    ))
-                    .friction(0.4)
-                    .restitution(0.2)
-                    .user_data(TAG_BARRIER),
+                ColliderBuilder::cuboid(
+                    (len / 2.0 + spec.thickness / 2.0) as Real,
+                    (spec.thickness / 2.0) as Real,
+                    (spec.height / 2.0 + 0.1) as Real,
+                )
+                .position(Pose::from_parts(
+                    Vector::new(
+                        mid[0] as Real,
+                        mid[1] as Real,
+                        (ground + spec.height / 2.0 - 0.1) as Real,
+                    ),
+                    Rotation::from_rotation_z(yaw as Real),
+                ))
+                .friction(0.4)
+                .restitution(0.2)
+                .user_data(TAG_BARRIER),
             )
         })
         .collect()

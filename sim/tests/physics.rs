@@ -6,12 +6,25 @@ use sim::{CrashKind, ImuParams, SimConfig, Simulator, VehicleParams};
 
 fn pad_sim(config: SimConfig) -> Simulator {
     let track = common::circle_track(60.0, 30.0);
-    let start = Pose2 { x: 60.0, y: 0.0, yaw: std::f64::consts::FRAC_PI_2 };
+    let start = Pose2 {
+        x: 60.0,
+        y: 0.0,
+        yaw: std::f64::consts::FRAC_PI_2,
+    };
     Simulator::new(track, VehicleParams::default(), config, start, 7).unwrap()
 }
 
 fn quiet_config() -> SimConfig {
-    SimConfig { imu: ImuParams { accel_noise: 0.0, gyro_noise: 0.0, accel_bias_walk: 0.0, gyro_bias_walk: 0.0, ..ImuParams::default() }, ..SimConfig::default() }
+    SimConfig {
+        imu: ImuParams {
+            accel_noise: 0.0,
+            gyro_noise: 0.0,
+            accel_bias_walk: 0.0,
+            gyro_bias_walk: 0.0,
+            ..ImuParams::default()
+        },
+        ..SimConfig::default()
+    }
 }
 
 #[test]
@@ -20,7 +33,10 @@ fn full_throttle_reaches_12_mps_in_plausible_time_and_distance() {
     let p0 = sim.true_state().state.pose;
     let mut reached = None;
     for _ in 0..4000 {
-        sim.step(Control { steering: 0.0, throttle: 1.0 });
+        sim.step(Control {
+            steering: 0.0,
+            throttle: 1.0,
+        });
         if sim.true_state().state.vx >= 12.0 {
             reached = Some(sim.time().as_secs_f64());
             break;
@@ -39,17 +55,35 @@ fn steady_circles_show_a_lateral_limit_near_mu_g() {
     // rising targets; the settled lateral acceleration climbs, then saturates at the tyres' limit.
     let mu_g = 0.9 * 9.81;
     let track = common::circle_track(60.0, 50.0);
-    let start = Pose2 { x: 60.0, y: 0.0, yaw: std::f64::consts::FRAC_PI_2 };
+    let start = Pose2 {
+        x: 60.0,
+        y: 0.0,
+        yaw: std::f64::consts::FRAC_PI_2,
+    };
     for steer in [0.5, 1.0] {
         let mut best: f64 = 0.0;
         for target in [3.0, 5.0, 7.0, 9.0, 11.0] {
-            let mut sim = Simulator::new(track.clone(), VehicleParams::default(), SimConfig::default(), start, 7).unwrap();
+            let mut sim = Simulator::new(
+                track.clone(),
+                VehicleParams::default(),
+                SimConfig::default(),
+                start,
+                7,
+            )
+            .unwrap();
             let mut sum = 0.0;
             let mut n = 0;
             for k in 0..3200 {
                 let s = sim.true_state().state;
                 let throttle = (0.3 * (target - s.vx)).clamp(-0.3, 0.5);
-                assert!(sim.step(Control { steering: steer, throttle }).is_empty(), "the circle stays clear of the barriers");
+                assert!(
+                    sim.step(Control {
+                        steering: steer,
+                        throttle
+                    })
+                    .is_empty(),
+                    "the circle stays clear of the barriers"
+                );
                 assert!(sim.true_state().up_z > 0.8, "the car must not tip over");
                 if k >= 2800 {
                     sum += s.speed() * s.yaw_rate.abs();
@@ -58,7 +92,10 @@ fn steady_circles_show_a_lateral_limit_near_mu_g() {
             }
             best = best.max(sum / n as f64);
         }
-        assert!(best > 0.7 * mu_g && best < 1.05 * mu_g, "steer {steer}: settled lateral acceleration {best:.2} vs mu g {mu_g:.2}");
+        assert!(
+            best > 0.7 * mu_g && best < 1.05 * mu_g,
+            "steer {steer}: settled lateral acceleration {best:.2} vs mu g {mu_g:.2}"
+        );
     }
 }
 
@@ -68,11 +105,17 @@ fn power_oversteer_makes_the_car_slide() {
     // Settle into a turn at moderate speed, then floor it.
     for _ in 0..1200 {
         let v = sim.true_state().state.vx;
-        sim.step(Control { steering: 0.5, throttle: (0.3 * (5.0 - v)).clamp(0.0, 0.4) });
+        sim.step(Control {
+            steering: 0.5,
+            throttle: (0.3 * (5.0 - v)).clamp(0.0, 0.4),
+        });
     }
     let mut max_slip: f64 = 0.0;
     for _ in 0..400 {
-        sim.step(Control { steering: 0.5, throttle: 1.0 });
+        sim.step(Control {
+            steering: 0.5,
+            throttle: 1.0,
+        });
         let t = sim.true_state();
         max_slip = max_slip.max(t.state.body_slip().abs().to_degrees());
         assert!(t.up_z > 0.8, "sliding, not flipping");
@@ -86,14 +129,21 @@ fn a_barrier_hit_is_detected_with_time_and_place() {
     // Straight ahead from the centreline of a circular pad: the outer barrier comes at the side.
     let mut events = Vec::new();
     for _ in 0..8000 {
-        events.extend(sim.step(Control { steering: 0.0, throttle: 0.3 }));
+        events.extend(sim.step(Control {
+            steering: 0.0,
+            throttle: 0.3,
+        }));
         if !events.is_empty() {
             break;
         }
     }
     let e = events.first().expect("a crash event");
     assert_eq!(e.kind, CrashKind::Barrier);
-    assert!(e.lateral_m < -14.0 && e.lateral_m > -17.0, "at the outer barrier: lateral {}", e.lateral_m);
+    assert!(
+        e.lateral_m < -14.0 && e.lateral_m > -17.0,
+        "at the outer barrier: lateral {}",
+        e.lateral_m
+    );
     assert!(e.time_s > 0.5);
 }
 
@@ -101,14 +151,23 @@ fn a_barrier_hit_is_detected_with_time_and_place() {
 fn integrating_the_imu_over_one_second_reproduces_the_velocity_change() {
     let mut sim = pad_sim(quiet_config());
     for _ in 0..800 {
-        sim.step(Control { steering: 0.0, throttle: 0.3 });
+        sim.step(Control {
+            steering: 0.0,
+            throttle: 0.3,
+        });
     }
     let v0 = sim.true_state().state;
-    let (mut vx, mut vy) = (v0.pose.yaw.cos() * v0.vx - v0.pose.yaw.sin() * v0.vy, v0.pose.yaw.sin() * v0.vx + v0.pose.yaw.cos() * v0.vy);
+    let (mut vx, mut vy) = (
+        v0.pose.yaw.cos() * v0.vx - v0.pose.yaw.sin() * v0.vy,
+        v0.pose.yaw.sin() * v0.vx + v0.pose.yaw.cos() * v0.vy,
+    );
     let dt = 1.0 / 200.0;
     for k in 0..400 {
         let steer = 0.4 * (k as f64 * 0.01).sin();
-        sim.step(Control { steering: steer, throttle: 0.4 });
+        sim.step(Control {
+            steering: steer,
+            throttle: 0.4,
+        });
         if k % 2 == 1 {
             // 200 Hz: integrate the specific force, rotated to the map frame by the true heading.
             let imu = sim.imu_sample();
@@ -118,11 +177,20 @@ fn integrating_the_imu_over_one_second_reproduces_the_velocity_change() {
         }
     }
     let v1 = sim.true_state().state;
-    let (tx, ty) = (v1.pose.yaw.cos() * v1.vx - v1.pose.yaw.sin() * v1.vy, v1.pose.yaw.sin() * v1.vx + v1.pose.yaw.cos() * v1.vy);
+    let (tx, ty) = (
+        v1.pose.yaw.cos() * v1.vx - v1.pose.yaw.sin() * v1.vy,
+        v1.pose.yaw.sin() * v1.vx + v1.pose.yaw.cos() * v1.vy,
+    );
     let err = (vx - tx).hypot(vy - ty);
     let change = (tx - v0.vx * v0.pose.yaw.cos()).hypot(ty - v0.vx * v0.pose.yaw.sin());
-    assert!(change > 1.0, "the manoeuvre must change the velocity ({change:.2} m/s)");
-    assert!(err < 0.25, "integrated IMU misses the velocity change by {err:.3} m/s");
+    assert!(
+        change > 1.0,
+        "the manoeuvre must change the velocity ({change:.2} m/s)"
+    );
+    assert!(
+        err < 0.25,
+        "integrated IMU misses the velocity change by {err:.3} m/s"
+    );
 }
 
 #[test]
@@ -132,11 +200,20 @@ fn the_imu_reads_gravity_at_rest_and_stays_bounded_through_an_impact() {
         sim.step(Control::default());
     }
     let imu = sim.imu_sample();
-    assert!((imu.accel[2] - 9.81).abs() < 0.2 && imu.accel[0].abs() < 0.3, "{:?}", imu.accel);
+    assert!(
+        (imu.accel[2] - 9.81).abs() < 0.2 && imu.accel[0].abs() < 0.3,
+        "{:?}",
+        imu.accel
+    );
     let mut peak: f64 = 0.0;
     let mut hit = false;
     for k in 0..8000 {
-        hit |= !sim.step(Control { steering: 0.0, throttle: 0.4 }).is_empty();
+        hit |= !sim
+            .step(Control {
+                steering: 0.0,
+                throttle: 0.4,
+            })
+            .is_empty();
         if k % 2 == 0 {
             let a = sim.imu_sample().accel;
             peak = peak.max(a[0].hypot(a[1]));
@@ -147,8 +224,14 @@ fn the_imu_reads_gravity_at_rest_and_stays_bounded_through_an_impact() {
     }
     assert!(hit, "the car must reach the barrier");
     // The impact shows, band-limited, and never beyond the sensor's range (16 g per axis).
-    assert!(peak > 2.0 * 9.81, "the impact must show in the IMU: peak {peak:.0} m/s^2");
-    assert!(peak <= 16.0 * 9.81 * 2f64.sqrt() + 1e-9, "IMU peak {peak:.0} m/s^2 beyond its range");
+    assert!(
+        peak > 2.0 * 9.81,
+        "the impact must show in the IMU: peak {peak:.0} m/s^2"
+    );
+    assert!(
+        peak <= 16.0 * 9.81 * 2f64.sqrt() + 1e-9,
+        "IMU peak {peak:.0} m/s^2 beyond its range"
+    );
 }
 
 #[test]
@@ -156,11 +239,17 @@ fn wheel_speeds_show_rear_wheel_spin_under_power() {
     let mut sim = pad_sim(quiet_config());
     let mut spin: f64 = 0.0;
     for _ in 0..200 {
-        sim.step(Control { steering: 0.0, throttle: 1.0 });
+        sim.step(Control {
+            steering: 0.0,
+            throttle: 1.0,
+        });
         let w = sim.wheel_speeds();
         spin = spin.max(0.5 * (w.speeds[2] + w.speeds[3]) - w.front_mean());
     }
-    assert!(spin > 0.3, "rear wheels spin faster than the front: {spin:.2} m/s");
+    assert!(
+        spin > 0.3,
+        "rear wheels spin faster than the front: {spin:.2} m/s"
+    );
 }
 
 #[test]
@@ -169,10 +258,18 @@ fn two_runs_are_bit_identical() {
         let mut sim = pad_sim(SimConfig::default());
         let mut out = Vec::new();
         for k in 0..2000 {
-            sim.step(Control { steering: 0.5 * (k as f64 * 0.003).sin(), throttle: 0.6 });
+            sim.step(Control {
+                steering: 0.5 * (k as f64 * 0.003).sin(),
+                throttle: 0.6,
+            });
             if k % 10 == 0 {
                 let t = sim.true_state();
-                out.push((t.state.pose.x.to_bits(), t.state.vy.to_bits(), sim.imu_sample().accel[1].to_bits(), sim.wheel_speeds().speeds[2].to_bits()));
+                out.push((
+                    t.state.pose.x.to_bits(),
+                    t.state.vy.to_bits(),
+                    sim.imu_sample().accel[1].to_bits(),
+                    sim.wheel_speeds().speeds[2].to_bits(),
+                ));
             }
         }
         out

@@ -15,7 +15,12 @@ use crate::RallyError;
 use std::path::{Path, PathBuf};
 
 /// Writes every output of a run into `dir`; returns the files written.
-pub fn write_run(dir: &Path, scenario: &Scenario, result: &RunResult, summary: &Summary) -> Result<Vec<PathBuf>, RallyError> {
+pub fn write_run(
+    dir: &Path,
+    scenario: &Scenario,
+    result: &RunResult,
+    summary: &Summary,
+) -> Result<Vec<PathBuf>, RallyError> {
     std::fs::create_dir_all(dir).map_err(|e| RallyError::io(dir, e))?;
     let mut written = Vec::new();
     let out = &scenario.file.output;
@@ -23,9 +28,15 @@ pub fn write_run(dir: &Path, scenario: &Scenario, result: &RunResult, summary: &
         let path = dir.join("trace.csv");
         let mut w = csv_writer();
         for row in &result.trace {
-            w.serialize(row).map_err(|e| RallyError::Output { path: path.clone(), message: e.to_string() })?;
+            w.serialize(row).map_err(|e| RallyError::Output {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
         }
-        let bytes = w.into_inner().map_err(|e| RallyError::Output { path: path.clone(), message: e.to_string() })?;
+        let bytes = w.into_inner().map_err(|e| RallyError::Output {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
         write_atomic(&path, &bytes)?;
         written.push(path);
     }
@@ -36,7 +47,10 @@ pub fn write_run(dir: &Path, scenario: &Scenario, result: &RunResult, summary: &
         written.push(path);
     }
     let path = dir.join("summary.json");
-    let json = serde_json::to_vec_pretty(summary).map_err(|e| RallyError::Output { path: path.clone(), message: e.to_string() })?;
+    let json = serde_json::to_vec_pretty(summary).map_err(|e| RallyError::Output {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
     write_atomic(&path, &json)?;
     written.push(path);
     Ok(written)

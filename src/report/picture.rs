@@ -20,19 +20,33 @@ pub struct Canvas {
 impl Canvas {
     fn for_track(track: &Track, extra_bottom_px: u32) -> Self {
         let b = track.centreline().bounds();
-        let pad = MARGIN_M + track.centreline().max_width() / 2.0 + track.spec().barrier.offset + track.spec().barrier.thickness;
+        let pad = MARGIN_M
+            + track.centreline().max_width() / 2.0
+            + track.spec().barrier.offset
+            + track.spec().barrier.thickness;
         let (x0, y0, x1, y1) = (b[0] - pad, b[1] - pad, b[2] + pad, b[3] + pad);
         let w = ((x1 - x0) * PX_PER_M).ceil() as u32;
         let h = ((y1 - y0) * PX_PER_M).ceil() as u32;
-        Canvas { image: RgbImage::new(w, h + extra_bottom_px), x0, y1, scale: PX_PER_M }
+        Canvas {
+            image: RgbImage::new(w, h + extra_bottom_px),
+            x0,
+            y1,
+            scale: PX_PER_M,
+        }
     }
 
     fn to_px(&self, x: f64, y: f64) -> (i64, i64) {
-        (((x - self.x0) * self.scale) as i64, ((self.y1 - y) * self.scale) as i64)
+        (
+            ((x - self.x0) * self.scale) as i64,
+            ((self.y1 - y) * self.scale) as i64,
+        )
     }
 
     fn to_map(&self, px: u32, py: u32) -> (f64, f64) {
-        (self.x0 + (px as f64 + 0.5) / self.scale, self.y1 - (py as f64 + 0.5) / self.scale)
+        (
+            self.x0 + (px as f64 + 0.5) / self.scale,
+            self.y1 - (py as f64 + 0.5) / self.scale,
+        )
     }
 
     fn dot(&mut self, x: f64, y: f64, r: i64, c: Rgb<u8>) {
@@ -63,7 +77,9 @@ impl Canvas {
     /// The picture as PNG bytes.
     pub fn png_bytes(&self) -> Vec<u8> {
         let mut out = std::io::Cursor::new(Vec::new());
-        self.image.write_to(&mut out, image::ImageFormat::Png).expect("encoding a PNG in memory cannot fail");
+        self.image
+            .write_to(&mut out, image::ImageFormat::Png)
+            .expect("encoding a PNG in memory cannot fail");
         out.into_inner()
     }
 }
@@ -77,7 +93,10 @@ pub fn draw_track(track: &Track) -> Canvas {
 fn draw_track_with(track: &Track, extra_bottom_px: u32) -> Canvas {
     let mut canvas = Canvas::for_track(track, extra_bottom_px);
     let map = GlobalCostMap::from_track(track);
-    let (w, h) = (canvas.image.width(), canvas.image.height() - extra_bottom_px);
+    let (w, h) = (
+        canvas.image.width(),
+        canvas.image.height() - extra_bottom_px,
+    );
     for py in 0..h {
         for px in 0..w {
             let (x, y) = canvas.to_map(px, py);
@@ -87,7 +106,11 @@ fn draw_track_with(track: &Track, extra_bottom_px: u32) -> Canvas {
             } else {
                 // Dirt, shaded by the cost: the map the controller sees.
                 let k = cost.clamp(0.0, 1.0);
-                Rgb([(150.0 + 80.0 * k) as u8, (110.0 + 80.0 * k) as u8, (70.0 + 80.0 * k) as u8])
+                Rgb([
+                    (150.0 + 80.0 * k) as u8,
+                    (110.0 + 80.0 * k) as u8,
+                    (70.0 + 80.0 * k) as u8,
+                ])
             };
             canvas.image.put_pixel(px, py, c);
         }
@@ -106,7 +129,12 @@ fn draw_track_with(track: &Track, extra_bottom_px: u32) -> Canvas {
         let t = c.tangent_at(s);
         for side in [-1.0, 1.0] {
             let d = (track.barrier_distance_at(s) + barrier.thickness / 2.0) * side;
-            canvas.dot(p[0] - t[1] * d, p[1] + t[0] * d, (barrier.thickness * PX_PER_M / 2.0).max(1.0) as i64, Rgb([15, 15, 15]));
+            canvas.dot(
+                p[0] - t[1] * d,
+                p[1] + t[0] * d,
+                (barrier.thickness * PX_PER_M / 2.0).max(1.0) as i64,
+                Rgb([15, 15, 15]),
+            );
         }
         if i % 8 < 4 {
             canvas.dot(p[0], p[1], 0, Rgb([240, 240, 200]));
@@ -116,14 +144,25 @@ fn draw_track_with(track: &Track, extra_bottom_px: u32) -> Canvas {
     let p = c.point_at(s);
     let t = c.tangent_at(s);
     let half = c.width_at(s) / 2.0;
-    canvas.line((p[0] - t[1] * half, p[1] + t[0] * half), (p[0] + t[1] * half, p[1] - t[0] * half), 1, Rgb([255, 255, 255]));
+    canvas.line(
+        (p[0] - t[1] * half, p[1] + t[0] * half),
+        (p[0] + t[1] * half, p[1] - t[0] * half),
+        1,
+        Rgb([255, 255, 255]),
+    );
     canvas
 }
 
 /// A colour map from slow (blue) to fast (red), "turbo"-like.
 fn speed_colour(f: f64) -> Rgb<u8> {
     let f = f.clamp(0.0, 1.0);
-    let stops = [(0.0, [48, 18, 59]), (0.25, [40, 150, 240]), (0.5, [60, 230, 110]), (0.75, [250, 190, 40]), (1.0, [180, 20, 10])];
+    let stops = [
+        (0.0, [48, 18, 59]),
+        (0.25, [40, 150, 240]),
+        (0.5, [60, 230, 110]),
+        (0.75, [250, 190, 40]),
+        (1.0, [180, 20, 10]),
+    ];
     for w in stops.windows(2) {
         let ((a, ca), (b, cb)) = (w[0], w[1]);
         if f <= b {

@@ -62,7 +62,11 @@ impl Summary {
     /// The summary of a run.
     pub fn new(scenario: &Scenario, r: &RunResult) -> Self {
         let s = &r.scores;
-        let mean_lap_s = if s.lap_times_s.is_empty() { None } else { Some(s.lap_times_s.iter().sum::<f64>() / s.lap_times_s.len() as f64) };
+        let mean_lap_s = if s.lap_times_s.is_empty() {
+            None
+        } else {
+            Some(s.lap_times_s.iter().sum::<f64>() / s.lap_times_s.len() as f64)
+        };
         Summary {
             scenario: scenario.name.clone(),
             track: scenario.track.name().to_owned(),

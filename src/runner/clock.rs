@@ -42,14 +42,18 @@ mod tests {
     #[test]
     fn seventy_hz_on_a_400_hz_clock_fires_70_times_a_second() {
         let mut r = Rate::new(70.0);
-        let fired = (0..4000).filter(|&t| r.fire(SimTime(t * 2_500_000))).count();
+        let fired = (0..4000)
+            .filter(|&t| r.fire(SimTime(t * 2_500_000)))
+            .count();
         assert_eq!(fired, 700);
     }
 
     #[test]
     fn divisor_rates_fire_on_exact_ticks() {
         let mut r = Rate::new(50.0);
-        let ticks: Vec<u64> = (0..40).filter(|&t| r.fire(SimTime(t * 2_500_000))).collect();
+        let ticks: Vec<u64> = (0..40)
+            .filter(|&t| r.fire(SimTime(t * 2_500_000)))
+            .collect();
         assert_eq!(ticks, vec![0, 8, 16, 24, 32]);
     }
 }

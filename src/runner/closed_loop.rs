@@ -108,22 +108,69 @@ impl ClosedLoop {
         let p = c.point_at(s0);
         let t = c.tangent_at(s0);
         let lateral = f.start.lateral_m * sign;
-        let yaw = c.heading_at(s0) + if sign < 0.0 { std::f64::consts::PI } else { 0.0 };
-        let start = Pose2 { x: p[0] - t[1] * lateral, y: p[1] + t[0] * lateral, yaw };
-        let mut sim = Simulator::new(track.clone(), f.vehicle.clone(), f.sim.clone(), start, f.seed).map_err(|source| RallyError::Sim { path: scenario.path.clone(), source })?;
+        let yaw = c.heading_at(s0)
+            + if sign < 0.0 {
+                std::f64::consts::PI
+            } else {
+                0.0
+            };
+        let start = Pose2 {
+            x: p[0] - t[1] * lateral,
+            y: p[1] + t[0] * lateral,
+            yaw,
+        };
+        let mut sim = Simulator::new(
+            track.clone(),
+            f.vehicle.clone(),
+            f.sim.clone(),
+            start,
+            f.seed,
+        )
+        .map_err(|source| RallyError::Sim {
+            path: scenario.path.clone(),
+            source,
+        })?;
         if f.start.speed_mps > 0.0 {
             sim.set_forward_speed(f.start.speed_mps);
         }
         let map = MapView::new(&GlobalCostMap::from_track(&track));
         let cfg = f.controller.mppi.clone();
-        let cost = PaperCost::new(map, f.controller.costs.clone(), scenario.objective, cfg.horizon);
-        let sampler = GaussianSampler { steering_std: cfg.steering_std, throttle_std: cfg.throttle_std };
-        let mppi = Mppi::new(cfg, SingleTrack::new(scenario.model.clone()), cost, sampler, derive_seed(f.seed, "controller.mppi"))
-            .map_err(|source| RallyError::Controller { path: scenario.path.clone(), source })?;
+        let cost = PaperCost::new(
+            map,
+            f.controller.costs.clone(),
+            scenario.objective,
+            cfg.horizon,
+        );
+        let sampler = GaussianSampler {
+            steering_std: cfg.steering_std,
+            throttle_std: cfg.throttle_std,
+        };
+        let mppi = Mppi::new(
+            cfg,
+            SingleTrack::new(scenario.model.clone()),
+            cost,
+            sampler,
+            derive_seed(f.seed, "controller.mppi"),
+        )
+        .map_err(|source| RallyError::Controller {
+            path: scenario.path.clone(),
+            source,
+        })?;
         let e = &f.estimation;
-        let estimator = GroundTruthEstimator::new(f.seed, e.position_noise_m, e.heading_noise_rad, e.velocity_noise_mps);
+        let estimator = GroundTruthEstimator::new(
+            f.seed,
+            e.position_noise_m,
+            e.heading_noise_rad,
+            e.velocity_noise_mps,
+        );
         let scorer = LapScorer::new(&track, s0, sign);
-        Ok(ClosedLoop { scenario: scenario.clone(), sim, mppi, estimator, scorer })
+        Ok(ClosedLoop {
+            scenario: scenario.clone(),
+            sim,
+            mppi,
+            estimator,
+            scorer,
+        })
     }
 
     /// Runs to the end; `progress(sim_time_s, laps)` is called about ten times a simulated second.
@@ -169,9 +216,16 @@ impl ClosedLoop {
             // plan
             if plan_rate.fire(now) {
                 if let Some(e) = estimate {
-                    let (u, s) = timer.time(Stage::Plan, || self.mppi.compute(&ModelState::from(&e)));
+                    let (u, s) =
+                        timer.time(Stage::Plan, || self.mppi.compute(&ModelState::from(&e)));
                     stats = s;
-                    commands.push(now, Control { steering: u.steering as f64, throttle: u.throttle as f64 });
+                    commands.push(
+                        now,
+                        Control {
+                            steering: u.steering as f64,
+                            throttle: u.throttle as f64,
+                        },
+                    );
                 }
             }
             // actuate
@@ -192,7 +246,14 @@ impl ClosedLoop {
                     self.scorer.crash(c);
                 }
                 if f.output.trace && trace_rate.fire(t) {
-                    trace.push(trace_row(t, &truth, &applied, estimate.as_ref(), self.scorer.laps(), &stats));
+                    trace.push(trace_row(
+                        t,
+                        &truth,
+                        &applied,
+                        estimate.as_ref(),
+                        self.scorer.laps(),
+                        &stats,
+                    ));
                 }
                 any
             });
@@ -206,14 +267,32 @@ impl ClosedLoop {
                 break Outcome::Completed;
             }
             if t >= limit {
-                break if laps.is_some() { Outcome::TimedOut } else { Outcome::Completed };
+                break if laps.is_some() {
+                    Outcome::TimedOut
+                } else {
+                    Outcome::Completed
+                };
             }
         };
-        RunResult { outcome, scores: self.scorer.scores(), sim_time_s: self.sim.time().as_secs_f64(), wall_s: wall0.elapsed().as_secs_f64(), trace, timer }
+        RunResult {
+            outcome,
+            scores: self.scorer.scores(),
+            sim_time_s: self.sim.time().as_secs_f64(),
+            wall_s: wall0.elapsed().as_secs_f64(),
+            trace,
+            timer,
+        }
     }
 }
 
-fn trace_row(t: SimTime, truth: &TrueState, applied: &Control, estimate: Option<&VehicleState>, lap: usize, stats: &MppiStats) -> TraceRow {
+fn trace_row(
+    t: SimTime,
+    truth: &TrueState,
+    applied: &Control,
+    estimate: Option<&VehicleState>,
+    lap: usize,
+    stats: &MppiStats,
+) -> TraceRow {
     let s = &truth.state;
     let e = estimate.copied().unwrap_or(*s);
     TraceRow {

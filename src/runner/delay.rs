@@ -11,7 +11,10 @@ pub struct DelayLine<T> {
 impl<T> DelayLine<T> {
     /// A delay of `delay_ms` milliseconds.
     pub fn new(delay_ms: f64) -> Self {
-        DelayLine { delay_ns: (delay_ms * 1e6).round() as u64, queue: VecDeque::new() }
+        DelayLine {
+            delay_ns: (delay_ms * 1e6).round() as u64,
+            queue: VecDeque::new(),
+        }
     }
 
     /// Queues `value`, produced at `now`.

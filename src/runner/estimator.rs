@@ -14,7 +14,12 @@ pub struct GroundTruthEstimator {
 impl GroundTruthEstimator {
     /// An estimator with these noise levels; its stream derives from the run's seed.
     pub fn new(seed: u64, position_noise: f64, heading_noise: f64, velocity_noise: f64) -> Self {
-        GroundTruthEstimator { position_noise, heading_noise, velocity_noise, rng: SplitMix64::new(derive_seed(seed, "estimator.ground_truth")) }
+        GroundTruthEstimator {
+            position_noise,
+            heading_noise,
+            velocity_noise,
+            rng: SplitMix64::new(derive_seed(seed, "estimator.ground_truth")),
+        }
     }
 
     /// The estimate for this true state.

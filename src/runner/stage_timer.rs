@@ -39,7 +39,10 @@ impl StageTimer {
 
     /// Mean milliseconds per call of each stage.
     pub fn mean_ms(&self) -> BTreeMap<Stage, f64> {
-        self.totals.iter().map(|(s, (d, n))| (*s, d.as_secs_f64() * 1e3 / (*n).max(1) as f64)).collect()
+        self.totals
+            .iter()
+            .map(|(s, (d, n))| (*s, d.as_secs_f64() * 1e3 / (*n).max(1) as f64))
+            .collect()
     }
 
     /// Calls of each stage.

@@ -71,7 +71,11 @@ pub struct StartFile {
 
 impl Default for StartFile {
     fn default() -> Self {
-        StartFile { offset_m: -2.0, lateral_m: 0.0, speed_mps: 0.0 }
+        StartFile {
+            offset_m: -2.0,
+            lateral_m: 0.0,
+            speed_mps: 0.0,
+        }
     }
 }
 
@@ -94,7 +98,13 @@ pub struct ControllerFile {
 
 impl Default for ControllerFile {
     fn default() -> Self {
-        ControllerFile { rate_hz: 50.0, latency_ms: 0.0, mppi: MppiConfig::default(), costs: CostWeights::default(), model: None }
+        ControllerFile {
+            rate_hz: 50.0,
+            latency_ms: 0.0,
+            mppi: MppiConfig::default(),
+            costs: CostWeights::default(),
+            model: None,
+        }
     }
 }
 
@@ -138,7 +148,14 @@ pub struct EstimationFile {
 
 impl Default for EstimationFile {
     fn default() -> Self {
-        EstimationFile { mode: EstimationMode::GroundTruth, rate_hz: 200.0, latency_ms: 0.0, position_noise_m: 0.0, heading_noise_rad: 0.0, velocity_noise_mps: 0.0 }
+        EstimationFile {
+            mode: EstimationMode::GroundTruth,
+            rate_hz: 200.0,
+            latency_ms: 0.0,
+            position_noise_m: 0.0,
+            heading_noise_rad: 0.0,
+            velocity_noise_mps: 0.0,
+        }
     }
 }
 
@@ -169,6 +186,11 @@ pub struct OutputFile {
 
 impl Default for OutputFile {
     fn default() -> Self {
-        OutputFile { dir: PathBuf::from("results"), trace: true, trace_hz: 50.0, plot: true }
+        OutputFile {
+            dir: PathBuf::from("results"),
+            trace: true,
+            trace_hz: 50.0,
+            plot: true,
+        }
     }
 }

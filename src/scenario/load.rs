@@ -41,13 +41,17 @@ impl Scenario {
 
     /// Parses a scenario from YAML text; `path` locates relative files and names errors.
     pub fn from_yaml_str(text: &str, path: &Path) -> Result<Scenario, RallyError> {
-        let file: ScenarioFile = serde_yaml::from_str(text).map_err(|e| RallyError::yaml(path, &e))?;
+        let file: ScenarioFile =
+            serde_yaml::from_str(text).map_err(|e| RallyError::yaml(path, &e))?;
         let base = path.parent().unwrap_or(Path::new("."));
         let invalid = |field: &str, msg: String| RallyError::invalid(path, text, field, msg);
 
         let track_path = base.join(&file.track);
         if !track_path.exists() {
-            return Err(invalid("track", format!("the track file {} does not exist", track_path.display())));
+            return Err(invalid(
+                "track",
+                format!("the track file {} does not exist", track_path.display()),
+            ));
         }
         let track = Arc::new(Track::load(&track_path)?);
         let direction = file.direction.unwrap_or(track.spec().nominal_direction);
@@ -55,52 +59,127 @@ impl Scenario {
             return Err(invalid("laps", "must be at least 1".into()));
         }
         let duration_s = match (file.duration_s, file.laps) {
-            (Some(d), _) if !(d > 0.0 && d.is_finite()) => return Err(invalid("duration_s", format!("must be positive, got {d}"))),
+            (Some(d), _) if !(d > 0.0 && d.is_finite()) => {
+                return Err(invalid("duration_s", format!("must be positive, got {d}")))
+            }
             (Some(d), _) => d,
             (None, Some(l)) => (60.0 * l as f64).max(30.0),
-            (None, None) => return Err(invalid("laps", "give `laps`, `duration_s` or both".into())),
+            (None, None) => {
+                return Err(invalid("laps", "give `laps`, `duration_s` or both".into()))
+            }
         };
-        let positive = |field: &str, v: f64| if v > 0.0 && v.is_finite() { Ok(()) } else { Err(invalid(field, format!("must be positive, got {v}"))) };
-        let not_negative = |field: &str, v: f64| if v >= 0.0 && v.is_finite() { Ok(()) } else { Err(invalid(field, format!("must not be negative, got {v}"))) };
+        let positive = |field: &str, v: f64| {
+            if v > 0.0 && v.is_finite() {
+                Ok(())
+            } else {
+                Err(invalid(field, format!("must be positive, got {v}")))
+            }
+        };
+        let not_negative = |field: &str, v: f64| {
+            if v >= 0.0 && v.is_finite() {
+                Ok(())
+            } else {
+                Err(invalid(field, format!("must not be negative, got {v}")))
+            }
+        };
         positive("controller.rate_hz", file.controller.rate_hz)?;
         not_negative("controller.latency_ms", file.controller.latency_ms)?;
         positive("estimation.rate_hz", file.estimation.rate_hz)?;
         not_negative("estimation.latency_ms", file.estimation.latency_ms)?;
-        not_negative("estimation.position_noise_m", file.estimation.position_noise_m)?;
-        not_negative("estimation.heading_noise_rad", file.estimation.heading_noise_rad)?;
-        not_negative("estimation.velocity_noise_mps", file.estimation.velocity_noise_mps)?;
+        not_negative(
+            "estimation.position_noise_m",
+            file.estimation.position_noise_m,
+        )?;
+        not_negative(
+            "estimation.heading_noise_rad",
+            file.estimation.heading_noise_rad,
+        )?;
+        not_negative(
+            "estimation.velocity_noise_mps",
+            file.estimation.velocity_noise_mps,
+        )?;
         positive("output.trace_hz", file.output.trace_hz)?;
         not_negative("start.speed_mps", file.start.speed_mps)?;
         if file.start.lateral_m.abs() > track.centreline().min_width() / 2.0 {
-            return Err(invalid("start.lateral_m", format!("{} m puts the car off the track", file.start.lateral_m)));
+            return Err(invalid(
+                "start.lateral_m",
+                format!("{} m puts the car off the track", file.start.lateral_m),
+            ));
         }
         let physics_hz = file.sim.physics_hz;
-        for (field, hz) in [("controller.rate_hz", file.controller.rate_hz), ("estimation.rate_hz", file.estimation.rate_hz), ("output.trace_hz", file.output.trace_hz)] {
+        for (field, hz) in [
+            ("controller.rate_hz", file.controller.rate_hz),
+            ("estimation.rate_hz", file.estimation.rate_hz),
+            ("output.trace_hz", file.output.trace_hz),
+        ] {
             if hz > physics_hz {
-                return Err(invalid(field, format!("{hz} Hz is faster than the physics rate ({physics_hz} Hz)")));
+                return Err(invalid(
+                    field,
+                    format!("{hz} Hz is faster than the physics rate ({physics_hz} Hz)"),
+                ));
             }
         }
         let objective = match (file.objective.target_speed_mps, file.objective.race) {
             (Some(v), None) if v > 0.0 && v < 40.0 => SpeedObjective::Target(v as f32),
-            (Some(v), None) => return Err(invalid("objective.target_speed_mps", format!("must be in 0..40 m/s, got {v}"))),
+            (Some(v), None) => {
+                return Err(invalid(
+                    "objective.target_speed_mps",
+                    format!("must be in 0..40 m/s, got {v}"),
+                ))
+            }
             (None, Some(v)) if v > 0.0 && v < 60.0 => SpeedObjective::Race(v as f32),
-            (None, Some(v)) => return Err(invalid("objective.race", format!("must be in 0..60 m/s, got {v}"))),
-            _ => return Err(invalid("objective", "give exactly one of `target_speed_mps` or `race`".into())),
+            (None, Some(v)) => {
+                return Err(invalid(
+                    "objective.race",
+                    format!("must be in 0..60 m/s, got {v}"),
+                ))
+            }
+            _ => {
+                return Err(invalid(
+                    "objective",
+                    "give exactly one of `target_speed_mps` or `race`".into(),
+                ))
+            }
         };
         let model = match &file.controller.model {
             Some(m) => {
                 let mp = base.join(m);
                 if !mp.exists() {
-                    return Err(invalid("controller.model", format!("the model file {} does not exist", mp.display())));
+                    return Err(invalid(
+                        "controller.model",
+                        format!("the model file {} does not exist", mp.display()),
+                    ));
                 }
                 ModelFile::load(&mp)?.params
             }
-            None => ModelFile::from_yaml_str(DEFAULT_MODEL, Path::new("vehicles/autorally-single-track.yaml"))?.params,
+            None => {
+                ModelFile::from_yaml_str(
+                    DEFAULT_MODEL,
+                    Path::new("vehicles/autorally-single-track.yaml"),
+                )?
+                .params
+            }
         };
-        let name = file.name.clone().unwrap_or_else(|| path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into()));
+        let name = file.name.clone().unwrap_or_else(|| {
+            path.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "run".into())
+        });
         if name.is_empty() || name.contains(['/', '\\']) || name.starts_with('.') {
-            return Err(invalid("name", format!("`{name}` cannot name a results directory")));
+            return Err(invalid(
+                "name",
+                format!("`{name}` cannot name a results directory"),
+            ));
         }
-        Ok(Scenario { file, path: path.to_owned(), name, track, direction, duration_s, model, objective })
+        Ok(Scenario {
+            file,
+            path: path.to_owned(),
+            name,
+            track,
+            direction,
+            duration_s,
+            model,
+            objective,
+        })
     }
 }

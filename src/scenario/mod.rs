@@ -4,5 +4,8 @@
 mod file;
 mod load;
 
-pub use file::{CrashPolicy, EstimationFile, EstimationMode, ObjectiveFile, OutputFile, ScenarioFile, StartFile, ControllerFile};
+pub use file::{
+    ControllerFile, CrashPolicy, EstimationFile, EstimationMode, ObjectiveFile, OutputFile,
+    ScenarioFile, StartFile,
+};
 pub use load::Scenario;

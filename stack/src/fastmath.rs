@@ -9,8 +9,14 @@ pub fn atan(x: f32) -> f32 {
     let z = if inv { 1.0 / ax } else { ax };
     let z2 = z * z;
     // Minimax polynomial on [0, 1].
-    let p = z * (0.999_866 + z2 * (-0.330_299_5 + z2 * (0.180_141 + z2 * (-0.085_133 + z2 * 0.020_835_1))));
-    let r = if inv { std::f32::consts::FRAC_PI_2 - p } else { p };
+    let p = z
+        * (0.999_866
+            + z2 * (-0.330_299_5 + z2 * (0.180_141 + z2 * (-0.085_133 + z2 * 0.020_835_1))));
+    let r = if inv {
+        std::f32::consts::FRAC_PI_2 - p
+    } else {
+        p
+    };
     r.copysign(x)
 }
 
@@ -20,9 +26,16 @@ pub fn sin(x: f32) -> f32 {
     let x = wrap_pi(x);
     // Fold to [-pi/2, pi/2] using sin(pi - x) = sin(x).
     let h = std::f32::consts::FRAC_PI_2;
-    let x = if x > h { std::f32::consts::PI - x } else if x < -h { -std::f32::consts::PI - x } else { x };
+    let x = if x > h {
+        std::f32::consts::PI - x
+    } else if x < -h {
+        -std::f32::consts::PI - x
+    } else {
+        x
+    };
     let x2 = x * x;
-    x * (1.0 + x2 * (-0.166_666_67 + x2 * (0.008_333_331 + x2 * (-0.000_198_409 + x2 * 2.752_6e-6))))
+    x * (1.0
+        + x2 * (-0.166_666_67 + x2 * (0.008_333_331 + x2 * (-0.000_198_409 + x2 * 2.752_6e-6))))
 }
 
 /// cos(x), via sin.

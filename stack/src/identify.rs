@@ -22,11 +22,23 @@ impl Sample {
     /// The state as a model state.
     pub fn model_state(&self) -> ModelState {
         let s = self.state;
-        ModelState { x: s[0], y: s[1], yaw: s[2], vx: s[3], vy: s[4], yaw_rate: s[5], steer: s[6], roll: 0.0 }
+        ModelState {
+            x: s[0],
+            y: s[1],
+            yaw: s[2],
+            vx: s[3],
+            vy: s[4],
+            yaw_rate: s[5],
+            steer: s[6],
+            roll: 0.0,
+        }
     }
     /// The command.
     pub fn model_control(&self) -> ModelControl {
-        ModelControl { steering: self.control[0], throttle: self.control[1] }
+        ModelControl {
+            steering: self.control[0],
+            throttle: self.control[1],
+        }
     }
 }
 
@@ -44,7 +56,19 @@ pub struct Identified {
 }
 
 /// The parameters identification adjusts (by name), in the order of the search vector.
-const FREE: [&str; 10] = ["mu", "tire_b", "tire_c", "slide_ratio", "drive_force", "no_load_speed", "brake_force", "drag", "yaw_inertia", "steer_rate"];
+const FREE: [&str; 11] = [
+    "mu",
+    "tire_b",
+    "tire_c",
+    "slide_ratio",
+    "spin_slip",
+    "drive_force",
+    "no_load_speed",
+    "brake_force",
+    "drag",
+    "yaw_inertia",
+    "steer_rate",
+];
 
 fn get(p: &SingleTrackParams, name: &str) -> f32 {
     match name {
@@ -52,6 +76,7 @@ fn get(p: &SingleTrackParams, name: &str) -> f32 {
         "tire_b" => p.tire_b,
         "tire_c" => p.tire_c,
         "slide_ratio" => p.slide_ratio,
+        "spin_slip" => p.spin_slip,
         "drive_force" => p.drive_force,
         "no_load_speed" => p.no_load_speed,
         "brake_force" => p.brake_force,
@@ -68,6 +93,7 @@ fn set(p: &mut SingleTrackParams, name: &str, v: f32) {
         "tire_b" => p.tire_b = v,
         "tire_c" => p.tire_c = v.min(1.95),
         "slide_ratio" => p.slide_ratio = v.min(1.0),
+        "spin_slip" => p.spin_slip = v.min(2.0),
         "drive_force" => p.drive_force = v,
         "no_load_speed" => p.no_load_speed = v,
         "brake_force" => p.brake_force = v,
@@ -79,7 +105,12 @@ fn set(p: &mut SingleTrackParams, name: &str, v: f32) {
 }
 
 /// Multi-step prediction error of `params` on `runs` (each a contiguous log at step `dt`).
-pub fn prediction_error(params: &SingleTrackParams, runs: &[Vec<Sample>], dt: f32, horizon: usize) -> f32 {
+pub fn prediction_error(
+    params: &SingleTrackParams,
+    runs: &[Vec<Sample>],
+    dt: f32,
+    horizon: usize,
+) -> f32 {
     let model = SingleTrack::new(params.clone());
     let (mut sum, mut count) = (0.0f64, 0usize);
     for run in runs {
@@ -94,7 +125,11 @@ pub fn prediction_error(params: &SingleTrackParams, runs: &[Vec<Sample>], dt: f3
             for k in 0..horizon {
                 model.step(&mut x, run[start + k].model_control(), dt);
                 let truth = run[start + k + 1].model_state();
-                let e = [(x.vx - truth.vx), (x.vy - truth.vy), 0.5 * (x.yaw_rate - truth.yaw_rate)];
+                let e = [
+                    (x.vx - truth.vx),
+                    (x.vy - truth.vy),
+                    0.5 * (x.yaw_rate - truth.yaw_rate),
+                ];
                 sum += e.iter().map(|v| (*v as f64) * (*v as f64)).sum::<f64>();
                 count += 1;
             }
@@ -108,7 +143,13 @@ pub fn prediction_error(params: &SingleTrackParams, runs: &[Vec<Sample>], dt: f3
 }
 
 /// Fits the free parameters of `initial` to `runs`.
-pub fn identify(initial: &SingleTrackParams, runs: &[Vec<Sample>], dt: f32, horizon: usize, max_evals: usize) -> Identified {
+pub fn identify(
+    initial: &SingleTrackParams,
+    runs: &[Vec<Sample>],
+    dt: f32,
+    horizon: usize,
+    max_evals: usize,
+) -> Identified {
     let to_params = |v: &[f64]| {
         let mut p = initial.clone();
         for (name, x) in FREE.iter().zip(v) {
@@ -145,8 +186,14 @@ pub fn nelder_mead(f: &dyn Fn(&[f64]) -> f64, x0: &[f64], step: f64, max_evals: 
         if (simplex[n].1 - simplex[0].1).abs() < 1e-7 * (1.0 + simplex[0].1.abs()) {
             break;
         }
-        let centroid: Vec<f64> = (0..n).map(|j| simplex[..n].iter().map(|s| s.0[j]).sum::<f64>() / n as f64).collect();
-        let along = |t: f64| -> Vec<f64> { (0..n).map(|j| centroid[j] + t * (simplex[n].0[j] - centroid[j])).collect() };
+        let centroid: Vec<f64> = (0..n)
+            .map(|j| simplex[..n].iter().map(|s| s.0[j]).sum::<f64>() / n as f64)
+            .collect();
+        let along = |t: f64| -> Vec<f64> {
+            (0..n)
+                .map(|j| centroid[j] + t * (simplex[n].0[j] - centroid[j]))
+                .collect()
+        };
         let xr = along(-1.0);
         let fr = f(&xr);
         evals += 1;
@@ -158,7 +205,11 @@ pub fn nelder_mead(f: &dyn Fn(&[f64]) -> f64, x0: &[f64], step: f64, max_evals: 
         } else if fr < simplex[n - 1].1 {
             simplex[n] = (xr, fr);
         } else {
-            let xc = if fr < simplex[n].1 { along(-0.5) } else { along(0.5) };
+            let xc = if fr < simplex[n].1 {
+                along(-0.5)
+            } else {
+                along(0.5)
+            };
             let fc = f(&xc);
             evals += 1;
             if fc < simplex[n].1.min(fr) {
@@ -183,9 +234,13 @@ mod tests {
 
     #[test]
     fn nelder_mead_finds_a_quadratic_minimum() {
-        let f = |x: &[f64]| (x[0] - 1.0).powi(2) + 10.0 * (x[1] + 2.0).powi(2) + (x[2] - 0.5).powi(2);
+        let f =
+            |x: &[f64]| (x[0] - 1.0).powi(2) + 10.0 * (x[1] + 2.0).powi(2) + (x[2] - 0.5).powi(2);
         let x = nelder_mead(&f, &[0.0, 0.0, 0.0], 0.5, 5000);
-        assert!((x[0] - 1.0).abs() < 1e-3 && (x[1] + 2.0).abs() < 1e-3 && (x[2] - 0.5).abs() < 1e-3, "{x:?}");
+        assert!(
+            (x[0] - 1.0).abs() < 1e-3 && (x[1] + 2.0).abs() < 1e-3 && (x[2] - 0.5).abs() < 1e-3,
+            "{x:?}"
+        );
     }
 
     #[test]
@@ -197,15 +252,29 @@ mod tests {
         truth.yaw_inertia = 1.0;
         let model = SingleTrack::new(truth.clone());
         let mut run = Vec::new();
-        let mut x = ModelState { vx: 2.0, ..Default::default() };
+        let mut x = ModelState {
+            vx: 2.0,
+            ..Default::default()
+        };
         for k in 0..1500 {
             let t = k as f32 * 0.02;
-            let u = ModelControl { steering: (0.7 * t).sin() * 0.8, throttle: 0.4 + 0.5 * (0.31 * t).sin() };
-            run.push(Sample { state: [x.x, x.y, x.yaw, x.vx, x.vy, x.yaw_rate, x.steer], control: [u.steering, u.throttle] });
+            let u = ModelControl {
+                steering: (0.7 * t).sin() * 0.8,
+                throttle: 0.4 + 0.5 * (0.31 * t).sin(),
+            };
+            run.push(Sample {
+                state: [x.x, x.y, x.yaw, x.vx, x.vy, x.yaw_rate, x.steer],
+                control: [u.steering, u.throttle],
+            });
             model.step(&mut x, u, 0.02);
         }
         let found = identify(&SingleTrackParams::nominal(), &[run], 0.02, 10, 3000);
-        assert!(found.rms_after < 0.2 * found.rms_before, "rms {} -> {}", found.rms_before, found.rms_after);
+        assert!(
+            found.rms_after < 0.2 * found.rms_before,
+            "rms {} -> {}",
+            found.rms_before,
+            found.rms_after
+        );
         assert!(found.rms_after < 0.02, "rms after {}", found.rms_after);
     }
 }

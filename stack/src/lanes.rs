@@ -54,7 +54,16 @@ impl LaneState {
     /// Lane `i` as a model state.
     #[inline(always)]
     pub fn get(&self, i: usize) -> ModelState {
-        ModelState { x: self.x[i], y: self.y[i], yaw: self.yaw[i], vx: self.vx[i], vy: self.vy[i], yaw_rate: self.yaw_rate[i], steer: self.steer[i], roll: self.roll[i] }
+        ModelState {
+            x: self.x[i],
+            y: self.y[i],
+            yaw: self.yaw[i],
+            vx: self.vx[i],
+            vy: self.vy[i],
+            yaw_rate: self.yaw_rate[i],
+            steer: self.steer[i],
+            roll: self.roll[i],
+        }
     }
 
     /// Sets lane `i`.
@@ -75,6 +84,9 @@ impl LaneControl {
     /// Lane `i` as a command.
     #[inline(always)]
     pub fn get(&self, i: usize) -> ModelControl {
-        ModelControl { steering: self.steering[i], throttle: self.throttle[i] }
+        ModelControl {
+            steering: self.steering[i],
+            throttle: self.throttle[i],
+        }
     }
 }

@@ -3,7 +3,13 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// The 5-point Savitzky-Golay smoothing filter applied to the control sequence.
-const SAVITZKY_GOLAY: [f32; 5] = [-3.0 / 35.0, 12.0 / 35.0, 17.0 / 35.0, 12.0 / 35.0, -3.0 / 35.0];
+const SAVITZKY_GOLAY: [f32; 5] = [
+    -3.0 / 35.0,
+    12.0 / 35.0,
+    17.0 / 35.0,
+    12.0 / 35.0,
+    -3.0 / 35.0,
+];
 /// Lane groups processed by one task (keeps scheduling overhead small).
 const GROUPS_PER_TASK: usize = 4;
 
@@ -94,13 +100,25 @@ pub struct Mppi<D: Dynamics, C: Cost, S: Sampler> {
 
 impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
     /// A controller; `seed` keys its sampling stream.
-    pub fn new(config: MppiConfig, dynamics: D, cost: C, sampler: S, seed: u64) -> Result<Self, MppiError> {
+    pub fn new(
+        config: MppiConfig,
+        dynamics: D,
+        cost: C,
+        sampler: S,
+        seed: u64,
+    ) -> Result<Self, MppiError> {
         let bad = |field, message: String| Err(MppiError::Config { field, message });
         if config.rollouts == 0 || config.rollouts > 1 << 20 {
-            return bad("rollouts", format!("must be in 1..{}, got {}", 1 << 20, config.rollouts));
+            return bad(
+                "rollouts",
+                format!("must be in 1..{}, got {}", 1 << 20, config.rollouts),
+            );
         }
         if config.horizon < 5 || config.horizon > 10_000 {
-            return bad("horizon", format!("must be in 5..10000, got {}", config.horizon));
+            return bad(
+                "horizon",
+                format!("must be in 5..10000, got {}", config.horizon),
+            );
         }
         if !(config.dt > 0.0 && config.dt <= 0.2) {
             return bad("dt", format!("must be in (0, 0.2] s, got {}", config.dt));
@@ -111,13 +129,19 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
         if !(config.steering_std >= 0.0 && config.throttle_std >= 0.0) {
             return bad("steering_std", "noise must not be negative".into());
         }
-        for (field, l) in [("steering_limits", config.steering_limits), ("throttle_limits", config.throttle_limits)] {
+        for (field, l) in [
+            ("steering_limits", config.steering_limits),
+            ("throttle_limits", config.throttle_limits),
+        ] {
             if !(l[0] < l[1] && l[0] >= -1.0 && l[1] <= 1.0) {
                 return bad(field, format!("need -1 <= min < max <= 1, got {l:?}"));
             }
         }
         if !(0.0..=0.5).contains(&config.min_effective_fraction) {
-            return bad("min_effective_fraction", format!("must be in 0..0.5, got {}", config.min_effective_fraction));
+            return bad(
+                "min_effective_fraction",
+                format!("must be in 0..0.5, got {}", config.min_effective_fraction),
+            );
         }
         if config.iterations == 0 {
             return bad("iterations", "must be at least 1".into());
@@ -125,7 +149,17 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
         // Rollouts run in groups of LANES; the count is padded up and the padding ignored.
         let n = config.rollouts.div_ceil(LANES) * LANES;
         let h = config.horizon;
-        Ok(Mppi { nominal: vec![ModelControl::default(); h], noise: vec![0.0; n * h * 2], costs: vec![0.0; n], config, dynamics, cost, sampler, seed, iteration: 0 })
+        Ok(Mppi {
+            nominal: vec![ModelControl::default(); h],
+            noise: vec![0.0; n * h * 2],
+            costs: vec![0.0; n],
+            config,
+            dynamics,
+            cost,
+            sampler,
+            seed,
+            iteration: 0,
+        })
     }
 
     /// The settings.
@@ -150,7 +184,9 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
 
     /// Forgets the nominal sequence (after a reset of the car).
     pub fn reset(&mut self) {
-        self.nominal.iter_mut().for_each(|u| *u = ModelControl::default());
+        self.nominal
+            .iter_mut()
+            .for_each(|u| *u = ModelControl::default());
     }
 
     /// Runs the optimisation from `state`, returns the command to apply now and shifts the
@@ -192,17 +228,32 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
             .zip(self.costs.par_chunks_mut(LANES * GROUPS_PER_TASK))
             .enumerate()
             .for_each(|(task, (noise, costs))| {
-                for (g, (eps, out)) in noise.chunks_mut(2 * h * LANES).zip(costs.chunks_mut(LANES)).enumerate() {
+                for (g, (eps, out)) in noise
+                    .chunks_mut(2 * h * LANES)
+                    .zip(costs.chunks_mut(LANES))
+                    .enumerate()
+                {
                     job.run_group((task * GROUPS_PER_TASK + g) * LANES, eps, out);
                 }
             });
         // Padding rollouts (beyond the count asked for) get no weight.
-        self.costs[k_real..].iter_mut().for_each(|c| *c = f32::INFINITY);
+        self.costs[k_real..]
+            .iter_mut()
+            .for_each(|c| *c = f32::INFINITY);
 
         // Weights in a fixed order.
         let min_cost = self.costs.iter().cloned().fold(f32::INFINITY, f32::min);
-        let gamma = effective_gamma(&self.costs[..k_real], min_cost, self.config.gamma, self.config.min_effective_fraction * k_real as f32);
-        let weights: Vec<f32> = self.costs.iter().map(|&c| (-(gamma * (c - min_cost))).exp()).collect();
+        let gamma = effective_gamma(
+            &self.costs[..k_real],
+            min_cost,
+            self.config.gamma,
+            self.config.min_effective_fraction * k_real as f32,
+        );
+        let weights: Vec<f32> = self
+            .costs
+            .iter()
+            .map(|&c| (-(gamma * (c - min_cost))).exp())
+            .collect();
         let norm: f32 = weights.iter().sum();
         let ess = norm * norm / weights.iter().map(|w| w * w).sum::<f32>();
 
@@ -221,7 +272,15 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
                 (ds / norm, dth / norm)
             })
             .collect();
-        let updated: Vec<ModelControl> = self.nominal.iter().zip(&delta).map(|(n, d)| ModelControl { steering: n.steering + d.0, throttle: n.throttle + d.1 }).collect();
+        let updated: Vec<ModelControl> = self
+            .nominal
+            .iter()
+            .zip(&delta)
+            .map(|(n, d)| ModelControl {
+                steering: n.steering + d.0,
+                throttle: n.throttle + d.1,
+            })
+            .collect();
         // Savitzky-Golay smoothing, edges padded with the end values.
         for t in 0..h {
             let mut s = ModelControl::default();
@@ -230,9 +289,16 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
                 s.steering += c * updated[j].steering;
                 s.throttle += c * updated[j].throttle;
             }
-            self.nominal[t] = ModelControl { steering: s.steering.clamp(s_lo, s_hi), throttle: s.throttle.clamp(t_lo, t_hi) };
+            self.nominal[t] = ModelControl {
+                steering: s.steering.clamp(s_lo, s_hi),
+                throttle: s.throttle.clamp(t_lo, t_hi),
+            };
         }
-        MppiStats { min_cost, effective_samples: ess, gamma }
+        MppiStats {
+            min_cost,
+            effective_samples: ess,
+            gamma,
+        }
     }
 }
 
@@ -256,7 +322,9 @@ impl<D: Dynamics, C: Cost, S: Sampler> RolloutJob<'_, D, C, S> {
     fn run_group(&self, first: usize, eps: &mut [f32], costs: &mut [f32]) {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            if std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+            {
                 // SAFETY: the CPU was just checked for the features the function enables.
                 unsafe { self.run_group_avx2(first, eps, costs) };
                 return;
@@ -277,7 +345,8 @@ impl<D: Dynamics, C: Cost, S: Sampler> RolloutJob<'_, D, C, S> {
     fn run_group_portable(&self, first: usize, eps: &mut [f32], costs: &mut [f32]) {
         let h = self.nominal.len();
         for (i, block) in eps.chunks_exact_mut(2 * h).enumerate() {
-            self.sampler.fill(self.seed, self.iteration, first + i, block);
+            self.sampler
+                .fill(self.seed, self.iteration, first + i, block);
         }
         let [s_lo, s_hi] = self.steering_limits;
         let [t_lo, t_hi] = self.throttle_limits;

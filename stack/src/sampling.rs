@@ -19,7 +19,11 @@ pub struct GaussianSampler {
 impl Sampler for GaussianSampler {
     fn fill(&self, seed: u64, iteration: u64, rollout: usize, out: &mut [f32]) {
         let key = SplitMix64::mix(seed ^ SplitMix64::mix(iteration.wrapping_add(1)))
-            ^ SplitMix64::mix((rollout as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15).wrapping_add(7));
+            ^ SplitMix64::mix(
+                (rollout as u64)
+                    .wrapping_mul(0x9e37_79b9_7f4a_7c15)
+                    .wrapping_add(7),
+            );
         let mut g = SplitMix64::new(key);
         for pair in out.chunks_exact_mut(2) {
             pair[0] = irwin_hall_normal(g.next_u64()) * self.steering_std;
@@ -45,7 +49,10 @@ mod tests {
 
     #[test]
     fn noise_has_the_requested_spread_and_depends_only_on_its_key() {
-        let s = GaussianSampler { steering_std: 0.3, throttle_std: 0.5 };
+        let s = GaussianSampler {
+            steering_std: 0.3,
+            throttle_std: 0.5,
+        };
         let mut a = vec![0.0f32; 20000];
         s.fill(3, 4, 5, &mut a);
         let mut b = vec![0.0f32; 20000];

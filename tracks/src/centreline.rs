@@ -50,8 +50,13 @@ impl Centreline {
         }
         let length = acc;
         let n = ((length / SAMPLE_SPACING_M).round() as usize).max(16);
-        let (mut xs, mut ys, mut s, mut curvature, mut width) =
-            (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+        let (mut xs, mut ys, mut s, mut curvature, mut width) = (
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+        );
         let mut j = 0;
         for i in 0..n {
             let target = length * i as f64 / n as f64;
@@ -72,7 +77,15 @@ impl Centreline {
         // The polyline's own length differs from the spline's by far less than a millimetre;
         // keep the sample arc lengths as the truth and close the loop at `length`.
         let grid = SegmentGrid::build(&xs, &ys);
-        Centreline { xs, ys, s, curvature, width, length, grid }
+        Centreline {
+            xs,
+            ys,
+            s,
+            curvature,
+            width,
+            length,
+            grid,
+        }
     }
 
     /// Total arc length, metres.
@@ -108,7 +121,10 @@ impl Centreline {
     /// The centreline point at progress `s` (wrapped), metres.
     pub fn point_at(&self, s: f64) -> [f64; 2] {
         let (i, j, f) = self.locate(s);
-        [self.xs[i] + f * (self.xs[j] - self.xs[i]), self.ys[i] + f * (self.ys[j] - self.ys[i])]
+        [
+            self.xs[i] + f * (self.xs[j] - self.xs[i]),
+            self.ys[i] + f * (self.ys[j] - self.ys[i]),
+        ]
     }
 
     /// Unit tangent (forward direction) at progress `s`.
@@ -257,7 +273,12 @@ impl SegmentGrid {
         let max_y = ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         let nx = (((max_x - min_x) / GRID_CELL_M).ceil() as usize).max(1);
         let ny = (((max_y - min_y) / GRID_CELL_M).ceil() as usize).max(1);
-        let mut grid = SegmentGrid { bounds: [min_x, min_y, max_x, max_y], nx, ny, cells: vec![Vec::new(); nx * ny] };
+        let mut grid = SegmentGrid {
+            bounds: [min_x, min_y, max_x, max_y],
+            nx,
+            ny,
+            cells: vec![Vec::new(); nx * ny],
+        };
         for i in 0..n {
             let j = (i + 1) % n;
             let (c0, r0) = grid.cell_of([xs[i].min(xs[j]), ys[i].min(ys[j])]);
@@ -272,8 +293,12 @@ impl SegmentGrid {
     }
 
     fn cell_of(&self, p: [f64; 2]) -> (usize, usize) {
-        let c = ((p[0] - self.bounds[0]) / GRID_CELL_M).floor().clamp(0.0, (self.nx - 1) as f64) as usize;
-        let r = ((p[1] - self.bounds[1]) / GRID_CELL_M).floor().clamp(0.0, (self.ny - 1) as f64) as usize;
+        let c = ((p[0] - self.bounds[0]) / GRID_CELL_M)
+            .floor()
+            .clamp(0.0, (self.nx - 1) as f64) as usize;
+        let r = ((p[1] - self.bounds[1]) / GRID_CELL_M)
+            .floor()
+            .clamp(0.0, (self.ny - 1) as f64) as usize;
         (c, r)
     }
 
@@ -295,7 +320,8 @@ impl SegmentGrid {
             for r in rlo..=rhi {
                 for c in clo..=chi {
                     let on_ring = r == rlo || r == rhi || c == clo || c == chi;
-                    if !on_ring || r < 0 || c < 0 || r >= self.ny as isize || c >= self.nx as isize {
+                    if !on_ring || r < 0 || c < 0 || r >= self.ny as isize || c >= self.nx as isize
+                    {
                         continue;
                     }
                     for &seg in &self.cells[r as usize * self.nx + c as usize] {
@@ -332,6 +358,9 @@ impl SegmentGrid {
     }
 
     fn within(&self, p: [f64; 2], radius: f64) -> Vec<usize> {
-        self.candidates([p[0] - radius, p[1] - radius], [p[0] + radius, p[1] + radius])
+        self.candidates(
+            [p[0] - radius, p[1] - radius],
+            [p[0] + radius, p[1] + radius],
+        )
     }
 }

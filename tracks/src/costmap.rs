@@ -39,25 +39,42 @@ impl GlobalCostMap {
         let mut data = vec![0f32; width * height];
         for r in 0..height {
             for c in 0..width {
-                let p = [origin_x + c as f64 / px_per_m, origin_y + r as f64 / px_per_m];
+                let p = [
+                    origin_x + c as f64 / px_per_m,
+                    origin_y + r as f64 / px_per_m,
+                ];
                 data[r * width + c] = track_cost(track, p) as f32;
             }
         }
-        GlobalCostMap { origin_x, origin_y, px_per_m, width, height, data }
+        GlobalCostMap {
+            origin_x,
+            origin_y,
+            px_per_m,
+            width,
+            height,
+            data,
+        }
     }
 
     /// The cost at map point (x, y), bilinear between pixel centres; 1 outside the raster.
     pub fn value(&self, x: f64, y: f64) -> f64 {
         let fx = (x - self.origin_x) * self.px_per_m;
         let fy = (y - self.origin_y) * self.px_per_m;
-        if !(fx >= 0.0 && fy >= 0.0 && fx < (self.width - 1) as f64 && fy < (self.height - 1) as f64) {
+        if !(fx >= 0.0
+            && fy >= 0.0
+            && fx < (self.width - 1) as f64
+            && fy < (self.height - 1) as f64)
+        {
             return 1.0;
         }
         let (c, r) = (fx.floor() as usize, fy.floor() as usize);
         let (tx, ty) = (fx - c as f64, fy - r as f64);
         let i = r * self.width + c;
         let (v00, v10) = (self.data[i] as f64, self.data[i + 1] as f64);
-        let (v01, v11) = (self.data[i + self.width] as f64, self.data[i + self.width + 1] as f64);
+        let (v01, v11) = (
+            self.data[i + self.width] as f64,
+            self.data[i + self.width + 1] as f64,
+        );
         (v00 * (1.0 - tx) + v10 * tx) * (1.0 - ty) + (v01 * (1.0 - tx) + v11 * tx) * ty
     }
 
@@ -105,9 +122,17 @@ pub struct LocalMapSpec {
 impl LocalMapSpec {
     /// The small map of the paper's "S" networks and of the particle filter: 40 x 56 at 8 px/m
     /// (5 m wide, 7 m ahead).
-    pub const SMALL: LocalMapSpec = LocalMapSpec { cols: 40, rows: 56, px_per_m: 8.0 };
+    pub const SMALL: LocalMapSpec = LocalMapSpec {
+        cols: 40,
+        rows: 56,
+        px_per_m: 8.0,
+    };
     /// The paper's large map: 160 x 128 at 15 px/m (10.7 m wide, 8.5 m ahead).
-    pub const LARGE: LocalMapSpec = LocalMapSpec { cols: 160, rows: 128, px_per_m: 15.0 };
+    pub const LARGE: LocalMapSpec = LocalMapSpec {
+        cols: 160,
+        rows: 128,
+        px_per_m: 15.0,
+    };
 
     /// Offset of the centre of pixel (row, col) from the vehicle: (forward, left), metres.
     pub fn pixel_offset(&self, row: usize, col: usize) -> (f64, f64) {

@@ -40,7 +40,14 @@ impl ProgressTracker {
     /// Starts at progress `s0` on a track of `length`, driving with `sign` (+1 follows the
     /// control points). Steps longer than `max_step` metres are rejected.
     pub fn new(length: f64, s0: f64, sign: f64, max_step: f64) -> Self {
-        ProgressTracker { length, sign, max_step, last_s: s0, progress: 0.0, rejected_jumps: 0 }
+        ProgressTracker {
+            length,
+            sign,
+            max_step,
+            last_s: s0,
+            progress: 0.0,
+            rejected_jumps: 0,
+        }
     }
 
     /// Feeds the next projection's `s`; returns the signed progress made (0 for a rejected jump).

@@ -32,7 +32,11 @@ impl PeriodicSpline {
             second.push(solve_periodic_second_derivatives(&h, &y));
             values.push(y);
         }
-        PeriodicSpline { knots, values, second }
+        PeriodicSpline {
+            knots,
+            values,
+            second,
+        }
     }
 
     /// The parameter period (total chord length).
@@ -54,7 +58,8 @@ impl PeriodicSpline {
         let (y0, y1) = (self.values[d][i], self.values[d][(i + 1) % n]);
         let (m0, m1) = (self.second[d][i], self.second[d][(i + 1) % n]);
         let v = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
-        let dv = (y1 - y0) / h - (3.0 * a * a - 1.0) / 6.0 * h * m0 + (3.0 * b * b - 1.0) / 6.0 * h * m1;
+        let dv =
+            (y1 - y0) / h - (3.0 * a * a - 1.0) / 6.0 * h * m0 + (3.0 * b * b - 1.0) / 6.0 * h * m1;
         let ddv = a * m0 + b * m1;
         (v, dv, ddv)
     }
@@ -133,7 +138,10 @@ mod tests {
             let (_, d0, dd0) = s.eval(0, t - e);
             let (_, d1, dd1) = s.eval(0, t + e);
             assert!((d0 - d1).abs() < 1e-5, "first derivative jumps at knot {i}");
-            assert!((dd0 - dd1).abs() < 1e-4, "second derivative jumps at knot {i}");
+            assert!(
+                (dd0 - dd1).abs() < 1e-4,
+                "second derivative jumps at knot {i}"
+            );
         }
     }
 }

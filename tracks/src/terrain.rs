@@ -22,7 +22,12 @@ impl Terrain {
                     let dir = rng() * std::f64::consts::TAU;
                     let wl = spec.wavelength * (0.6 + 0.8 * rng());
                     let k = std::f64::consts::TAU / wl;
-                    [k * dir.cos(), k * dir.sin(), rng() * std::f64::consts::TAU, spec.amplitude / WAVES as f64]
+                    [
+                        k * dir.cos(),
+                        k * dir.sin(),
+                        rng() * std::f64::consts::TAU,
+                        spec.amplitude / WAVES as f64,
+                    ]
                 })
                 .collect()
         };

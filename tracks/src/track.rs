@@ -18,7 +18,10 @@ impl Track {
     /// Loads and validates a track file.
     pub fn load(path: impl AsRef<Path>) -> Result<Track, TrackError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| TrackError::Io { path: path.to_owned(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| TrackError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
         Track::from_yaml_str(&text, path)
     }
 
@@ -26,8 +29,16 @@ impl Track {
     pub fn from_yaml_str(text: &str, path: impl AsRef<Path>) -> Result<Track, TrackError> {
         let path = path.as_ref().to_owned();
         let file: TrackFile = serde_yaml::from_str(text).map_err(|e| {
-            let (line, column) = e.location().map(|l| (l.line(), l.column())).unwrap_or((1, 1));
-            TrackError::Syntax { path: path.clone(), line, column, message: e.to_string() }
+            let (line, column) = e
+                .location()
+                .map(|l| (l.line(), l.column()))
+                .unwrap_or((1, 1));
+            TrackError::Syntax {
+                path: path.clone(),
+                line,
+                column,
+                message: e.to_string(),
+            }
         })?;
         Track::from_file(file, &path, text)
     }
@@ -37,51 +48,106 @@ impl Track {
     pub fn from_file(file: TrackFile, path: &Path, text: &str) -> Result<Track, TrackError> {
         let invalid = |field: &str, message: String| {
             let (line, column) = yaml::locate(text, field);
-            TrackError::Invalid { path: path.to_owned(), line, column, field: field.to_owned(), message }
+            TrackError::Invalid {
+                path: path.to_owned(),
+                line,
+                column,
+                field: field.to_owned(),
+                message,
+            }
         };
         if file.centreline.len() < 4 {
-            return Err(invalid("centreline", format!("needs at least 4 control points, has {}", file.centreline.len())));
+            return Err(invalid(
+                "centreline",
+                format!(
+                    "needs at least 4 control points, has {}",
+                    file.centreline.len()
+                ),
+            ));
         }
         if !(file.width.is_finite() && file.width >= CAR_WIDTH_M * 2.0) {
-            return Err(invalid("width", format!("{} m is narrower than twice the car's width ({} m)", file.width, CAR_WIDTH_M * 2.0)));
+            return Err(invalid(
+                "width",
+                format!(
+                    "{} m is narrower than twice the car's width ({} m)",
+                    file.width,
+                    CAR_WIDTH_M * 2.0
+                ),
+            ));
         }
         let mut points = Vec::with_capacity(file.centreline.len());
         for (i, p) in file.centreline.iter().enumerate() {
             let field = format!("centreline[{i}]");
             if p.len() != 2 && p.len() != 3 {
-                return Err(invalid(&field, format!("a control point is [x, y] or [x, y, width], got {} numbers", p.len())));
+                return Err(invalid(
+                    &field,
+                    format!(
+                        "a control point is [x, y] or [x, y, width], got {} numbers",
+                        p.len()
+                    ),
+                ));
             }
             if p.iter().any(|v| !v.is_finite()) {
                 return Err(invalid(&field, "values must be finite numbers".into()));
             }
             let w = p.get(2).copied().unwrap_or(file.width);
             if w < CAR_WIDTH_M * 2.0 {
-                return Err(invalid(&field, format!("width {w} m is narrower than twice the car's width ({} m)", CAR_WIDTH_M * 2.0)));
+                return Err(invalid(
+                    &field,
+                    format!(
+                        "width {w} m is narrower than twice the car's width ({} m)",
+                        CAR_WIDTH_M * 2.0
+                    ),
+                ));
             }
             let prev = points.last().or(None::<&Vec<f64>>);
             if let Some(q) = prev {
                 if (q[0] - p[0]).hypot(q[1] - p[1]) < 1e-3 {
-                    return Err(invalid(&field, "coincides with the previous control point".into()));
+                    return Err(invalid(
+                        &field,
+                        "coincides with the previous control point".into(),
+                    ));
                 }
             }
             points.push(vec![p[0], p[1], w]);
         }
         if !(file.friction.is_finite() && file.friction > 0.0) {
-            return Err(invalid("friction", format!("must be positive, got {}", file.friction)));
+            return Err(invalid(
+                "friction",
+                format!("must be positive, got {}", file.friction),
+            ));
         }
         for (i, patch) in file.patches.iter().enumerate() {
             if !(patch.friction.is_finite() && patch.friction > 0.0) {
-                return Err(invalid(&format!("patches[{i}].friction"), format!("must be positive, got {}", patch.friction)));
+                return Err(invalid(
+                    &format!("patches[{i}].friction"),
+                    format!("must be positive, got {}", patch.friction),
+                ));
             }
         }
-        if !(file.barrier.height > 0.0 && file.barrier.offset >= 0.0 && file.barrier.thickness > 0.0) {
-            return Err(invalid("barrier", "height and thickness must be positive and offset not negative".into()));
+        if !(file.barrier.height > 0.0
+            && file.barrier.offset >= 0.0
+            && file.barrier.thickness > 0.0)
+        {
+            return Err(invalid(
+                "barrier",
+                "height and thickness must be positive and offset not negative".into(),
+            ));
         }
         if !(file.map_px_per_m >= 1.0 && file.map_px_per_m <= 100.0) {
-            return Err(invalid("map_px_per_m", format!("must be between 1 and 100, got {}", file.map_px_per_m)));
+            return Err(invalid(
+                "map_px_per_m",
+                format!("must be between 1 and 100, got {}", file.map_px_per_m),
+            ));
         }
-        if !(file.terrain.amplitude >= 0.0 && file.terrain.amplitude <= 0.5 && file.terrain.wavelength > 1.0) {
-            return Err(invalid("terrain", "amplitude must be in 0..0.5 m and wavelength above 1 m".into()));
+        if !(file.terrain.amplitude >= 0.0
+            && file.terrain.amplitude <= 0.5
+            && file.terrain.wavelength > 1.0)
+        {
+            return Err(invalid(
+                "terrain",
+                "amplitude must be in 0..0.5 m and wavelength above 1 m".into(),
+            ));
         }
 
         let centreline = Centreline::from_control_points(&points);
@@ -101,7 +167,9 @@ impl Track {
                 format!("the centreline crosses itself near s = {s1:.1} m and s = {s2:.1} m (near control points {} and {})", nearest_point(s1), nearest_point(s2)),
             ));
         }
-        if let Some(s) = centreline.edge_overlap(2.0 * (file.barrier.offset + file.barrier.thickness)) {
+        if let Some(s) =
+            centreline.edge_overlap(2.0 * (file.barrier.offset + file.barrier.thickness))
+        {
             return Err(invalid(
                 &format!("centreline[{}]", nearest_point(s)),
                 format!("the track overlaps another part of itself near s = {s:.1} m (edges and barriers need room)"),
@@ -110,9 +178,19 @@ impl Track {
         if !file.start.s.is_finite() {
             return Err(invalid("start.s", "must be a finite number".into()));
         }
-        let orientation = if signed_area(&centreline) > 0.0 { Direction::CounterClockwise } else { Direction::Clockwise };
+        let orientation = if signed_area(&centreline) > 0.0 {
+            Direction::CounterClockwise
+        } else {
+            Direction::Clockwise
+        };
         let terrain = Terrain::new(&file.terrain);
-        Ok(Track { file, path: path.to_owned(), centreline, terrain, orientation })
+        Ok(Track {
+            file,
+            path: path.to_owned(),
+            centreline,
+            terrain,
+            orientation,
+        })
     }
 
     /// The file this track was loaded from.
@@ -164,8 +242,15 @@ impl Track {
         let len = self.centreline.length();
         let s = self.centreline.wrap(s);
         for patch in &self.file.patches {
-            let (a, b) = (self.centreline.wrap(patch.from_s), self.centreline.wrap(patch.to_s));
-            let inside = if a <= b { s >= a && s < b } else { s >= a || s < b };
+            let (a, b) = (
+                self.centreline.wrap(patch.from_s),
+                self.centreline.wrap(patch.to_s),
+            );
+            let inside = if a <= b {
+                s >= a && s < b
+            } else {
+                s >= a || s < b
+            };
             if inside && (patch.to_s - patch.from_s).abs() < len {
                 return patch.friction;
             }

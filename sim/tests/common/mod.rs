@@ -18,7 +18,11 @@ pub fn circle_track(radius: f64, width: f64) -> Arc<Track> {
         width,
         friction: 0.9,
         patches: vec![],
-        barrier: BarrierSpec { height: 0.5, offset: 0.3, thickness: 0.2 },
+        barrier: BarrierSpec {
+            height: 0.5,
+            offset: 0.3,
+            thickness: 0.2,
+        },
         start: StartSpec { s: 0.0 },
         nominal_direction: Direction::CounterClockwise,
         terrain: TerrainSpec::default(),

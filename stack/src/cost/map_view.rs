@@ -19,7 +19,8 @@ impl MapView {
         let (w, h) = (map.width + 2, map.height + 2);
         let mut data = vec![1.0f32; w * h];
         for r in 0..map.height {
-            data[(r + 1) * w + 1..(r + 1) * w + 1 + map.width].copy_from_slice(&map.data[r * map.width..(r + 1) * map.width]);
+            data[(r + 1) * w + 1..(r + 1) * w + 1 + map.width]
+                .copy_from_slice(&map.data[r * map.width..(r + 1) * map.width]);
         }
         MapView {
             origin_x: map.origin_x as f32 - 1.0 / map.px_per_m as f32,

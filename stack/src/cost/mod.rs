@@ -15,7 +15,13 @@ pub trait Cost: Sync {
 
     /// Adds the running cost of `LANES` states to `totals`. Must equal `running` lane by lane.
     #[inline(always)]
-    fn running_lanes(&self, states: &LaneState, u: &LaneControl, t: usize, totals: &mut [f32; LANES]) {
+    fn running_lanes(
+        &self,
+        states: &LaneState,
+        u: &LaneControl,
+        t: usize,
+        totals: &mut [f32; LANES],
+    ) {
         for (i, total) in totals.iter_mut().enumerate() {
             *total += self.running(&states.get(i), u.get(i), t);
         }

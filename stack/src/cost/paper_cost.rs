@@ -65,8 +65,15 @@ pub struct PaperCost {
 impl PaperCost {
     /// A cost on `map` with `weights`, for `horizon` steps.
     pub fn new(map: MapView, weights: CostWeights, speed: SpeedObjective, horizon: usize) -> Self {
-        let discount = (0..horizon).map(|t| weights.crash_discount.powi(t as i32)).collect();
-        PaperCost { map, weights, speed, discount }
+        let discount = (0..horizon)
+            .map(|t| weights.crash_discount.powi(t as i32))
+            .collect();
+        PaperCost {
+            map,
+            weights,
+            speed,
+            discount,
+        }
     }
 
     /// The speed objective in force.
@@ -100,8 +107,14 @@ impl Cost for PaperCost {
             SpeedObjective::Race(v) => (s.vx - v).abs(),
         };
         let beta = -fastmath::atan(s.vy / s.vx.abs().max(0.1));
-        let crashed = track > w.track_crash_threshold || beta.abs() > w.slip_crash_threshold || s.roll.abs() > w.roll_crash_threshold;
-        let crash = if crashed { self.discount[t.min(self.discount.len() - 1)] } else { 0.0 };
+        let crashed = track > w.track_crash_threshold
+            || beta.abs() > w.slip_crash_threshold
+            || s.roll.abs() > w.roll_crash_threshold;
+        let crash = if crashed {
+            self.discount[t.min(self.discount.len() - 1)]
+        } else {
+            0.0
+        };
         w.track * track + w.speed * speed + w.crash * crash + w.slip * beta * beta
     }
 }

@@ -30,6 +30,9 @@ pub struct SingleTrackParams {
     pub tire_c: f32,
     /// Force of a spinning or locked tyre as a share of its peak (friction falls past the peak).
     pub slide_ratio: f32,
+    /// Slip ratio of a spinning or locked wheel: sets how its sliding force splits between
+    /// the longitudinal and lateral directions.
+    pub spin_slip: f32,
     /// Drive force at standstill and full throttle, N.
     pub drive_force: f32,
     /// Speed at which the drive force falls to zero, m/s.
@@ -61,6 +64,7 @@ impl SingleTrackParams {
             tire_b: 10.0,
             tire_c: 1.5,
             slide_ratio: 0.8,
+            spin_slip: 0.3,
             drive_force: 300.0,
             no_load_speed: 28.0,
             brake_force: 200.0,
@@ -115,10 +119,8 @@ impl SingleTrack {
         // Friction circle: longitudinal force uses up the tyre's lateral capacity. A demand above
         // the peak spins (or locks) the wheel: the tyre then slides at a lower force and has no
         // lateral grip left, which is what power oversteer is.
-        let (fx_r, lat_r) = self.friction_circle(fx_r, cap_r);
-        let (fx_f, lat_f) = self.friction_circle(fx_f, cap_f);
-        let fy_f = -lat_f * shape(alpha_f);
-        let fy_r = -lat_r * shape(alpha_r);
+        let (fx_r, fy_r) = self.tyre(fx_r, cap_r, alpha_r, shape(alpha_r));
+        let (fx_f, fy_f) = self.tyre(fx_f, cap_f, alpha_f, shape(alpha_f));
         let (sd, cd) = (fastmath::sin(delta), fastmath::cos(delta));
         let drag = p.drag * s.vx * s.vx.abs();
         let ax = (fx_r + fx_f * cd - fy_f * sd - drag) / p.mass + s.vy * s.yaw_rate;
@@ -129,14 +131,34 @@ impl SingleTrack {
 }
 
 impl SingleTrack {
-    /// Longitudinal force delivered and lateral capacity left for a demanded force `fx` on a
-    /// tyre whose peak force is `cap`.
+    /// Longitudinal and lateral force of a tyre with peak force `cap`, slip angle `alpha`
+    /// (`shape` = the magic formula at it) and a demanded longitudinal force `fx`.
+    ///
+    /// Within the peak the friction circle holds: the longitudinal force is delivered and the
+    /// rest of the circle is available laterally. A demand above the peak spins (or locks) the
+    /// wheel: the tyre slides at `slide_ratio` of its peak, the force pointing along the slip
+    /// vector (`spin_slip`, tan alpha), as in the combined-slip model, which is what lets the rear
+    /// step out under power without losing all its side force.
     #[inline(always)]
-    fn friction_circle(&self, fx: f32, cap: f32) -> (f32, f32) {
+    fn tyre(&self, fx: f32, cap: f32, alpha: f32, shape: f32) -> (f32, f32) {
+        // Both cases computed, then selected: a branch here would keep the lanes scalar.
+        let lateral_cap = (cap * cap - fx * fx).max(0.0).sqrt();
+        let f = cap * self.p.slide_ratio;
+        let k = self.p.spin_slip;
+        let t = alpha; // tan(alpha) ~ alpha over the slip angles that matter here
+        let inv = 1.0 / (k * k + t * t).sqrt();
         let sliding = fx.abs() > cap;
-        let delivered = if sliding { (cap * self.p.slide_ratio).copysign(fx) } else { fx };
-        let lateral = if sliding { 0.0 } else { (cap * cap - fx * fx).max(0.0).sqrt() };
-        (delivered, lateral)
+        let long = if sliding {
+            (f * k * inv).copysign(fx)
+        } else {
+            fx
+        };
+        let lat = if sliding {
+            -f * t * inv
+        } else {
+            -lateral_cap * shape
+        };
+        (long, lat)
     }
 
     /// One explicit Euler substep of `h` seconds.
@@ -189,15 +211,36 @@ mod tests {
         let m = SingleTrack::new(SingleTrackParams::nominal());
         let mut s = ModelState::default();
         for _ in 0..100 {
-            m.step(&mut s, ModelControl { steering: 0.0, throttle: 1.0 }, 0.02);
+            m.step(
+                &mut s,
+                ModelControl {
+                    steering: 0.0,
+                    throttle: 1.0,
+                },
+                0.02,
+            );
         }
         assert!(s.vx > 5.0 && s.vx < 20.0, "vx after 2 s: {}", s.vx);
         assert!(s.y.abs() < 1e-4 && s.yaw.abs() < 1e-5);
-        let mut s = ModelState { vx: 5.0, ..Default::default() };
+        let mut s = ModelState {
+            vx: 5.0,
+            ..Default::default()
+        };
         for _ in 0..50 {
-            m.step(&mut s, ModelControl { steering: 0.5, throttle: 0.2 }, 0.02);
+            m.step(
+                &mut s,
+                ModelControl {
+                    steering: 0.5,
+                    throttle: 0.2,
+                },
+                0.02,
+            );
         }
-        assert!(s.yaw_rate > 0.5, "a left command turns left: {}", s.yaw_rate);
+        assert!(
+            s.yaw_rate > 0.5,
+            "a left command turns left: {}",
+            s.yaw_rate
+        );
         // Lateral acceleration is bounded by mu * g.
         assert!(s.vx * s.yaw_rate < 0.9 * 9.81 * 1.15);
     }
