@@ -6,9 +6,11 @@
 
 pub mod error;
 pub mod identify;
+pub mod perception;
 pub mod report;
 pub mod runner;
 pub mod scenario;
 pub mod scoring;
+pub mod scoring_errors;
 
 pub use error::RallyError;

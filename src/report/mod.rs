@@ -6,7 +6,7 @@ mod picture;
 mod summary;
 
 pub use atomic::write_atomic;
-pub use picture::{draw_track, draw_trajectory, Canvas};
+pub use picture::{draw_error_plot, draw_track, draw_trajectory, Canvas};
 pub use summary::{Compute, Summary};
 
 use crate::runner::RunResult;
@@ -43,6 +43,10 @@ pub fn write_run(
     if out.plot {
         let path = dir.join("trajectory.png");
         let img = draw_trajectory(&scenario.track, &result.trace, summary);
+        write_atomic(&path, &img.png_bytes())?;
+        written.push(path);
+        let path = dir.join("position_error.png");
+        let img = draw_error_plot(scenario.track.centreline().length(), &result.errors.samples);
         write_atomic(&path, &img.png_bytes())?;
         written.push(path);
     }

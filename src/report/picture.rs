@@ -197,3 +197,50 @@ pub fn draw_trajectory(track: &Track, trace: &[TraceRow], summary: &Summary) -> 
     }
     canvas
 }
+
+/// Position error against track progress, one colour per pass of the track (lap), as in the
+/// paper's error plots. Scale: the frame spans the track's length left to right with a vertical
+/// grid line every 10 m, and 0 to the larger of 2 m and the largest error bottom to top with a
+/// horizontal grid line every 0.5 m.
+pub fn draw_error_plot(track_length: f64, samples: &[(f64, f64, f64, f64)]) -> Canvas {
+    let (w, h) = (900u32, 300u32);
+    let top = samples.iter().map(|s| s.2).fold(2.0f64, f64::max);
+    let scale_x = w as f64 / track_length;
+    let scale_y = h as f64 / top;
+    let mut canvas = Canvas { image: RgbImage::from_pixel(w, h, Rgb([255, 255, 255])), x0: 0.0, y1: top, scale: 1.0 };
+    let grey = Rgb([215, 215, 215]);
+    let mut gx = 0.0;
+    while gx < track_length {
+        let px = (gx * scale_x) as u32;
+        for py in 0..h {
+            canvas.image.put_pixel(px.min(w - 1), py, grey);
+        }
+        gx += 10.0;
+    }
+    let mut gy = 0.0;
+    while gy < top {
+        let py = h - 1 - ((gy * scale_y) as u32).min(h - 1);
+        for px in 0..w {
+            canvas.image.put_pixel(px, py, grey);
+        }
+        gy += 0.5;
+    }
+    let colours = [Rgb([31, 119, 180]), Rgb([214, 39, 40]), Rgb([44, 160, 44]), Rgb([148, 103, 189]), Rgb([255, 127, 14]), Rgb([23, 190, 207])];
+    let mut pass = 0;
+    for pair in samples.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        if (b.1 - a.1).abs() > track_length / 2.0 {
+            pass += 1; // wrapped past s = 0
+            continue;
+        }
+        let c = colours[pass % colours.len()];
+        let (x0, y0) = (a.1 * scale_x, h as f64 - a.2 * scale_y);
+        let (x1, y1) = (b.1 * scale_x, h as f64 - b.2 * scale_y);
+        let n = ((x1 - x0).abs().max((y1 - y0).abs()).ceil() as usize).max(1);
+        for i in 0..=n {
+            let t = i as f64 / n as f64;
+            canvas.put((x0 + t * (x1 - x0)) as i64, (y0 + t * (y1 - y0)) as i64, c);
+        }
+    }
+    canvas
+}

@@ -1,4 +1,6 @@
 use crate::runner::{Outcome, RunResult, Stage};
+use crate::scenario::EstimationMode;
+use crate::scoring_errors::{EstimatorOutcome, Stats};
 use crate::scenario::Scenario;
 use serde::Serialize;
 use sim::CrashEvent;
@@ -17,7 +19,7 @@ pub struct Summary {
     pub seed: u64,
     /// How the run ended.
     pub outcome: Outcome,
-    /// Whether the run passed (completed with no crash).
+    /// Whether the run passed: completed, no crash, and the estimator tracked the car.
     pub passed: bool,
     /// Laps completed.
     pub laps_completed: usize,
@@ -39,6 +41,16 @@ pub struct Summary {
     pub progress_m: f64,
     /// Simulated time, s.
     pub sim_time_s: f64,
+    /// Where the controller's state came from.
+    pub estimation: EstimationMode,
+    /// Distance of the estimate from the true position, m (from its first convergence on).
+    pub position_error_m: Stats,
+    /// Heading error of the estimate, degrees (from its first convergence on).
+    pub heading_error_deg: Stats,
+    /// Whether the estimator initialised, tracked or got lost.
+    pub estimator_outcome: EstimatorOutcome,
+    /// When the estimate first came within the convergence distance, s.
+    pub estimator_converged_s: Option<f64>,
     /// Wall-clock figures: vary from run to run and machine to machine.
     pub compute: Compute,
 }
@@ -73,7 +85,7 @@ impl Summary {
             direction: scenario.direction,
             seed: scenario.file.seed,
             outcome: r.outcome,
-            passed: r.outcome == Outcome::Completed && s.crashes.is_empty(),
+            passed: r.outcome == Outcome::Completed && s.crashes.is_empty() && r.errors.outcome() == EstimatorOutcome::Tracked,
             laps_completed: s.laps_completed,
             lap_times_s: s.lap_times_s.clone(),
             best_lap_s: s.best_lap_s,
@@ -84,6 +96,11 @@ impl Summary {
             max_body_slip_deg: s.max_body_slip_deg,
             progress_m: s.progress_m,
             sim_time_s: r.sim_time_s,
+            estimation: r.estimation,
+            position_error_m: r.errors.position_stats(),
+            heading_error_deg: r.errors.heading_stats(),
+            estimator_outcome: r.errors.outcome(),
+            estimator_converged_s: r.errors.converged_at(),
             compute: Compute {
                 wall_s: r.wall_s,
                 real_time_factor: r.sim_time_s / r.wall_s.max(1e-9),

@@ -1,6 +1,8 @@
-use super::{DelayLine, GroundTruthEstimator, Rate, Stage, StageTimer};
-use crate::scenario::{CrashPolicy, Scenario};
+use super::{DelayLine, FilterEstimator, GroundTruthEstimator, Rate, Stage, StageTimer};
+use crate::perception::OraclePerception;
+use crate::scenario::{CrashPolicy, EstimationMode, Scenario};
 use crate::scoring::{LapScorer, Scores};
+use crate::scoring_errors::{ErrorTracker, OutcomeRules};
 use crate::RallyError;
 use msgs::{derive_seed, Control, Pose2, SimTime, VehicleState};
 use serde::Serialize;
@@ -8,7 +10,8 @@ use sim::{Simulator, TrueState};
 use stack::cost::MapView;
 use stack::{GaussianSampler, ModelState, Mppi, MppiStats, PaperCost, SingleTrack};
 use std::time::Instant;
-use tracks::GlobalCostMap;
+use stack::pf::{MapPatch, ParticleFilter};
+use tracks::{GlobalCostMap, LocalMapSpec};
 
 /// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -86,6 +89,16 @@ pub struct RunResult {
     pub trace: Vec<TraceRow>,
     /// Stage timings.
     pub timer: StageTimer,
+    /// Estimator errors against the truth.
+    pub errors: ErrorTracker,
+    /// The estimation mode.
+    pub estimation: EstimationMode,
+}
+
+/// The estimator a scenario wires in.
+enum Estimation {
+    Truth(GroundTruthEstimator),
+    Filter(Box<FilterEstimator>),
 }
 
 /// A closed loop built from a scenario: simulator, estimator, controller and scorer.
@@ -93,8 +106,9 @@ pub struct ClosedLoop {
     scenario: Scenario,
     sim: Simulator,
     mppi: Mppi<SingleTrack, PaperCost, GaussianSampler>,
-    estimator: GroundTruthEstimator,
+    estimator: Estimation,
     scorer: LapScorer,
+    errors: ErrorTracker,
 }
 
 impl ClosedLoop {
@@ -133,7 +147,8 @@ impl ClosedLoop {
         if f.start.speed_mps > 0.0 {
             sim.set_forward_speed(f.start.speed_mps);
         }
-        let map = MapView::new(&GlobalCostMap::from_track(&track));
+        let global_map = GlobalCostMap::from_track(&track);
+        let map = MapView::new(&global_map);
         let cfg = f.controller.mppi.clone();
         let cost = PaperCost::new(
             map,
@@ -157,20 +172,19 @@ impl ClosedLoop {
             source,
         })?;
         let e = &f.estimation;
-        let estimator = GroundTruthEstimator::new(
-            f.seed,
-            e.position_noise_m,
-            e.heading_noise_rad,
-            e.velocity_noise_mps,
-        );
+        let estimator = match e.mode {
+            EstimationMode::GroundTruth => Estimation::Truth(GroundTruthEstimator::new(f.seed, e.position_noise_m, e.heading_noise_rad, e.velocity_noise_mps)),
+            EstimationMode::ParticleFilter => {
+                let spec = LocalMapSpec::SMALL;
+                let patch = MapPatch::new(&global_map, spec);
+                let filter = ParticleFilter::new(e.particle_filter.clone(), patch, &track, [start.x, start.y, start.yaw, f.start.speed_mps], derive_seed(f.seed, "estimator.particle_filter"));
+                let perception = OraclePerception::new(global_map.clone(), spec, e.perception.oracle.clone(), f.seed);
+                Estimation::Filter(Box::new(FilterEstimator { filter, perception, wheels: None, last_imu: None }))
+            }
+        };
         let scorer = LapScorer::new(&track, s0, sign);
-        Ok(ClosedLoop {
-            scenario: scenario.clone(),
-            sim,
-            mppi,
-            estimator,
-            scorer,
-        })
+        let errors = ErrorTracker::new(OutcomeRules { converged_m: e.converged_m, init_window_s: e.init_window_s, lost_m: e.lost_m, lost_after_s: e.lost_after_s });
+        Ok(ClosedLoop { scenario: scenario.clone(), sim, mppi, estimator, scorer, errors })
     }
 
     /// Runs to the end; `progress(sim_time_s, laps)` is called about ten times a simulated second.
@@ -192,22 +206,47 @@ impl ClosedLoop {
         let mut trace = Vec::new();
         let limit = SimTime::from_secs_f64(self.scenario.duration_s);
         let laps = f.laps.map(|l| l as usize);
+        let mut measure_rate = Rate::new(f.estimation.measurement_hz);
+        let mut resample_rate = Rate::new(f.estimation.resample_hz);
         let outcome = loop {
             let now = self.sim.time();
-            // sense: sensors are sampled at their rates (consumed by later estimators).
-            let truth = timer.time(Stage::Sense, || {
-                if imu_rate.fire(now) {
-                    self.sim.imu_sample();
-                }
-                if wheel_rate.fire(now) {
-                    self.sim.wheel_speeds();
-                }
-                self.sim.true_state()
+            // sense: sensors at their rates.
+            let (truth, imu, wheels) = timer.time(Stage::Sense, || {
+                let imu = imu_rate.fire(now).then(|| self.sim.imu_sample());
+                let wheels = wheel_rate.fire(now).then(|| self.sim.wheel_speeds());
+                (self.sim.true_state(), imu, wheels)
             });
+            // perceive: a camera frame becomes a local cost map.
+            let frame = measure_rate.fire(now);
+            let map = match &mut self.estimator {
+                Estimation::Filter(fe) if frame => timer.time(Stage::Perceive, || fe.perceive(&truth)),
+                _ => None,
+            };
             // estimate
+            let errors = &mut self.errors;
             timer.time(Stage::Estimate, || {
-                if estimate_rate.fire(now) {
-                    estimates.push(now, self.estimator.estimate(&truth));
+                let produced = match &mut self.estimator {
+                    Estimation::Truth(gt) => estimate_rate.fire(now).then(|| gt.estimate(&truth)),
+                    Estimation::Filter(fe) => {
+                        if let Some(w) = wheels {
+                            fe.wheels = Some(w);
+                        }
+                        if let Some(imu) = &imu {
+                            fe.on_imu(imu);
+                        }
+                        if let Some(m) = &map {
+                            fe.on_map(m);
+                        }
+                        if resample_rate.fire(now) {
+                            fe.filter.resample();
+                        }
+                        estimate_rate.fire(now).then(|| fe.estimate(&truth))
+                    }
+                };
+                if let Some(e) = produced {
+                    let p = truth.state.pose;
+                    errors.record(now.as_secs_f64(), truth.s, [e.pose.x, e.pose.y, e.pose.yaw], [p.x, p.y, p.yaw]);
+                    estimates.push(now, e);
                 }
                 if let Some(e) = estimates.pop_latest(now) {
                     estimate = Some(e);
@@ -281,6 +320,8 @@ impl ClosedLoop {
             wall_s: wall0.elapsed().as_secs_f64(),
             trace,
             timer,
+            errors: self.errors,
+            estimation: f.estimation.mode,
         }
     }
 }

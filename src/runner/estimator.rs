@@ -39,3 +39,54 @@ impl GroundTruthEstimator {
         s
     }
 }
+
+/// The particle-filter estimator: the filter plus its perception source and its rates.
+pub struct FilterEstimator {
+    /// The filter.
+    pub filter: stack::pf::ParticleFilter,
+    /// Where its local maps come from.
+    pub perception: crate::perception::OraclePerception,
+    /// Latest wheel speeds (the filter uses the latest at each measurement).
+    pub wheels: Option<msgs::WheelSpeeds>,
+    /// Time of the previous IMU sample.
+    pub last_imu: Option<msgs::SimTime>,
+}
+
+impl FilterEstimator {
+    /// Propagates the filter with an IMU sample.
+    pub fn on_imu(&mut self, imu: &msgs::ImuSample) {
+        let dt = self.last_imu.map(|t| (imu.stamp.0 - t.0) as f32 * 1e-9).unwrap_or(0.0);
+        self.last_imu = Some(imu.stamp);
+        if dt > 0.0 {
+            self.filter.propagate(imu, dt);
+        }
+    }
+
+    /// A camera frame at the true pose through the perception source (None: dropped).
+    pub fn perceive(&mut self, truth: &TrueState) -> Option<Vec<f32>> {
+        let p = truth.state.pose;
+        self.perception.perceive([p.x, p.y, p.yaw])
+    }
+
+    /// A measurement update: the perceived local map and the latest wheel speeds.
+    pub fn on_map(&mut self, map: &[f32]) {
+        self.filter.update_image(map);
+        if let Some(w) = &self.wheels {
+            self.filter.update_wheels(w);
+        }
+    }
+
+    /// The estimate as the controller's state (steering from the servo's feedback, roll unknown).
+    pub fn estimate(&self, truth: &TrueState) -> VehicleState {
+        let e = self.filter.estimate();
+        VehicleState {
+            stamp: truth.state.stamp,
+            pose: msgs::Pose2 { x: e.x, y: e.y, yaw: e.yaw },
+            vx: e.vx,
+            vy: e.vy,
+            yaw_rate: e.yaw_rate,
+            roll: 0.0,
+            steering: truth.state.steering,
+        }
+    }
+}

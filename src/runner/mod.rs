@@ -11,5 +11,5 @@ mod stage_timer;
 pub use clock::Rate;
 pub use closed_loop::{ClosedLoop, Outcome, RunResult, TraceRow};
 pub use delay::DelayLine;
-pub use estimator::GroundTruthEstimator;
+pub use estimator::{FilterEstimator, GroundTruthEstimator};
 pub use stage_timer::{Stage, StageTimer};

@@ -8,6 +8,8 @@ use std::time::{Duration, Instant};
 pub enum Stage {
     /// Sensor sampling (IMU, wheel speeds, truth).
     Sense,
+    /// Camera frame to local cost map.
+    Perceive,
     /// State estimation.
     Estimate,
     /// MPPI.

@@ -126,6 +126,27 @@ pub struct ObjectiveFile {
 pub enum EstimationMode {
     /// The simulator's true state, with optional noise (the GPS-based baseline).
     GroundTruth,
+    /// The paper's particle filter on IMU, wheel speeds and the perceived local cost map.
+    ParticleFilter,
+}
+
+/// Where the particle filter's local cost maps come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PerceptionMode {
+    /// The true local map from the true pose, degraded as `oracle` says.
+    #[default]
+    Oracle,
+}
+
+/// The perception source.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PerceptionFile {
+    /// Which source.
+    pub mode: PerceptionMode,
+    /// Degradations of the oracle.
+    pub oracle: crate::perception::OracleFile,
 }
 
 /// Settings of the estimator.
@@ -144,6 +165,22 @@ pub struct EstimationFile {
     pub heading_noise_rad: f64,
     /// Ground truth: white noise on velocities, m/s.
     pub velocity_noise_mps: f64,
+    /// Particle filter: its settings.
+    pub particle_filter: stack::pf::ParticleFilterConfig,
+    /// Particle filter: rate of the measurement update (camera frames), Hz.
+    pub measurement_hz: f64,
+    /// Particle filter: rate of resampling, Hz.
+    pub resample_hz: f64,
+    /// Particle filter: where its local cost maps come from.
+    pub perception: PerceptionFile,
+    /// Scoring: the estimate counts as initialised once its error falls below this, m.
+    pub converged_m: f64,
+    /// Scoring: it must do so within this many seconds, else it failed to initialise.
+    pub init_window_s: f64,
+    /// Scoring: after initialising, an error above this for `lost_after_s` means lost, m.
+    pub lost_m: f64,
+    /// Scoring: how long the error must stay above `lost_m`, s.
+    pub lost_after_s: f64,
 }
 
 impl Default for EstimationFile {
@@ -155,6 +192,14 @@ impl Default for EstimationFile {
             position_noise_m: 0.0,
             heading_noise_rad: 0.0,
             velocity_noise_mps: 0.0,
+            particle_filter: stack::pf::ParticleFilterConfig::default(),
+            measurement_hz: 20.0,
+            resample_hz: 5.0,
+            perception: PerceptionFile::default(),
+            converged_m: 1.0,
+            init_window_s: 10.0,
+            lost_m: 3.0,
+            lost_after_s: 1.0,
         }
     }
 }

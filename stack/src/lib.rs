@@ -1,5 +1,5 @@
-//! The driving stack under test: the MPPI controller, its dynamics models and running costs, and
-//! the identification of a dynamics model from driving data.
+//! The driving stack under test: the particle filter, the MPPI controller, its dynamics models
+//! and running costs, and the identification of a dynamics model from driving data.
 //!
 //! The controller is one composition of three parts, each behind a trait (after MPPI-Generic):
 //! [`Dynamics`], [`Cost`] and [`Sampler`]; `Mppi<SingleTrack, PaperCost, GaussianSampler>` is the
@@ -14,6 +14,7 @@ pub mod identify;
 mod lanes;
 mod model_state;
 mod mppi;
+pub mod pf;
 mod sampling;
 
 pub use cost::{Cost, CostWeights, PaperCost, SpeedObjective};

@@ -36,7 +36,7 @@ impl Sampler for GaussianSampler {
 /// scaled to unit variance (Irwin-Hall). Tails stop at +-3.46 sigma, which exploration noise
 /// does not miss, and it costs one generator call instead of a logarithm and a cosine.
 #[inline(always)]
-fn irwin_hall_normal(bits: u64) -> f32 {
+pub(crate) fn irwin_hall_normal(bits: u64) -> f32 {
     let sum = (bits & 0xffff) + ((bits >> 16) & 0xffff) + ((bits >> 32) & 0xffff) + (bits >> 48);
     // Each uniform is (k + 0.5) / 65536; four of them have mean 2 and variance 1/3.
     let u = (sum as f32 + 2.0) * (1.0 / 65536.0);

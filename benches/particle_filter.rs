@@ -1,0 +1,34 @@
+//! The particle filter at the paper's size (6400 particles): measurement update (each particle
+//! compares its 40 x 56 slice of the schematic map with the perceived map) and propagation.
+use criterion::{criterion_group, criterion_main, Criterion};
+use msgs::{ImuSample, SimTime, WheelSpeeds};
+use stack::pf::{MapPatch, ParticleFilter, ParticleFilterConfig};
+use std::hint::black_box;
+use tracks::{GlobalCostMap, LocalMapSpec, Track};
+
+fn bench(c: &mut Criterion) {
+    let track = Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/tracks/gtarf.yaml")).unwrap();
+    let map = GlobalCostMap::from_track(&track);
+    let spec = LocalMapSpec::SMALL;
+    let p = track.centreline().point_at(20.0);
+    let yaw = track.centreline().heading_at(20.0);
+    let observed = map.local_slice(&spec, [p[0], p[1], yaw]);
+    let mut pf = ParticleFilter::new(ParticleFilterConfig::default(), MapPatch::new(&map, spec), &track, [p[0], p[1], yaw, 6.0], 1);
+    let imu = ImuSample { stamp: SimTime(0), accel: [0.5, 0.2, 9.81], gyro: [0.0, 0.0, 0.3] };
+    let wheels = WheelSpeeds { stamp: SimTime(0), speeds: [6.0; 4] };
+    let mut g = c.benchmark_group("particle_filter_6400");
+    g.sample_size(30);
+    g.bench_function("measurement_update", |b| {
+        b.iter(|| {
+            pf.update_image(black_box(&observed));
+            pf.update_wheels(&wheels);
+        })
+    });
+    g.bench_function("propagation", |b| b.iter(|| pf.propagate(black_box(&imu), 0.005)));
+    g.bench_function("resample", |b| b.iter(|| pf.resample()));
+    g.bench_function("estimate", |b| b.iter(|| black_box(pf.estimate())));
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

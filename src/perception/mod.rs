@@ -1,0 +1,5 @@
+//! Perception sources: camera frame (or truth) to local cost map.
+
+mod oracle;
+
+pub use oracle::{OracleFile, OraclePerception};

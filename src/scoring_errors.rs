@@ -1,0 +1,159 @@
+//! Estimator scoring: position and heading error of the estimate against the truth, and whether
+//! the estimator initialised, tracked or got lost.
+
+use serde::Serialize;
+
+/// Mean, 95th percentile and maximum of a series.
+#[derive(Debug, Clone, Copy, Default, Serialize, PartialEq)]
+pub struct Stats {
+    /// Mean.
+    pub mean: f64,
+    /// 95th percentile.
+    pub p95: f64,
+    /// Maximum.
+    pub max: f64,
+}
+
+impl Stats {
+    /// The statistics of `values` (zeros when empty).
+    pub fn of(values: &[f64]) -> Stats {
+        if values.is_empty() {
+            return Stats::default();
+        }
+        let mut v = values.to_vec();
+        v.sort_by(f64::total_cmp);
+        let p95 = v[((v.len() as f64 * 0.95).ceil() as usize).clamp(1, v.len()) - 1];
+        Stats { mean: v.iter().sum::<f64>() / v.len() as f64, p95, max: v[v.len() - 1] }
+    }
+}
+
+/// How an estimator fared.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EstimatorOutcome {
+    /// Converged and stayed with the car.
+    Tracked,
+    /// Never got close enough within the initialisation window.
+    FailedToInitialise,
+    /// Converged, then lost the car.
+    Lost,
+}
+
+/// Thresholds of the outcome.
+#[derive(Debug, Clone, Copy)]
+pub struct OutcomeRules {
+    /// Error below which the estimator counts as initialised, m.
+    pub converged_m: f64,
+    /// Time allowed to initialise, s.
+    pub init_window_s: f64,
+    /// Error above which it is losing the car, m.
+    pub lost_m: f64,
+    /// How long the error must stay above `lost_m`, s.
+    pub lost_after_s: f64,
+}
+
+/// Accumulates the errors.
+#[derive(Debug, Clone)]
+pub struct ErrorTracker {
+    rules: OutcomeRules,
+    /// (time, track progress, position error m, heading error deg).
+    pub samples: Vec<(f64, f64, f64, f64)>,
+    converged_at: Option<f64>,
+    above_since: Option<f64>,
+    lost_at: Option<f64>,
+}
+
+impl ErrorTracker {
+    /// A tracker with these rules.
+    pub fn new(rules: OutcomeRules) -> Self {
+        ErrorTracker { rules, samples: Vec::new(), converged_at: None, above_since: None, lost_at: None }
+    }
+
+    /// Records the error at time `t` (progress `s`): estimate (x, y, yaw) against the truth.
+    pub fn record(&mut self, t: f64, s: f64, estimate: [f64; 3], truth: [f64; 3]) {
+        let pos = (estimate[0] - truth[0]).hypot(estimate[1] - truth[1]);
+        let mut dyaw = (estimate[2] - truth[2]).rem_euclid(std::f64::consts::TAU);
+        if dyaw > std::f64::consts::PI {
+            dyaw = std::f64::consts::TAU - dyaw;
+        }
+        self.samples.push((t, s, pos, dyaw.to_degrees()));
+        if self.converged_at.is_none() && pos < self.rules.converged_m {
+            self.converged_at = Some(t);
+        }
+        if self.converged_at.is_some() && self.lost_at.is_none() {
+            if pos > self.rules.lost_m {
+                let since = *self.above_since.get_or_insert(t);
+                if t - since >= self.rules.lost_after_s {
+                    self.lost_at = Some(t);
+                }
+            } else {
+                self.above_since = None;
+            }
+        }
+    }
+
+    /// Time the estimator first converged, s.
+    pub fn converged_at(&self) -> Option<f64> {
+        self.converged_at
+    }
+
+    /// The outcome so far, for a run that lasted `duration_s`.
+    pub fn outcome(&self) -> EstimatorOutcome {
+        match (self.converged_at, self.lost_at) {
+            (Some(t), _) if t > self.rules.init_window_s => EstimatorOutcome::FailedToInitialise,
+            (None, _) => EstimatorOutcome::FailedToInitialise,
+            (Some(_), Some(_)) => EstimatorOutcome::Lost,
+            (Some(_), None) => EstimatorOutcome::Tracked,
+        }
+    }
+
+    /// Position error statistics, m (from the first convergence on, so that a global
+    /// initialisation's search does not swamp the tracking figures).
+    pub fn position_stats(&self) -> Stats {
+        Stats::of(&self.after_convergence().map(|s| s.2).collect::<Vec<_>>())
+    }
+
+    /// Heading error statistics, degrees (from the first convergence on).
+    pub fn heading_stats(&self) -> Stats {
+        Stats::of(&self.after_convergence().map(|s| s.3).collect::<Vec<_>>())
+    }
+
+    fn after_convergence(&self) -> impl Iterator<Item = &(f64, f64, f64, f64)> {
+        let t0 = self.converged_at.unwrap_or(f64::INFINITY);
+        self.samples.iter().filter(move |s| s.0 >= t0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const RULES: OutcomeRules = OutcomeRules { converged_m: 1.0, init_window_s: 5.0, lost_m: 3.0, lost_after_s: 1.0 };
+
+    #[test]
+    fn stats_and_outcomes() {
+        let s = Stats::of(&(1..=100).map(|v| v as f64).collect::<Vec<_>>());
+        assert_eq!((s.mean, s.p95, s.max), (50.5, 95.0, 100.0));
+        let mut t = ErrorTracker::new(RULES);
+        for k in 0..100 {
+            t.record(k as f64 * 0.1, 0.0, [0.5, 0.0, 0.1], [0.0, 0.0, 0.0]);
+        }
+        assert_eq!(t.outcome(), EstimatorOutcome::Tracked);
+        assert!((t.position_stats().mean - 0.5).abs() < 1e-12);
+        assert!((t.heading_stats().max - 0.1f64.to_degrees()).abs() < 1e-9);
+        for k in 100..130 {
+            t.record(k as f64 * 0.1, 0.0, [5.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
+        }
+        assert_eq!(t.outcome(), EstimatorOutcome::Lost);
+        let mut never = ErrorTracker::new(RULES);
+        never.record(1.0, 0.0, [2.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
+        assert_eq!(never.outcome(), EstimatorOutcome::FailedToInitialise);
+    }
+
+    #[test]
+    fn heading_error_wraps() {
+        let mut t = ErrorTracker::new(RULES);
+        t.record(0.0, 0.0, [0.0, 0.0, 3.1], [0.0, 0.0, -3.1]);
+        assert!((t.samples[0].3 - (std::f64::consts::TAU - 6.2).to_degrees()).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,131 @@
+//! The hot loop of the filter: each particle cuts its local slice of the global schematic map
+//! and compares it with the perceived local cost map, pixel by pixel.
+
+use tracks::{GlobalCostMap, LocalMapSpec};
+
+/// The global map prepared for the comparison: values as f32 with a border of 1s wide enough
+/// that every slice of a particle anywhere near the track reads inside it, so the inner loop
+/// clamps its index instead of testing bounds (nearest pixel).
+#[derive(Debug, Clone)]
+pub struct MapPatch {
+    origin_x: f32,
+    origin_y: f32,
+    px_per_m: f32,
+    width: usize,
+    height: usize,
+    data: Vec<f32>,
+    spec: LocalMapSpec,
+}
+
+impl MapPatch {
+    /// Prepares `map` for slices of `spec`.
+    pub fn new(map: &GlobalCostMap, spec: LocalMapSpec) -> Self {
+        let reach_m = ((spec.rows as f64 / spec.px_per_m).powi(2) + (spec.cols as f64 / 2.0 / spec.px_per_m).powi(2)).sqrt();
+        let pad = (reach_m * map.px_per_m).ceil() as usize + 2;
+        let (w, h) = (map.width + 2 * pad, map.height + 2 * pad);
+        let mut data = vec![1.0f32; w * h];
+        for r in 0..map.height {
+            data[(r + pad) * w + pad..(r + pad) * w + pad + map.width].copy_from_slice(&map.data[r * map.width..(r + 1) * map.width]);
+        }
+        MapPatch {
+            origin_x: (map.origin_x - pad as f64 / map.px_per_m) as f32,
+            origin_y: (map.origin_y - pad as f64 / map.px_per_m) as f32,
+            px_per_m: map.px_per_m as f32,
+            width: w,
+            height: h,
+            data,
+            spec,
+        }
+    }
+
+    /// The local map layout compared.
+    pub fn spec(&self) -> LocalMapSpec {
+        self.spec
+    }
+
+    /// Sum over pixels of |map slice at pose - observed|, nearest pixel.
+    #[inline(always)]
+    pub fn abs_difference(&self, x: f32, y: f32, yaw: f32, observed: &[f32]) -> f32 {
+        let spec = self.spec;
+        let (sin, cos) = (crate::fastmath::sin(yaw), crate::fastmath::cos(yaw));
+        let k = self.px_per_m;
+        let inv = 1.0 / spec.px_per_m as f32;
+        let (w, max_c, max_r) = (self.width, (self.width - 1) as f32, (self.height - 1) as f32);
+        let w32 = w as i32;
+        let data = &self.data[..];
+        // Map-pixel coordinates of local pixel (row, col) are affine in (row, col): step them.
+        let half = spec.cols as f32 / 2.0;
+        let rows = spec.rows as f32;
+        let mut total = 0.0f32;
+        for r in 0..spec.rows {
+            let fwd = (rows - r as f32 - 0.5) * inv;
+            let left0 = (half - 0.5) * inv;
+            let x0 = (x + fwd * cos - left0 * sin - self.origin_x) * k + 0.5;
+            let y0 = (y + fwd * sin + left0 * cos - self.origin_y) * k + 0.5;
+            // One column to the right moves -left by one local pixel.
+            let (dx, dy) = (sin * inv * k, -cos * inv * k);
+            let row_obs = &observed[r * spec.cols..(r + 1) * spec.cols];
+            // Eight independent partial sums: float addition is not associative, so one running
+            // sum would keep the loop scalar; the lanes are added in a fixed order afterwards.
+            let mut acc = [0.0f32; 8];
+            let lanes = [0.0f32, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
+            let mut chunks = row_obs.chunks_exact(8);
+            let mut c0 = 0.0f32;
+            for chunk in &mut chunks {
+                // 32-bit indices: AVX2 has 32-bit multiplies and gathers, not 64-bit ones.
+                let mut idx = [0i32; 8];
+                for l in 0..8 {
+                    let c = c0 + lanes[l];
+                    let fx = (x0 + dx * c).clamp(0.0, max_c);
+                    let fy = (y0 + dy * c).clamp(0.0, max_r);
+                    // SAFETY: fx and fy are clamped to [0, width - 1] and [0, height - 1] just
+                    // above, so the casts are exact.
+                    idx[l] = unsafe { fy.to_int_unchecked::<i32>() * w32 + fx.to_int_unchecked::<i32>() };
+                }
+                for l in 0..8 {
+                    // SAFETY: idx[l] < width * height = data.len() (see the clamps above).
+                    // Unchecked, these loads become vector gathers.
+                    let v = unsafe { *data.get_unchecked(idx[l] as usize) };
+                    acc[l] += (v - chunk[l]).abs();
+                }
+                c0 += 8.0;
+            }
+            for (l, &o) in chunks.remainder().iter().enumerate() {
+                let c = c0 + l as f32;
+                let fx = (x0 + dx * c).clamp(0.0, max_c);
+                let fy = (y0 + dy * c).clamp(0.0, max_r);
+                acc[l] += (data[fy as usize * w + fx as usize] - o).abs();
+            }
+            total += ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+        }
+        total
+    }
+}
+
+/// Mean absolute difference of two local maps (the paper's 1 - accuracy).
+pub fn mean_abs_difference(a: &[f32], b: &[f32]) -> f32 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).sum::<f32>() / a.len().max(1) as f32
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tracks::Track;
+
+    #[test]
+    fn the_true_pose_matches_its_own_slice_and_a_wrong_one_does_not() {
+        let track = Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../tracks/gtarf.yaml")).unwrap();
+        let map = GlobalCostMap::from_track(&track);
+        let spec = LocalMapSpec::SMALL;
+        let patch = MapPatch::new(&map, spec);
+        let p = track.centreline().point_at(40.0);
+        let yaw = track.centreline().heading_at(40.0);
+        let observed = map.local_slice(&spec, [p[0], p[1], yaw]);
+        let n = (spec.rows * spec.cols) as f32;
+        let at_truth = patch.abs_difference(p[0] as f32, p[1] as f32, yaw as f32, &observed) / n;
+        let shifted = patch.abs_difference(p[0] as f32 + 1.0, p[1] as f32 - 0.5, yaw as f32 + 0.2, &observed) / n;
+        // Nearest against bilinear: a few hundredths at most at the truth.
+        assert!(at_truth < 0.03, "at the truth {at_truth}");
+        assert!(shifted > at_truth + 0.05, "shifted {shifted} vs truth {at_truth}");
+    }
+}

@@ -1,0 +1,11 @@
+//! The paper's particle filter: a SIR filter over (p_x, p_y, psi, v_x, v_y) propagated from the
+//! IMU, weighted by the front wheels' speed and by how well each particle's slice of the
+//! schematic map matches the perceived local cost map.
+
+mod config;
+mod filter;
+mod image_likelihood;
+
+pub use config::{InitMode, InitSpec, ParticleFilterConfig};
+pub use filter::{Estimate, ParticleFilter};
+pub use image_likelihood::{mean_abs_difference, MapPatch};
