@@ -13,9 +13,22 @@ fn bench(c: &mut Criterion) {
     let p = track.centreline().point_at(20.0);
     let yaw = track.centreline().heading_at(20.0);
     let observed = map.local_slice(&spec, [p[0], p[1], yaw]);
-    let mut pf = ParticleFilter::new(ParticleFilterConfig::default(), MapPatch::new(&map, spec), &track, [p[0], p[1], yaw, 6.0], 1);
-    let imu = ImuSample { stamp: SimTime(0), accel: [0.5, 0.2, 9.81], gyro: [0.0, 0.0, 0.3] };
-    let wheels = WheelSpeeds { stamp: SimTime(0), speeds: [6.0; 4] };
+    let mut pf = ParticleFilter::new(
+        ParticleFilterConfig::default(),
+        MapPatch::new(&map, spec),
+        &track,
+        [p[0], p[1], yaw, 6.0],
+        1,
+    );
+    let imu = ImuSample {
+        stamp: SimTime(0),
+        accel: [0.5, 0.2, 9.81],
+        gyro: [0.0, 0.0, 0.3],
+    };
+    let wheels = WheelSpeeds {
+        stamp: SimTime(0),
+        speeds: [6.0; 4],
+    };
     let mut g = c.benchmark_group("particle_filter_6400");
     g.sample_size(30);
     g.bench_function("measurement_update", |b| {
@@ -24,7 +37,9 @@ fn bench(c: &mut Criterion) {
             pf.update_wheels(&wheels);
         })
     });
-    g.bench_function("propagation", |b| b.iter(|| pf.propagate(black_box(&imu), 0.005)));
+    g.bench_function("propagation", |b| {
+        b.iter(|| pf.propagate(black_box(&imu), 0.005))
+    });
     g.bench_function("resample", |b| b.iter(|| pf.resample()));
     g.bench_function("estimate", |b| b.iter(|| black_box(pf.estimate())));
     g.finish();

@@ -225,6 +225,13 @@ fn print_summary(s: &Summary, dir: &Path) {
         "  speed top {:.2} m/s, mean {:.2} m/s; max body slip {:.1} deg",
         s.top_speed_mps, s.mean_speed_mps, s.max_body_slip_deg
     );
+    if s.estimation != rally::scenario::EstimationMode::GroundTruth {
+        let (p, h) = (&s.position_error_m, &s.heading_error_deg);
+        println!(
+            "  estimator {:?} ({:?}): position error mean {:.3} m, p95 {:.3} m, max {:.3} m; heading mean {:.2} deg, max {:.2} deg",
+            s.estimation, s.estimator_outcome, p.mean, p.p95, p.max, h.mean, h.max
+        );
+    }
     for c in &s.crashes {
         println!(
             "  crash {:?} at t={:.2} s, s={:.1} m, lateral {:.2} m, {:.1} m/s",

@@ -23,7 +23,11 @@ impl Stats {
         let mut v = values.to_vec();
         v.sort_by(f64::total_cmp);
         let p95 = v[((v.len() as f64 * 0.95).ceil() as usize).clamp(1, v.len()) - 1];
-        Stats { mean: v.iter().sum::<f64>() / v.len() as f64, p95, max: v[v.len() - 1] }
+        Stats {
+            mean: v.iter().sum::<f64>() / v.len() as f64,
+            p95,
+            max: v[v.len() - 1],
+        }
     }
 }
 
@@ -66,7 +70,13 @@ pub struct ErrorTracker {
 impl ErrorTracker {
     /// A tracker with these rules.
     pub fn new(rules: OutcomeRules) -> Self {
-        ErrorTracker { rules, samples: Vec::new(), converged_at: None, above_since: None, lost_at: None }
+        ErrorTracker {
+            rules,
+            samples: Vec::new(),
+            converged_at: None,
+            above_since: None,
+            lost_at: None,
+        }
     }
 
     /// Records the error at time `t` (progress `s`): estimate (x, y, yaw) against the truth.
@@ -128,7 +138,12 @@ impl ErrorTracker {
 mod tests {
     use super::*;
 
-    const RULES: OutcomeRules = OutcomeRules { converged_m: 1.0, init_window_s: 5.0, lost_m: 3.0, lost_after_s: 1.0 };
+    const RULES: OutcomeRules = OutcomeRules {
+        converged_m: 1.0,
+        init_window_s: 5.0,
+        lost_m: 3.0,
+        lost_after_s: 1.0,
+    };
 
     #[test]
     fn stats_and_outcomes() {

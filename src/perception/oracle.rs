@@ -23,7 +23,14 @@ pub struct OracleFile {
 
 impl Default for OracleFile {
     fn default() -> Self {
-        OracleFile { pixel_noise: 0.0, blur_passes: 0, occlusions: 0, occlusion_px: 10, drop_probability: 0.0, lag_frames: 0 }
+        OracleFile {
+            pixel_noise: 0.0,
+            blur_passes: 0,
+            occlusions: 0,
+            occlusion_px: 10,
+            drop_probability: 0.0,
+            lag_frames: 0,
+        }
     }
 }
 
@@ -41,7 +48,13 @@ pub struct OraclePerception {
 impl OraclePerception {
     /// A source on `map` producing `spec` maps; its randomness derives from the run's seed.
     pub fn new(map: GlobalCostMap, spec: LocalMapSpec, settings: OracleFile, seed: u64) -> Self {
-        OraclePerception { map, spec, settings, rng: SplitMix64::new(derive_seed(seed, "perception.oracle")), history: VecDeque::new() }
+        OraclePerception {
+            map,
+            spec,
+            settings,
+            rng: SplitMix64::new(derive_seed(seed, "perception.oracle")),
+            history: VecDeque::new(),
+        }
     }
 
     /// The map for a frame taken at the true pose (x, y, yaw), or `None` when the frame is dropped.
@@ -56,19 +69,23 @@ impl OraclePerception {
             let c0 = (self.rng.next_f64() * (cols - side + 1) as f64) as usize;
             let r0 = (self.rng.next_f64() * (rows - side + 1) as f64) as usize;
             for r in r0..r0 + side {
-                m[r * cols + c0..r * cols + c0 + side].iter_mut().for_each(|v| *v = 0.5);
+                m[r * cols + c0..r * cols + c0 + side]
+                    .iter_mut()
+                    .for_each(|v| *v = 0.5);
             }
         }
         if self.settings.pixel_noise > 0.0 {
             for v in &mut m {
-                *v = (*v + self.settings.pixel_noise * self.rng.next_normal() as f32).clamp(0.0, 1.0);
+                *v = (*v + self.settings.pixel_noise * self.rng.next_normal() as f32)
+                    .clamp(0.0, 1.0);
             }
         }
         self.history.push_back(m);
         while self.history.len() > self.settings.lag_frames + 1 {
             self.history.pop_front();
         }
-        let dropped = self.settings.drop_probability > 0.0 && self.rng.next_f64() < self.settings.drop_probability;
+        let dropped = self.settings.drop_probability > 0.0
+            && self.rng.next_f64() < self.settings.drop_probability;
         if dropped || self.history.len() <= self.settings.lag_frames {
             return None;
         }
@@ -104,7 +121,11 @@ mod tests {
         let p = track.centreline().point_at(5.0);
         let pose = [p[0], p[1], track.centreline().heading_at(5.0)];
         let truth = map.local_slice(&LocalMapSpec::SMALL, pose);
-        (OraclePerception::new(map, LocalMapSpec::SMALL, settings, 1), pose, truth)
+        (
+            OraclePerception::new(map, LocalMapSpec::SMALL, settings, 1),
+            pose,
+            truth,
+        )
     }
 
     #[test]
@@ -115,15 +136,30 @@ mod tests {
 
     #[test]
     fn degradations_take_effect() {
-        let (mut o, pose, truth) = source(OracleFile { pixel_noise: 0.1, ..OracleFile::default() });
+        let (mut o, pose, truth) = source(OracleFile {
+            pixel_noise: 0.1,
+            ..OracleFile::default()
+        });
         let m = o.perceive(pose).unwrap();
         let d = stack::pf::mean_abs_difference(&m, &truth);
         assert!(d > 0.03 && d < 0.15, "noise {d}");
-        let (mut o, pose, _) = source(OracleFile { lag_frames: 2, ..OracleFile::default() });
-        assert!(o.perceive(pose).is_none() && o.perceive(pose).is_none() && o.perceive(pose).is_some());
-        let (mut o, pose, _) = source(OracleFile { drop_probability: 1.0, ..OracleFile::default() });
+        let (mut o, pose, _) = source(OracleFile {
+            lag_frames: 2,
+            ..OracleFile::default()
+        });
+        assert!(
+            o.perceive(pose).is_none() && o.perceive(pose).is_none() && o.perceive(pose).is_some()
+        );
+        let (mut o, pose, _) = source(OracleFile {
+            drop_probability: 1.0,
+            ..OracleFile::default()
+        });
         assert!(o.perceive(pose).is_none());
-        let (mut o, pose, truth) = source(OracleFile { occlusions: 3, occlusion_px: 8, ..OracleFile::default() });
+        let (mut o, pose, truth) = source(OracleFile {
+            occlusions: 3,
+            occlusion_px: 8,
+            ..OracleFile::default()
+        });
         let m = o.perceive(pose).unwrap();
         assert!(m.iter().filter(|v| **v == 0.5).count() >= 64 && m != truth);
     }

@@ -207,7 +207,12 @@ pub fn draw_error_plot(track_length: f64, samples: &[(f64, f64, f64, f64)]) -> C
     let top = samples.iter().map(|s| s.2).fold(2.0f64, f64::max);
     let scale_x = w as f64 / track_length;
     let scale_y = h as f64 / top;
-    let mut canvas = Canvas { image: RgbImage::from_pixel(w, h, Rgb([255, 255, 255])), x0: 0.0, y1: top, scale: 1.0 };
+    let mut canvas = Canvas {
+        image: RgbImage::from_pixel(w, h, Rgb([255, 255, 255])),
+        x0: 0.0,
+        y1: top,
+        scale: 1.0,
+    };
     let grey = Rgb([215, 215, 215]);
     let mut gx = 0.0;
     while gx < track_length {
@@ -225,7 +230,14 @@ pub fn draw_error_plot(track_length: f64, samples: &[(f64, f64, f64, f64)]) -> C
         }
         gy += 0.5;
     }
-    let colours = [Rgb([31, 119, 180]), Rgb([214, 39, 40]), Rgb([44, 160, 44]), Rgb([148, 103, 189]), Rgb([255, 127, 14]), Rgb([23, 190, 207])];
+    let colours = [
+        Rgb([31, 119, 180]),
+        Rgb([214, 39, 40]),
+        Rgb([44, 160, 44]),
+        Rgb([148, 103, 189]),
+        Rgb([255, 127, 14]),
+        Rgb([23, 190, 207]),
+    ];
     let mut pass = 0;
     for pair in samples.windows(2) {
         let (a, b) = (pair[0], pair[1]);

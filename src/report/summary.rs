@@ -1,7 +1,7 @@
 use crate::runner::{Outcome, RunResult, Stage};
 use crate::scenario::EstimationMode;
-use crate::scoring_errors::{EstimatorOutcome, Stats};
 use crate::scenario::Scenario;
+use crate::scoring_errors::{EstimatorOutcome, Stats};
 use serde::Serialize;
 use sim::CrashEvent;
 use std::collections::BTreeMap;
@@ -85,7 +85,9 @@ impl Summary {
             direction: scenario.direction,
             seed: scenario.file.seed,
             outcome: r.outcome,
-            passed: r.outcome == Outcome::Completed && s.crashes.is_empty() && r.errors.outcome() == EstimatorOutcome::Tracked,
+            passed: r.outcome == Outcome::Completed
+                && s.crashes.is_empty()
+                && r.errors.outcome() == EstimatorOutcome::Tracked,
             laps_completed: s.laps_completed,
             lap_times_s: s.lap_times_s.clone(),
             best_lap_s: s.best_lap_s,

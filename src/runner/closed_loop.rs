@@ -8,9 +8,9 @@ use msgs::{derive_seed, Control, Pose2, SimTime, VehicleState};
 use serde::Serialize;
 use sim::{Simulator, TrueState};
 use stack::cost::MapView;
+use stack::pf::{MapPatch, ParticleFilter};
 use stack::{GaussianSampler, ModelState, Mppi, MppiStats, PaperCost, SingleTrack};
 use std::time::Instant;
-use stack::pf::{MapPatch, ParticleFilter};
 use tracks::{GlobalCostMap, LocalMapSpec};
 
 /// How a run ended.
@@ -173,18 +173,51 @@ impl ClosedLoop {
         })?;
         let e = &f.estimation;
         let estimator = match e.mode {
-            EstimationMode::GroundTruth => Estimation::Truth(GroundTruthEstimator::new(f.seed, e.position_noise_m, e.heading_noise_rad, e.velocity_noise_mps)),
+            EstimationMode::GroundTruth => Estimation::Truth(GroundTruthEstimator::new(
+                f.seed,
+                e.position_noise_m,
+                e.heading_noise_rad,
+                e.velocity_noise_mps,
+            )),
             EstimationMode::ParticleFilter => {
                 let spec = LocalMapSpec::SMALL;
                 let patch = MapPatch::new(&global_map, spec);
-                let filter = ParticleFilter::new(e.particle_filter.clone(), patch, &track, [start.x, start.y, start.yaw, f.start.speed_mps], derive_seed(f.seed, "estimator.particle_filter"));
-                let perception = OraclePerception::new(global_map.clone(), spec, e.perception.oracle.clone(), f.seed);
-                Estimation::Filter(Box::new(FilterEstimator { filter, perception, wheels: None, last_imu: None }))
+                let filter = ParticleFilter::new(
+                    e.particle_filter.clone(),
+                    patch,
+                    &track,
+                    [start.x, start.y, start.yaw, f.start.speed_mps],
+                    derive_seed(f.seed, "estimator.particle_filter"),
+                );
+                let perception = OraclePerception::new(
+                    global_map.clone(),
+                    spec,
+                    e.perception.oracle.clone(),
+                    f.seed,
+                );
+                Estimation::Filter(Box::new(FilterEstimator {
+                    filter,
+                    perception,
+                    wheels: None,
+                    last_imu: None,
+                }))
             }
         };
         let scorer = LapScorer::new(&track, s0, sign);
-        let errors = ErrorTracker::new(OutcomeRules { converged_m: e.converged_m, init_window_s: e.init_window_s, lost_m: e.lost_m, lost_after_s: e.lost_after_s });
-        Ok(ClosedLoop { scenario: scenario.clone(), sim, mppi, estimator, scorer, errors })
+        let errors = ErrorTracker::new(OutcomeRules {
+            converged_m: e.converged_m,
+            init_window_s: e.init_window_s,
+            lost_m: e.lost_m,
+            lost_after_s: e.lost_after_s,
+        });
+        Ok(ClosedLoop {
+            scenario: scenario.clone(),
+            sim,
+            mppi,
+            estimator,
+            scorer,
+            errors,
+        })
     }
 
     /// Runs to the end; `progress(sim_time_s, laps)` is called about ten times a simulated second.
@@ -219,7 +252,9 @@ impl ClosedLoop {
             // perceive: a camera frame becomes a local cost map.
             let frame = measure_rate.fire(now);
             let map = match &mut self.estimator {
-                Estimation::Filter(fe) if frame => timer.time(Stage::Perceive, || fe.perceive(&truth)),
+                Estimation::Filter(fe) if frame => {
+                    timer.time(Stage::Perceive, || fe.perceive(&truth))
+                }
                 _ => None,
             };
             // estimate
@@ -245,7 +280,12 @@ impl ClosedLoop {
                 };
                 if let Some(e) = produced {
                     let p = truth.state.pose;
-                    errors.record(now.as_secs_f64(), truth.s, [e.pose.x, e.pose.y, e.pose.yaw], [p.x, p.y, p.yaw]);
+                    errors.record(
+                        now.as_secs_f64(),
+                        truth.s,
+                        [e.pose.x, e.pose.y, e.pose.yaw],
+                        [p.x, p.y, p.yaw],
+                    );
                     estimates.push(now, e);
                 }
                 if let Some(e) = estimates.pop_latest(now) {

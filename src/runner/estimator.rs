@@ -55,7 +55,10 @@ pub struct FilterEstimator {
 impl FilterEstimator {
     /// Propagates the filter with an IMU sample.
     pub fn on_imu(&mut self, imu: &msgs::ImuSample) {
-        let dt = self.last_imu.map(|t| (imu.stamp.0 - t.0) as f32 * 1e-9).unwrap_or(0.0);
+        let dt = self
+            .last_imu
+            .map(|t| (imu.stamp.0 - t.0) as f32 * 1e-9)
+            .unwrap_or(0.0);
         self.last_imu = Some(imu.stamp);
         if dt > 0.0 {
             self.filter.propagate(imu, dt);
@@ -81,7 +84,11 @@ impl FilterEstimator {
         let e = self.filter.estimate();
         VehicleState {
             stamp: truth.state.stamp,
-            pose: msgs::Pose2 { x: e.x, y: e.y, yaw: e.yaw },
+            pose: msgs::Pose2 {
+                x: e.x,
+                y: e.y,
+                yaw: e.yaw,
+            },
             vx: e.vx,
             vy: e.vy,
             yaw_rate: e.yaw_rate,

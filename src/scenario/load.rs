@@ -108,20 +108,38 @@ impl Scenario {
         positive("estimation.lost_after_s", e.lost_after_s)?;
         let pf = &e.particle_filter;
         if pf.particles == 0 || pf.particles > 1 << 22 {
-            return Err(invalid("estimation.particle_filter.particles", format!("must be in 1..{}, got {}", 1 << 22, pf.particles)));
+            return Err(invalid(
+                "estimation.particle_filter.particles",
+                format!("must be in 1..{}, got {}", 1 << 22, pf.particles),
+            ));
         }
-        for (field, v) in [("estimation.particle_filter.sigma_psi", pf.sigma_psi), ("estimation.particle_filter.sigma_v", pf.sigma_v)] {
+        for (field, v) in [
+            ("estimation.particle_filter.sigma_psi", pf.sigma_psi),
+            ("estimation.particle_filter.sigma_v", pf.sigma_v),
+        ] {
             not_negative(field, v as f64)?;
         }
-        positive("estimation.particle_filter.wheel_sigma", pf.wheel_sigma as f64)?;
+        positive(
+            "estimation.particle_filter.wheel_sigma",
+            pf.wheel_sigma as f64,
+        )?;
         positive("estimation.particle_filter.lambda", pf.lambda as f64)?;
         let o = &e.perception.oracle;
-        not_negative("estimation.perception.oracle.pixel_noise", o.pixel_noise as f64)?;
+        not_negative(
+            "estimation.perception.oracle.pixel_noise",
+            o.pixel_noise as f64,
+        )?;
         if !(0.0..=1.0).contains(&o.drop_probability) {
-            return Err(invalid("estimation.perception.oracle.drop_probability", format!("must be in 0..1, got {}", o.drop_probability)));
+            return Err(invalid(
+                "estimation.perception.oracle.drop_probability",
+                format!("must be in 0..1, got {}", o.drop_probability),
+            ));
         }
         if o.occlusion_px == 0 {
-            return Err(invalid("estimation.perception.oracle.occlusion_px", "must be at least 1".to_string()));
+            return Err(invalid(
+                "estimation.perception.oracle.occlusion_px",
+                "must be at least 1".to_string(),
+            ));
         }
         not_negative("start.speed_mps", file.start.speed_mps)?;
         if file.start.lateral_m.abs() > track.centreline().min_width() / 2.0 {

@@ -322,6 +322,13 @@ impl<D: Dynamics, C: Cost, S: Sampler> RolloutJob<'_, D, C, S> {
     fn run_group(&self, first: usize, eps: &mut [f32], costs: &mut [f32]) {
         #[cfg(target_arch = "x86_64")]
         {
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                // SAFETY: the CPU was just checked for the features the function enables.
+                unsafe { self.run_group_avx512(first, eps, costs) };
+                return;
+            }
             if std::arch::is_x86_feature_detected!("avx2")
                 && std::arch::is_x86_feature_detected!("fma")
             {
@@ -333,8 +340,16 @@ impl<D: Dynamics, C: Cost, S: Sampler> RolloutJob<'_, D, C, S> {
         self.run_group_portable(first, eps, costs);
     }
 
-    /// The same code compiled with AVX2 and FMA enabled (picked at run time). Floating-point
-    /// results equal the portable path: Rust never contracts a * b + c into an FMA on its own.
+    /// The same code compiled with AVX-512 enabled (picked at run time; map lookups become
+    /// vector gathers). Floating-point results equal the portable path: every operation is
+    /// IEEE-exact and Rust never contracts a * b + c into an FMA on its own.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
+    unsafe fn run_group_avx512(&self, first: usize, eps: &mut [f32], costs: &mut [f32]) {
+        self.run_group_portable(first, eps, costs);
+    }
+
+    /// The AVX2 build of the same code.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn run_group_avx2(&self, first: usize, eps: &mut [f32], costs: &mut [f32]) {

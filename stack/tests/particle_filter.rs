@@ -1,25 +1,46 @@
 //! The particle filter's terms against hand-computed values, its tracking of a known trajectory,
 //! and its determinism across thread counts.
 use msgs::{ImuSample, SimTime, SplitMix64, WheelSpeeds};
-use stack::pf::{mean_abs_difference, InitMode, InitSpec, MapPatch, ParticleFilter, ParticleFilterConfig};
+use stack::pf::{
+    mean_abs_difference, InitMode, InitSpec, MapPatch, ParticleFilter, ParticleFilterConfig,
+};
 use tracks::{GlobalCostMap, LocalMapSpec, Track};
 
 fn gtarf() -> Track {
     Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../tracks/gtarf.yaml")).unwrap()
 }
 
-fn filter(track: &Track, config: ParticleFilterConfig, start: [f64; 4]) -> (ParticleFilter, GlobalCostMap) {
+fn filter(
+    track: &Track,
+    config: ParticleFilterConfig,
+    start: [f64; 4],
+) -> (ParticleFilter, GlobalCostMap) {
     let map = GlobalCostMap::from_track(track);
     let patch = MapPatch::new(&map, LocalMapSpec::SMALL);
     (ParticleFilter::new(config, patch, track, start, 9), map)
 }
 
 fn still() -> ParticleFilterConfig {
-    ParticleFilterConfig { particles: 1, sigma_psi: 0.0, sigma_v: 0.0, init: InitSpec { mode: InitMode::Known, position_std: 0.0, heading_std: 0.0, speed_std: 0.0 }, ..Default::default() }
+    ParticleFilterConfig {
+        particles: 1,
+        sigma_psi: 0.0,
+        sigma_v: 0.0,
+        init: InitSpec {
+            mode: InitMode::Known,
+            position_std: 0.0,
+            heading_std: 0.0,
+            speed_std: 0.0,
+        },
+        ..Default::default()
+    }
 }
 
 fn imu(accel: [f64; 2], gyro_z: f64) -> ImuSample {
-    ImuSample { stamp: SimTime(0), accel: [accel[0], accel[1], 9.81], gyro: [0.0, 0.0, gyro_z] }
+    ImuSample {
+        stamp: SimTime(0),
+        accel: [accel[0], accel[1], 9.81],
+        gyro: [0.0, 0.0, gyro_z],
+    }
 }
 
 #[test]
@@ -31,12 +52,28 @@ fn propagation_follows_the_motion_model() {
     let e = pf.estimate();
     // dp_x = (v_x cos psi - v_y sin psi) dt, dp_y = (v_x sin psi + v_y cos psi) dt.
     let (s, c) = 0.5f64.sin_cos();
-    assert!((e.x - (1.0 + (4.0 * c - 0.5 * s) * 0.01)).abs() < 1e-5, "x {}", e.x);
-    assert!((e.y - (2.0 + (4.0 * s + 0.5 * c) * 0.01)).abs() < 1e-5, "y {}", e.y);
+    assert!(
+        (e.x - (1.0 + (4.0 * c - 0.5 * s) * 0.01)).abs() < 1e-5,
+        "x {}",
+        e.x
+    );
+    assert!(
+        (e.y - (2.0 + (4.0 * s + 0.5 * c) * 0.01)).abs() < 1e-5,
+        "y {}",
+        e.y
+    );
     // dpsi = omega dt; dv = (a + omega x v) dt in the turning body frame.
     assert!((e.yaw - (0.5 + 0.3 * 0.01)).abs() < 1e-5);
-    assert!((e.vx - (4.0 + (1.0 + 0.3 * 0.5) * 0.01)).abs() < 1e-5, "vx {}", e.vx);
-    assert!((e.vy - (0.5 + (0.2 - 0.3 * 4.0) * 0.01)).abs() < 1e-5, "vy {}", e.vy);
+    assert!(
+        (e.vx - (4.0 + (1.0 + 0.3 * 0.5) * 0.01)).abs() < 1e-5,
+        "vx {}",
+        e.vx
+    );
+    assert!(
+        (e.vy - (0.5 + (0.2 - 0.3 * 4.0) * 0.01)).abs() < 1e-5,
+        "vy {}",
+        e.vy
+    );
 }
 
 #[test]
@@ -55,7 +92,11 @@ fn diffusion_has_the_papers_spread() {
         let m = v.iter().sum::<f64>() / v.len() as f64;
         (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
     };
-    assert!((spread(2) - 0.275).abs() < 0.02, "heading spread {}", spread(2));
+    assert!(
+        (spread(2) - 0.275).abs() < 0.02,
+        "heading spread {}",
+        spread(2)
+    );
     assert!(spread(3) < 1e-9, "sigma_v was 0");
 }
 
@@ -63,11 +104,22 @@ fn diffusion_has_the_papers_spread() {
 fn wheel_likelihood_is_gaussian_in_the_front_wheel_speed() {
     let track = gtarf();
     let (mut pf, _) = filter(&track, still(), [0.0, 0.0, 0.0, 0.0]);
-    pf.set_particles(&[[0.0, 0.0, 0.0, 3.0, 0.0], [0.0, 0.0, 0.0, -3.0, 0.0], [0.0, 0.0, 0.0, 5.5, 0.0]]);
+    pf.set_particles(&[
+        [0.0, 0.0, 0.0, 3.0, 0.0],
+        [0.0, 0.0, 0.0, -3.0, 0.0],
+        [0.0, 0.0, 0.0, 5.5, 0.0],
+    ]);
     // Front wheels 5.0 and 6.0: W = 5.5; rear wheels are ignored.
-    pf.update_wheels(&WheelSpeeds { stamp: SimTime(0), speeds: [5.0, 6.0, 9.0, 9.0] });
+    pf.update_wheels(&WheelSpeeds {
+        stamp: SimTime(0),
+        speeds: [5.0, 6.0, 9.0, 9.0],
+    });
     let lw = pf.log_weights();
-    assert!((lw[0] - (-0.5 * (2.5f32 / 2.5).powi(2))).abs() < 1e-6, "{}", lw[0]);
+    assert!(
+        (lw[0] - (-0.5 * (2.5f32 / 2.5).powi(2))).abs() < 1e-6,
+        "{}",
+        lw[0]
+    );
     assert_eq!(lw[0], lw[1], "the model uses |v_x|");
     assert!(lw[2].abs() < 1e-9);
 }
@@ -95,7 +147,10 @@ fn resampling_copies_the_heavy_particles() {
     let track = gtarf();
     let (mut pf, _) = filter(&track, still(), [0.0, 0.0, 0.0, 0.0]);
     pf.set_particles(&[[0.0, 0.0, 0.0, 5.5, 0.0], [10.0, 0.0, 0.0, -20.0, 0.0]]);
-    pf.update_wheels(&WheelSpeeds { stamp: SimTime(0), speeds: [5.5; 4] });
+    pf.update_wheels(&WheelSpeeds {
+        stamp: SimTime(0),
+        speeds: [5.5; 4],
+    });
     pf.resample();
     let e = pf.estimate();
     assert!(e.x.abs() < 1e-9 && (e.vx - 5.5).abs() < 1e-6, "{e:?}");
@@ -108,7 +163,11 @@ fn the_heading_estimate_is_a_circular_mean() {
     let a = std::f32::consts::PI - 0.1;
     pf.set_particles(&[[0.0, 0.0, a, 1.0, 0.0], [0.0, 0.0, -a, 1.0, 0.0]]);
     let e = pf.estimate();
-    assert!(e.yaw.abs() > 3.1, "mean of +-(pi - 0.1) is pi, got {}", e.yaw);
+    assert!(
+        e.yaw.abs() > 3.1,
+        "mean of +-(pi - 0.1) is pi, got {}",
+        e.yaw
+    );
 }
 
 /// Drives a known trajectory along the centreline at 5 m/s, feeding the filter the IMU readings
@@ -120,21 +179,37 @@ fn track_known_trajectory(particles: usize, seconds: f64) -> Vec<(f64, f64, f64)
     let v = 5.0;
     let s0 = 20.0;
     let p0 = c.point_at(s0);
-    let cfg = ParticleFilterConfig { particles, ..ParticleFilterConfig::default() };
-    let (mut pf, map) = filter(&track, cfg, [p0[0] + 0.4, p0[1] - 0.3, c.heading_at(s0) + 0.05, v]);
+    let cfg = ParticleFilterConfig {
+        particles,
+        ..ParticleFilterConfig::default()
+    };
+    let (mut pf, map) = filter(
+        &track,
+        cfg,
+        [p0[0] + 0.4, p0[1] - 0.3, c.heading_at(s0) + 0.05, v],
+    );
     let mut noise = SplitMix64::new(5);
     let mut out = Vec::new();
     let dt = 0.005;
     for k in 0..(seconds / dt) as usize {
         let s = s0 + v * k as f64 * dt;
         let kappa = c.curvature_at(s);
-        let reading = imu([0.05 * noise.next_normal(), v * v * kappa + 0.05 * noise.next_normal()], v * kappa + 0.005 * noise.next_normal());
+        let reading = imu(
+            [
+                0.05 * noise.next_normal(),
+                v * v * kappa + 0.05 * noise.next_normal(),
+            ],
+            v * kappa + 0.005 * noise.next_normal(),
+        );
         pf.propagate(&reading, dt as f32);
         if k % 10 == 0 {
             let p = c.point_at(s);
             let yaw = c.heading_at(s);
             pf.update_image(&map.local_slice(&spec, [p[0], p[1], yaw]));
-            pf.update_wheels(&WheelSpeeds { stamp: SimTime(0), speeds: [v; 4] });
+            pf.update_wheels(&WheelSpeeds {
+                stamp: SimTime(0),
+                speeds: [v; 4],
+            });
             let e = pf.estimate();
             out.push((e.x, e.y, (e.x - p[0]).hypot(e.y - p[1])));
         }
@@ -157,7 +232,16 @@ fn the_filter_tracks_a_known_trajectory() {
 
 #[test]
 fn results_are_bit_identical_for_any_thread_count() {
-    let run = |threads| rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| track_known_trajectory(1000, 2.0));
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| track_known_trajectory(1000, 2.0))
+    };
     let (a, b) = (run(1), run(2));
-    assert!(a.iter().zip(&b).all(|(x, y)| x.0.to_bits() == y.0.to_bits() && x.1.to_bits() == y.1.to_bits()));
+    assert!(a
+        .iter()
+        .zip(&b)
+        .all(|(x, y)| x.0.to_bits() == y.0.to_bits() && x.1.to_bits() == y.1.to_bits()));
 }

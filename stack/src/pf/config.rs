@@ -26,7 +26,12 @@ pub struct InitSpec {
 
 impl Default for InitSpec {
     fn default() -> Self {
-        InitSpec { mode: InitMode::Known, position_std: 0.5, heading_std: 0.1, speed_std: 0.3 }
+        InitSpec {
+            mode: InitMode::Known,
+            position_std: 0.5,
+            heading_std: 0.1,
+            speed_std: 0.3,
+        }
     }
 }
 

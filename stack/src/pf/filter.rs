@@ -51,7 +51,13 @@ pub struct ParticleFilter {
 impl ParticleFilter {
     /// A filter on `track`'s schematic map (`patch`), started as `config.init` says; `start`
     /// (x, y, yaw, speed) is the known start pose when the init is `known`.
-    pub fn new(config: ParticleFilterConfig, patch: MapPatch, track: &Track, start: [f64; 4], seed: u64) -> Self {
+    pub fn new(
+        config: ParticleFilterConfig,
+        patch: MapPatch,
+        track: &Track,
+        start: [f64; 4],
+        seed: u64,
+    ) -> Self {
         let n = config.particles.max(1);
         let mut f = ParticleFilter {
             seed,
@@ -87,7 +93,10 @@ impl ParticleFilter {
     }
 
     fn stream(&self, event: u64, particle: usize) -> SplitMix64 {
-        SplitMix64::new(SplitMix64::mix(self.seed ^ SplitMix64::mix(event.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ particle as u64)))
+        SplitMix64::new(SplitMix64::mix(
+            self.seed
+                ^ SplitMix64::mix(event.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ particle as u64),
+        ))
     }
 
     fn next_event(&mut self) -> u64 {
@@ -102,7 +111,8 @@ impl ParticleFilter {
         for i in 0..self.px.len() {
             let mut g = self.stream(ev, i);
             let init = &self.config.init;
-            let (position_std, heading_std, speed_std) = (init.position_std, init.heading_std, init.speed_std);
+            let (position_std, heading_std, speed_std) =
+                (init.position_std, init.heading_std, init.speed_std);
             match init.mode {
                 InitMode::Known => {
                     self.px[i] = start[0] as f32 + position_std * g.next_normal() as f32;
@@ -119,7 +129,8 @@ impl ParticleFilter {
                     let reverse = g.next_f64() < 0.5;
                     self.px[i] = (p[0] - t[1] * d) as f32;
                     self.py[i] = (p[1] + t[0] * d) as f32;
-                    self.psi[i] = (c.heading_at(s) + if reverse { std::f64::consts::PI } else { 0.0 }) as f32;
+                    self.psi[i] =
+                        (c.heading_at(s) + if reverse { std::f64::consts::PI } else { 0.0 }) as f32;
                     self.vx[i] = start[3] as f32;
                     self.vy[i] = 0.0;
                 }
@@ -138,49 +149,73 @@ impl ParticleFilter {
         let sq = dt.sqrt();
         let (s_psi, s_v) = (self.config.sigma_psi * sq, self.config.sigma_v * sq);
         let seed = self.seed;
-        let chunks = self.px.par_chunks_mut(CHUNK).zip(self.py.par_chunks_mut(CHUNK)).zip(self.psi.par_chunks_mut(CHUNK)).zip(self.vx.par_chunks_mut(CHUNK)).zip(self.vy.par_chunks_mut(CHUNK));
-        chunks.enumerate().for_each(|(k, ((((px, py), psi), vx), vy))| {
-            for j in 0..px.len() {
-                let i = k * CHUNK + j;
-                let mut g = SplitMix64::new(SplitMix64::mix(seed ^ SplitMix64::mix(ev.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ i as u64)));
-                let (n1, n2, n3) = (normal(g.next_u64()), normal(g.next_u64()), normal(g.next_u64()));
-                let (s, c) = (fastmath::sin(psi[j]), fastmath::cos(psi[j]));
-                px[j] += (vx[j] * c - vy[j] * s) * dt;
-                py[j] += (vx[j] * s + vy[j] * c) * dt;
-                psi[j] = fastmath::wrap_pi(psi[j] + wz * dt + s_psi * n1);
-                let (ux, uy) = (vx[j], vy[j]);
-                vx[j] = ux + (ax + wz * uy) * dt + s_v * n2;
-                vy[j] = uy + (ay - wz * ux) * dt + s_v * n3;
-            }
-        });
+        let chunks = self
+            .px
+            .par_chunks_mut(CHUNK)
+            .zip(self.py.par_chunks_mut(CHUNK))
+            .zip(self.psi.par_chunks_mut(CHUNK))
+            .zip(self.vx.par_chunks_mut(CHUNK))
+            .zip(self.vy.par_chunks_mut(CHUNK));
+        chunks
+            .enumerate()
+            .for_each(|(k, ((((px, py), psi), vx), vy))| {
+                for j in 0..px.len() {
+                    let i = k * CHUNK + j;
+                    let mut g = SplitMix64::new(SplitMix64::mix(
+                        seed ^ SplitMix64::mix(ev.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ i as u64),
+                    ));
+                    let (n1, n2, n3) = (
+                        normal(g.next_u64()),
+                        normal(g.next_u64()),
+                        normal(g.next_u64()),
+                    );
+                    let (s, c) = (fastmath::sin(psi[j]), fastmath::cos(psi[j]));
+                    px[j] += (vx[j] * c - vy[j] * s) * dt;
+                    py[j] += (vx[j] * s + vy[j] * c) * dt;
+                    psi[j] = fastmath::wrap_pi(psi[j] + wz * dt + s_psi * n1);
+                    let (ux, uy) = (vx[j], vy[j]);
+                    vx[j] = ux + (ax + wz * uy) * dt + s_v * n2;
+                    vy[j] = uy + (ay - wz * ux) * dt + s_v * n3;
+                }
+            });
     }
 
     /// Weights the particles by the front wheels' mean speed (Gaussian in |v_x| - W).
     pub fn update_wheels(&mut self, wheels: &WheelSpeeds) {
         let w = wheels.front_mean() as f32;
         let inv = 1.0 / (self.config.wheel_sigma * self.config.wheel_sigma);
-        self.log_w.par_iter_mut().zip(self.vx.par_iter()).for_each(|(lw, vx)| {
-            let e = vx.abs() - w;
-            *lw += -0.5 * e * e * inv;
-        });
+        self.log_w
+            .par_iter_mut()
+            .zip(self.vx.par_iter())
+            .for_each(|(lw, vx)| {
+                let e = vx.abs() - w;
+                *lw += -0.5 * e * e * inv;
+            });
     }
 
     /// Weights the particles by the local cost map `observed` (row-major, the patch's layout):
     /// log p = ln(lambda) - (lambda / N) sum |M_local - I|.
     pub fn update_image(&mut self, observed: &[f32]) {
         let spec = self.patch.spec();
-        assert_eq!(observed.len(), spec.rows * spec.cols, "the observed map has the patch's layout");
+        assert_eq!(
+            observed.len(),
+            spec.rows * spec.cols,
+            "the observed map has the patch's layout"
+        );
         let n = observed.len() as f32;
         let lambda = self.config.lambda;
         let scale = lambda / n;
         let patch = &self.patch;
         let (px, py, psi) = (&self.px, &self.py, &self.psi);
-        self.scratch.par_chunks_mut(CHUNK).enumerate().for_each(|(k, out)| {
-            for (j, o) in out.iter_mut().enumerate() {
-                let i = k * CHUNK + j;
-                *o = image_sum(patch, px[i], py[i], psi[i], observed);
-            }
-        });
+        self.scratch
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .for_each(|(k, out)| {
+                for (j, o) in out.iter_mut().enumerate() {
+                    let i = k * CHUNK + j;
+                    *o = image_sum(patch, px[i], py[i], psi[i], observed);
+                }
+            });
         let ln_lambda = lambda.ln();
         for (lw, sum) in self.log_w.iter_mut().zip(&self.scratch) {
             *lw += ln_lambda - scale * sum;
@@ -190,7 +225,11 @@ impl ParticleFilter {
     /// Normalised weights (in a fixed order) and their effective sample size.
     fn weights(&self) -> (Vec<f64>, f64) {
         let max = self.log_w.iter().cloned().fold(f32::NEG_INFINITY, f32::max);
-        let w: Vec<f64> = self.log_w.iter().map(|l| ((l - max) as f64).exp()).collect();
+        let w: Vec<f64> = self
+            .log_w
+            .iter()
+            .map(|l| ((l - max) as f64).exp())
+            .collect();
         let sum: f64 = w.iter().sum();
         let w: Vec<f64> = w.iter().map(|v| v / sum).collect();
         let ess = 1.0 / w.iter().map(|v| v * v).sum::<f64>();
@@ -214,7 +253,13 @@ impl ParticleFilter {
             }
             idx.push(i);
         }
-        for v in [&mut self.px, &mut self.py, &mut self.psi, &mut self.vx, &mut self.vy] {
+        for v in [
+            &mut self.px,
+            &mut self.py,
+            &mut self.psi,
+            &mut self.vx,
+            &mut self.vy,
+        ] {
             let old = v.clone();
             for (dst, &j) in v.iter_mut().zip(&idx) {
                 *dst = old[j];
@@ -227,16 +272,27 @@ impl ParticleFilter {
     pub fn estimate(&self) -> Estimate {
         let (w, ess) = self.weights();
         let (mut x, mut y, mut s, mut c, mut vx, mut vy) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        for i in 0..w.len() {
-            x += w[i] * self.px[i] as f64;
-            y += w[i] * self.py[i] as f64;
-            s += w[i] * (self.psi[i] as f64).sin();
-            c += w[i] * (self.psi[i] as f64).cos();
-            vx += w[i] * self.vx[i] as f64;
-            vy += w[i] * self.vy[i] as f64;
+        for (i, wi) in w.iter().enumerate() {
+            x += wi * self.px[i] as f64;
+            y += wi * self.py[i] as f64;
+            s += wi * (self.psi[i] as f64).sin();
+            c += wi * (self.psi[i] as f64).cos();
+            vx += wi * self.vx[i] as f64;
+            vy += wi * self.vy[i] as f64;
         }
-        let var: f64 = (0..w.len()).map(|i| w[i] * ((self.px[i] as f64 - x).powi(2) + (self.py[i] as f64 - y).powi(2))).sum();
-        Estimate { x, y, yaw: s.atan2(c), vx, vy, yaw_rate: self.last_gyro_z as f64, position_spread: var.sqrt(), effective_samples: ess }
+        let var: f64 = (0..w.len())
+            .map(|i| w[i] * ((self.px[i] as f64 - x).powi(2) + (self.py[i] as f64 - y).powi(2)))
+            .sum();
+        Estimate {
+            x,
+            y,
+            yaw: s.atan2(c),
+            vx,
+            vy,
+            yaw_rate: self.last_gyro_z as f64,
+            position_spread: var.sqrt(),
+            effective_samples: ess,
+        }
     }
 
     /// The log weights (unnormalised), one per particle.
@@ -253,11 +309,20 @@ impl ParticleFilter {
     /// tests and for replaying a recorded filter state.
     pub fn set_particles(&mut self, states: &[[f32; 5]]) {
         let n = states.len().max(1);
-        for v in [&mut self.px, &mut self.py, &mut self.psi, &mut self.vx, &mut self.vy, &mut self.log_w, &mut self.scratch] {
+        for v in [
+            &mut self.px,
+            &mut self.py,
+            &mut self.psi,
+            &mut self.vx,
+            &mut self.vy,
+            &mut self.log_w,
+            &mut self.scratch,
+        ] {
             v.resize(n, 0.0);
         }
         for (i, s) in states.iter().enumerate() {
-            (self.px[i], self.py[i], self.psi[i], self.vx[i], self.vy[i]) = (s[0], s[1], s[2], s[3], s[4]);
+            (self.px[i], self.py[i], self.psi[i], self.vx[i], self.vy[i]) =
+                (s[0], s[1], s[2], s[3], s[4]);
         }
         self.log_w.iter_mut().for_each(|l| *l = 0.0);
     }
@@ -279,11 +344,14 @@ impl ParticleFilter {
 fn image_sum(patch: &MapPatch, x: f32, y: f32, yaw: f32, observed: &[f32]) -> f32 {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") {
+        if std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+        {
             // SAFETY: the CPU was just checked for the features the function enables.
             return unsafe { image_sum_avx512(patch, x, y, yaw, observed) };
         }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
             // SAFETY: the CPU was just checked for the features the function enables.
             return unsafe { image_sum_avx2(patch, x, y, yaw, observed) };
         }

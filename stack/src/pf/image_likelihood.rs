@@ -3,6 +3,9 @@
 
 use tracks::{GlobalCostMap, LocalMapSpec};
 
+/// Widest local map the comparison supports, pixels.
+pub const MAX_COLS: usize = 256;
+
 /// The global map prepared for the comparison: values as f32 with a border of 1s wide enough
 /// that every slice of a particle anywhere near the track reads inside it, so the inner loop
 /// clamps its index instead of testing bounds (nearest pixel).
@@ -19,13 +22,24 @@ pub struct MapPatch {
 
 impl MapPatch {
     /// Prepares `map` for slices of `spec`.
+    ///
+    /// # Panics
+    /// If `spec` is wider than [`MAX_COLS`] or the padded map exceeds 2^31 pixels.
     pub fn new(map: &GlobalCostMap, spec: LocalMapSpec) -> Self {
-        let reach_m = ((spec.rows as f64 / spec.px_per_m).powi(2) + (spec.cols as f64 / 2.0 / spec.px_per_m).powi(2)).sqrt();
+        assert!(spec.cols <= MAX_COLS, "local maps up to {MAX_COLS} columns");
+        let reach_m = ((spec.rows as f64 / spec.px_per_m).powi(2)
+            + (spec.cols as f64 / 2.0 / spec.px_per_m).powi(2))
+        .sqrt();
         let pad = (reach_m * map.px_per_m).ceil() as usize + 2;
         let (w, h) = (map.width + 2 * pad, map.height + 2 * pad);
+        assert!(
+            w * h < i32::MAX as usize,
+            "the padded map must index with 32 bits"
+        );
         let mut data = vec![1.0f32; w * h];
         for r in 0..map.height {
-            data[(r + pad) * w + pad..(r + pad) * w + pad + map.width].copy_from_slice(&map.data[r * map.width..(r + 1) * map.width]);
+            data[(r + pad) * w + pad..(r + pad) * w + pad + map.width]
+                .copy_from_slice(&map.data[r * map.width..(r + 1) * map.width]);
         }
         MapPatch {
             origin_x: (map.origin_x - pad as f64 / map.px_per_m) as f32,
@@ -50,53 +64,46 @@ impl MapPatch {
         let (sin, cos) = (crate::fastmath::sin(yaw), crate::fastmath::cos(yaw));
         let k = self.px_per_m;
         let inv = 1.0 / spec.px_per_m as f32;
-        let (w, max_c, max_r) = (self.width, (self.width - 1) as f32, (self.height - 1) as f32);
+        let (w, max_c, max_r) = (
+            self.width,
+            (self.width - 1) as f32,
+            (self.height - 1) as f32,
+        );
         let w32 = w as i32;
         let data = &self.data[..];
         // Map-pixel coordinates of local pixel (row, col) are affine in (row, col): step them.
         let half = spec.cols as f32 / 2.0;
         let rows = spec.rows as f32;
-        let mut total = 0.0f32;
+        // Per-column sums across rows: element-wise adds vectorise, where one running sum would
+        // not (float addition is not associative); the columns are added in a fixed order at
+        // the end, so the result is the same on every CPU path.
+        let cols = spec.cols;
+        let mut colsum = [0.0f32; MAX_COLS];
+        let (dx, dy) = (sin * inv * k, -cos * inv * k); // one column right is one pixel less left
         for r in 0..spec.rows {
             let fwd = (rows - r as f32 - 0.5) * inv;
             let left0 = (half - 0.5) * inv;
             let x0 = (x + fwd * cos - left0 * sin - self.origin_x) * k + 0.5;
             let y0 = (y + fwd * sin + left0 * cos - self.origin_y) * k + 0.5;
-            // One column to the right moves -left by one local pixel.
-            let (dx, dy) = (sin * inv * k, -cos * inv * k);
-            let row_obs = &observed[r * spec.cols..(r + 1) * spec.cols];
-            // Eight independent partial sums: float addition is not associative, so one running
-            // sum would keep the loop scalar; the lanes are added in a fixed order afterwards.
-            let mut acc = [0.0f32; 8];
-            let lanes = [0.0f32, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
-            let mut chunks = row_obs.chunks_exact(8);
-            let mut c0 = 0.0f32;
-            for chunk in &mut chunks {
-                // 32-bit indices: AVX2 has 32-bit multiplies and gathers, not 64-bit ones.
-                let mut idx = [0i32; 8];
-                for l in 0..8 {
-                    let c = c0 + lanes[l];
-                    let fx = (x0 + dx * c).clamp(0.0, max_c);
-                    let fy = (y0 + dy * c).clamp(0.0, max_r);
-                    // SAFETY: fx and fy are clamped to [0, width - 1] and [0, height - 1] just
-                    // above, so the casts are exact.
-                    idx[l] = unsafe { fy.to_int_unchecked::<i32>() * w32 + fx.to_int_unchecked::<i32>() };
-                }
-                for l in 0..8 {
-                    // SAFETY: idx[l] < width * height = data.len() (see the clamps above).
-                    // Unchecked, these loads become vector gathers.
-                    let v = unsafe { *data.get_unchecked(idx[l] as usize) };
-                    acc[l] += (v - chunk[l]).abs();
-                }
-                c0 += 8.0;
+            let row_obs = &observed[r * cols..(r + 1) * cols];
+            for (c, (acc, &o)) in colsum[..cols].iter_mut().zip(row_obs).enumerate() {
+                let cf = c as f32;
+                let fx = (x0 + dx * cf).clamp(0.0, max_c);
+                let fy = (y0 + dy * cf).clamp(0.0, max_r);
+                // SAFETY: fx and fy are clamped to [0, width - 1] and [0, height - 1] just above,
+                // so the casts are exact and the index lies inside `data` (width * height
+                // values, checked below i32::MAX at construction). Unchecked, these loads
+                // become vector gathers.
+                let v = unsafe {
+                    let i = fy.to_int_unchecked::<i32>() * w32 + fx.to_int_unchecked::<i32>();
+                    *data.get_unchecked(i as usize)
+                };
+                *acc += (v - o).abs();
             }
-            for (l, &o) in chunks.remainder().iter().enumerate() {
-                let c = c0 + l as f32;
-                let fx = (x0 + dx * c).clamp(0.0, max_c);
-                let fy = (y0 + dy * c).clamp(0.0, max_r);
-                acc[l] += (data[fy as usize * w + fx as usize] - o).abs();
-            }
-            total += ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+        }
+        let mut total = 0.0f32;
+        for v in &colsum[..cols] {
+            total += v;
         }
         total
     }
@@ -114,7 +121,8 @@ mod tests {
 
     #[test]
     fn the_true_pose_matches_its_own_slice_and_a_wrong_one_does_not() {
-        let track = Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../tracks/gtarf.yaml")).unwrap();
+        let track =
+            Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../tracks/gtarf.yaml")).unwrap();
         let map = GlobalCostMap::from_track(&track);
         let spec = LocalMapSpec::SMALL;
         let patch = MapPatch::new(&map, spec);
@@ -123,9 +131,17 @@ mod tests {
         let observed = map.local_slice(&spec, [p[0], p[1], yaw]);
         let n = (spec.rows * spec.cols) as f32;
         let at_truth = patch.abs_difference(p[0] as f32, p[1] as f32, yaw as f32, &observed) / n;
-        let shifted = patch.abs_difference(p[0] as f32 + 1.0, p[1] as f32 - 0.5, yaw as f32 + 0.2, &observed) / n;
+        let shifted = patch.abs_difference(
+            p[0] as f32 + 1.0,
+            p[1] as f32 - 0.5,
+            yaw as f32 + 0.2,
+            &observed,
+        ) / n;
         // Nearest against bilinear: a few hundredths at most at the truth.
         assert!(at_truth < 0.03, "at the truth {at_truth}");
-        assert!(shifted > at_truth + 0.05, "shifted {shifted} vs truth {at_truth}");
+        assert!(
+            shifted > at_truth + 0.05,
+            "shifted {shifted} vs truth {at_truth}"
+        );
     }
 }
