@@ -46,8 +46,11 @@ pub enum EstimatorOutcome {
 /// Thresholds of the outcome.
 #[derive(Debug, Clone, Copy)]
 pub struct OutcomeRules {
-    /// Error below which the estimator counts as initialised, m.
+    /// Error below which the estimator counts as initialised, m ...
     pub converged_m: f64,
+    /// ... once it has stayed below it this long, s (a spread-out cloud's mean can pass near
+    /// the car by chance).
+    pub converged_for_s: f64,
     /// Time allowed to initialise, s.
     pub init_window_s: f64,
     /// Error above which it is losing the car, m.
@@ -63,6 +66,7 @@ pub struct ErrorTracker {
     /// (time, track progress, position error m, heading error deg).
     pub samples: Vec<(f64, f64, f64, f64)>,
     converged_at: Option<f64>,
+    below_since: Option<f64>,
     above_since: Option<f64>,
     lost_at: Option<f64>,
 }
@@ -74,6 +78,7 @@ impl ErrorTracker {
             rules,
             samples: Vec::new(),
             converged_at: None,
+            below_since: None,
             above_since: None,
             lost_at: None,
         }
@@ -87,8 +92,15 @@ impl ErrorTracker {
             dyaw = std::f64::consts::TAU - dyaw;
         }
         self.samples.push((t, s, pos, dyaw.to_degrees()));
-        if self.converged_at.is_none() && pos < self.rules.converged_m {
-            self.converged_at = Some(t);
+        if self.converged_at.is_none() {
+            if pos < self.rules.converged_m {
+                let since = *self.below_since.get_or_insert(t);
+                if t - since >= self.rules.converged_for_s {
+                    self.converged_at = Some(since);
+                }
+            } else {
+                self.below_since = None;
+            }
         }
         if self.converged_at.is_some() && self.lost_at.is_none() {
             if pos > self.rules.lost_m {
@@ -140,6 +152,7 @@ mod tests {
 
     const RULES: OutcomeRules = OutcomeRules {
         converged_m: 1.0,
+        converged_for_s: 0.5,
         init_window_s: 5.0,
         lost_m: 3.0,
         lost_after_s: 1.0,
@@ -163,6 +176,18 @@ mod tests {
         let mut never = ErrorTracker::new(RULES);
         never.record(1.0, 0.0, [2.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
         assert_eq!(never.outcome(), EstimatorOutcome::FailedToInitialise);
+        // A mean that passes near the car for a moment has not converged.
+        let mut passing = ErrorTracker::new(RULES);
+        passing.record(0.0, 0.0, [5.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
+        passing.record(0.1, 0.0, [0.5, 0.0, 0.0], [0.0, 0.0, 0.0]);
+        for k in 2..30 {
+            passing.record(k as f64 * 0.1, 0.0, [5.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
+        }
+        for k in 30..50 {
+            passing.record(k as f64 * 0.1, 0.0, [0.2, 0.0, 0.0], [0.0, 0.0, 0.0]);
+        }
+        assert_eq!(passing.converged_at(), Some(3.0));
+        assert_eq!(passing.outcome(), EstimatorOutcome::Tracked);
     }
 
     #[test]

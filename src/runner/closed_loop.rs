@@ -206,6 +206,7 @@ impl ClosedLoop {
         let scorer = LapScorer::new(&track, s0, sign);
         let errors = ErrorTracker::new(OutcomeRules {
             converged_m: e.converged_m,
+            converged_for_s: e.converged_for_s,
             init_window_s: e.init_window_s,
             lost_m: e.lost_m,
             lost_after_s: e.lost_after_s,

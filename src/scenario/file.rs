@@ -173,8 +173,10 @@ pub struct EstimationFile {
     pub resample_hz: f64,
     /// Particle filter: where its local cost maps come from.
     pub perception: PerceptionFile,
-    /// Scoring: the estimate counts as initialised once its error falls below this, m.
+    /// Scoring: the estimate counts as initialised once its error stays below this ...
     pub converged_m: f64,
+    /// Scoring: ... for this long, s.
+    pub converged_for_s: f64,
     /// Scoring: it must do so within this many seconds, else it failed to initialise.
     pub init_window_s: f64,
     /// Scoring: after initialising, an error above this for `lost_after_s` means lost, m.
@@ -197,6 +199,7 @@ impl Default for EstimationFile {
             resample_hz: 5.0,
             perception: PerceptionFile::default(),
             converged_m: 1.0,
+            converged_for_s: 1.0,
             init_window_s: 10.0,
             lost_m: 3.0,
             lost_after_s: 1.0,

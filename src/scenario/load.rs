@@ -103,6 +103,7 @@ impl Scenario {
         positive("estimation.measurement_hz", e.measurement_hz)?;
         positive("estimation.resample_hz", e.resample_hz)?;
         positive("estimation.converged_m", e.converged_m)?;
+        positive("estimation.converged_for_s", e.converged_for_s)?;
         positive("estimation.init_window_s", e.init_window_s)?;
         positive("estimation.lost_m", e.lost_m)?;
         positive("estimation.lost_after_s", e.lost_after_s)?;

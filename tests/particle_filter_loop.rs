@@ -1,0 +1,61 @@
+//! The particle filter in the closed loop: MPPI drives on its estimate, it tracks
+//! the car, and a global initialisation finds the car within a few seconds.
+use rally::runner::{ClosedLoop, Outcome};
+use rally::scenario::Scenario;
+use rally::scoring_errors::EstimatorOutcome;
+use std::path::Path;
+
+fn scenario_on(track: &str, extra: &str) -> Scenario {
+    let text = format!(
+        "track: ../tracks/{track}.yaml\nseed: 4\nobjective: {{ target_speed_mps: 5.0 }}\noutput: {{ plot: false }}\n{extra}"
+    );
+    Scenario::from_yaml_str(
+        &text,
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/test.yaml"),
+    )
+    .unwrap()
+}
+
+fn scenario(extra: &str) -> Scenario {
+    scenario_on("oval", extra)
+}
+
+#[test]
+fn mppi_on_the_filter_laps_the_oval_and_the_filter_tracks() {
+    let s = scenario(
+        "laps: 1\nestimation:\n  mode: particle_filter\n  particle_filter:\n    particles: 1600\n",
+    );
+    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {});
+    assert_eq!(
+        r.outcome,
+        Outcome::Completed,
+        "crashes: {:?}",
+        r.scores.crashes
+    );
+    assert_eq!(r.errors.outcome(), EstimatorOutcome::Tracked);
+    let p = r.errors.position_stats();
+    assert!(p.mean < 0.3, "mean position error {:.3} m", p.mean);
+}
+
+#[test]
+fn global_initialisation_finds_the_car_within_a_few_seconds() {
+    // On gtarf: the oval is too symmetric for any filter to tell its two halves apart.
+    let s = scenario_on(
+        "gtarf",
+        "duration_s: 10\nestimation:\n  mode: particle_filter\n  particle_filter:\n    particles: 6400\n    init:\n      mode: global\n",
+    );
+    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {});
+    let t = r.errors.converged_at().expect("the filter converges");
+    assert!(t < 6.0, "converged after {t:.1} s");
+    assert_eq!(r.errors.outcome(), EstimatorOutcome::Tracked);
+}
+
+#[test]
+fn a_blind_filter_is_scored_as_failing_to_initialise() {
+    // Every frame dropped and particles over the whole track: nothing can locate the car.
+    let s = scenario(
+        "duration_s: 12\ncrash_policy: count\nestimation:\n  mode: particle_filter\n  particle_filter:\n    particles: 400\n    init:\n      mode: global\n  perception:\n    oracle:\n      drop_probability: 1.0\n",
+    );
+    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {});
+    assert_eq!(r.errors.outcome(), EstimatorOutcome::FailedToInitialise);
+}
