@@ -4,7 +4,7 @@
 use crate::{ModelControl, ModelState};
 
 /// Rollouts advanced together.
-pub const LANES: usize = 8;
+pub const LANES: usize = 16;
 
 /// `LANES` model states, one array per named slot.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

@@ -11,7 +11,7 @@ const SAVITZKY_GOLAY: [f32; 5] = [
     -3.0 / 35.0,
 ];
 /// Lane groups processed by one task (keeps scheduling overhead small).
-const GROUPS_PER_TASK: usize = 4;
+const GROUPS_PER_TASK: usize = 2;
 
 /// Settings of the MPPI controller (AutoRally's defaults).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

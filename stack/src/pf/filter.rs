@@ -1,3 +1,4 @@
+use super::image_likelihood::PARTICLE_LANES;
 use super::{InitMode, MapPatch, ParticleFilterConfig};
 use crate::fastmath;
 use crate::sampling::irwin_hall_normal as normal;
@@ -211,8 +212,21 @@ impl ParticleFilter {
             .par_chunks_mut(CHUNK)
             .enumerate()
             .for_each(|(k, out)| {
-                for (j, o) in out.iter_mut().enumerate() {
-                    let i = k * CHUNK + j;
+                let base = k * CHUNK;
+                let mut groups = out.chunks_exact_mut(PARTICLE_LANES);
+                let mut g0 = base;
+                for group in &mut groups {
+                    let xs: &[f32; PARTICLE_LANES] =
+                        px[g0..g0 + PARTICLE_LANES].try_into().unwrap();
+                    let ys: &[f32; PARTICLE_LANES] =
+                        py[g0..g0 + PARTICLE_LANES].try_into().unwrap();
+                    let yaws: &[f32; PARTICLE_LANES] =
+                        psi[g0..g0 + PARTICLE_LANES].try_into().unwrap();
+                    group.copy_from_slice(&image_sums(patch, xs, ys, yaws, observed));
+                    g0 += PARTICLE_LANES;
+                }
+                for (j, o) in groups.into_remainder().iter_mut().enumerate() {
+                    let i = g0 + j;
                     *o = image_sum(patch, px[i], py[i], psi[i], observed);
                 }
             });
@@ -369,4 +383,54 @@ unsafe fn image_sum_avx512(patch: &MapPatch, x: f32, y: f32, yaw: f32, observed:
 #[target_feature(enable = "avx2,fma")]
 unsafe fn image_sum_avx2(patch: &MapPatch, x: f32, y: f32, yaw: f32, observed: &[f32]) -> f32 {
     patch.abs_difference(x, y, yaw, observed)
+}
+
+/// The image term of `PARTICLE_LANES` particles, on the widest vector instructions available.
+#[inline]
+fn image_sums(
+    patch: &MapPatch,
+    x: &[f32; PARTICLE_LANES],
+    y: &[f32; PARTICLE_LANES],
+    yaw: &[f32; PARTICLE_LANES],
+    observed: &[f32],
+) -> [f32; PARTICLE_LANES] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+        {
+            // SAFETY: the CPU was just checked for the features the function enables.
+            return unsafe { image_sums_avx512(patch, x, y, yaw, observed) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU was just checked for the features the function enables.
+            return unsafe { image_sums_avx2(patch, x, y, yaw, observed) };
+        }
+    }
+    patch.abs_difference_lanes(x, y, yaw, observed)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
+unsafe fn image_sums_avx512(
+    patch: &MapPatch,
+    x: &[f32; PARTICLE_LANES],
+    y: &[f32; PARTICLE_LANES],
+    yaw: &[f32; PARTICLE_LANES],
+    observed: &[f32],
+) -> [f32; PARTICLE_LANES] {
+    patch.abs_difference_lanes(x, y, yaw, observed)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn image_sums_avx2(
+    patch: &MapPatch,
+    x: &[f32; PARTICLE_LANES],
+    y: &[f32; PARTICLE_LANES],
+    yaw: &[f32; PARTICLE_LANES],
+    observed: &[f32],
+) -> [f32; PARTICLE_LANES] {
+    patch.abs_difference_lanes(x, y, yaw, observed)
 }

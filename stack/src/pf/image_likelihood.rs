@@ -109,6 +109,73 @@ impl MapPatch {
     }
 }
 
+impl MapPatch {
+    /// [`MapPatch::abs_difference`] for `PARTICLE_LANES` particles at once, lane by lane equal
+    /// to it bit for bit: the lanes are the vector (one gather serves all of them), so every
+    /// sum stays a per-lane running sum in the same order as the one-particle form.
+    #[inline(always)]
+    pub fn abs_difference_lanes(
+        &self,
+        x: &[f32; PARTICLE_LANES],
+        y: &[f32; PARTICLE_LANES],
+        yaw: &[f32; PARTICLE_LANES],
+        observed: &[f32],
+    ) -> [f32; PARTICLE_LANES] {
+        let spec = self.spec;
+        let k = self.px_per_m;
+        let inv = 1.0 / spec.px_per_m as f32;
+        let (max_c, max_r) = ((self.width - 1) as f32, (self.height - 1) as f32);
+        let w32 = self.width as i32;
+        let data = &self.data[..];
+        let half = spec.cols as f32 / 2.0;
+        let rows = spec.rows as f32;
+        let cols = spec.cols;
+        let (mut sin, mut cos) = ([0.0f32; PARTICLE_LANES], [0.0f32; PARTICLE_LANES]);
+        let (mut dx, mut dy) = ([0.0f32; PARTICLE_LANES], [0.0f32; PARTICLE_LANES]);
+        for l in 0..PARTICLE_LANES {
+            sin[l] = crate::fastmath::sin(yaw[l]);
+            cos[l] = crate::fastmath::cos(yaw[l]);
+            dx[l] = sin[l] * inv * k;
+            dy[l] = -cos[l] * inv * k;
+        }
+        let mut colsum = [[0.0f32; PARTICLE_LANES]; MAX_COLS];
+        for r in 0..spec.rows {
+            let fwd = (rows - r as f32 - 0.5) * inv;
+            let left0 = (half - 0.5) * inv;
+            let (mut x0, mut y0) = ([0.0f32; PARTICLE_LANES], [0.0f32; PARTICLE_LANES]);
+            for l in 0..PARTICLE_LANES {
+                x0[l] = (x[l] + fwd * cos[l] - left0 * sin[l] - self.origin_x) * k + 0.5;
+                y0[l] = (y[l] + fwd * sin[l] + left0 * cos[l] - self.origin_y) * k + 0.5;
+            }
+            let row_obs = &observed[r * cols..(r + 1) * cols];
+            for (c, (acc, &o)) in colsum[..cols].iter_mut().zip(row_obs).enumerate() {
+                let cf = c as f32;
+                for l in 0..PARTICLE_LANES {
+                    let fx = (x0[l] + dx[l] * cf).clamp(0.0, max_c);
+                    let fy = (y0[l] + dy[l] * cf).clamp(0.0, max_r);
+                    // SAFETY: as in `abs_difference`: clamped, so exact casts and an index
+                    // inside `data`.
+                    let v = unsafe {
+                        let i = fy.to_int_unchecked::<i32>() * w32 + fx.to_int_unchecked::<i32>();
+                        *data.get_unchecked(i as usize)
+                    };
+                    acc[l] += (v - o).abs();
+                }
+            }
+        }
+        let mut total = [0.0f32; PARTICLE_LANES];
+        for col in &colsum[..cols] {
+            for l in 0..PARTICLE_LANES {
+                total[l] += col[l];
+            }
+        }
+        total
+    }
+}
+
+/// Particles compared together by [`MapPatch::abs_difference_lanes`].
+pub const PARTICLE_LANES: usize = 16;
+
 /// Mean absolute difference of two local maps (the paper's 1 - accuracy).
 pub fn mean_abs_difference(a: &[f32], b: &[f32]) -> f32 {
     a.iter().zip(b).map(|(x, y)| (x - y).abs()).sum::<f32>() / a.len().max(1) as f32
@@ -143,5 +210,29 @@ mod tests {
             shifted > at_truth + 0.05,
             "shifted {shifted} vs truth {at_truth}"
         );
+    }
+
+    #[test]
+    fn the_lane_form_equals_the_one_particle_form_bit_for_bit() {
+        let track =
+            Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../tracks/gtarf.yaml")).unwrap();
+        let map = GlobalCostMap::from_track(&track);
+        let spec = LocalMapSpec::SMALL;
+        let patch = MapPatch::new(&map, spec);
+        let p = track.centreline().point_at(70.0);
+        let observed = map.local_slice(&spec, [p[0], p[1], 0.3]);
+        let mut xs = [0.0f32; PARTICLE_LANES];
+        let mut ys = [0.0f32; PARTICLE_LANES];
+        let mut yaws = [0.0f32; PARTICLE_LANES];
+        for l in 0..PARTICLE_LANES {
+            xs[l] = p[0] as f32 + 0.37 * l as f32 - 3.0;
+            ys[l] = p[1] as f32 - 0.21 * l as f32 + 1.0;
+            yaws[l] = -3.0 + 0.4 * l as f32;
+        }
+        let lanes = patch.abs_difference_lanes(&xs, &ys, &yaws, &observed);
+        for l in 0..PARTICLE_LANES {
+            let one = patch.abs_difference(xs[l], ys[l], yaws[l], &observed);
+            assert_eq!(lanes[l].to_bits(), one.to_bits(), "lane {l}");
+        }
     }
 }
