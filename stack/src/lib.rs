@@ -14,6 +14,7 @@ pub mod identify;
 mod lanes;
 mod model_state;
 mod mppi;
+mod padded_map;
 pub mod pf;
 mod sampling;
 

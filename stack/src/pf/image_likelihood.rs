@@ -1,22 +1,18 @@
 //! The hot loop of the filter: each particle cuts its local slice of the global schematic map
 //! and compares it with the perceived local cost map, pixel by pixel.
 
+use crate::padded_map::PaddedMap;
 use tracks::{GlobalCostMap, LocalMapSpec};
 
 /// Widest local map the comparison supports, pixels.
 pub const MAX_COLS: usize = 256;
 
-/// The global map prepared for the comparison: values as f32 with a border of 1s wide enough
-/// that every slice of a particle anywhere near the track reads inside it, so the inner loop
-/// clamps its index instead of testing bounds (nearest pixel).
+/// The global map prepared for the comparison: a border of 1s wide enough that every slice
+/// of a particle anywhere near the track reads inside it, so the inner loop clamps its index
+/// instead of testing bounds (nearest pixel).
 #[derive(Debug, Clone)]
 pub struct MapPatch {
-    origin_x: f32,
-    origin_y: f32,
-    px_per_m: f32,
-    width: usize,
-    height: usize,
-    data: Vec<f32>,
+    map: PaddedMap,
     spec: LocalMapSpec,
 }
 
@@ -31,25 +27,12 @@ impl MapPatch {
             + (spec.cols as f64 / 2.0 / spec.px_per_m).powi(2))
         .sqrt();
         let pad = (reach_m * map.px_per_m).ceil() as usize + 2;
-        let (w, h) = (map.width + 2 * pad, map.height + 2 * pad);
+        let map = PaddedMap::new(map, pad);
         assert!(
-            w * h < i32::MAX as usize,
+            map.width * map.height < i32::MAX as usize,
             "the padded map must index with 32 bits"
         );
-        let mut data = vec![1.0f32; w * h];
-        for r in 0..map.height {
-            data[(r + pad) * w + pad..(r + pad) * w + pad + map.width]
-                .copy_from_slice(&map.data[r * map.width..(r + 1) * map.width]);
-        }
-        MapPatch {
-            origin_x: (map.origin_x - pad as f64 / map.px_per_m) as f32,
-            origin_y: (map.origin_y - pad as f64 / map.px_per_m) as f32,
-            px_per_m: map.px_per_m as f32,
-            width: w,
-            height: h,
-            data,
-            spec,
-        }
+        MapPatch { map, spec }
     }
 
     /// The local map layout compared.
@@ -60,17 +43,14 @@ impl MapPatch {
     /// Sum over pixels of |map slice at pose - observed|, nearest pixel.
     #[inline(always)]
     pub fn abs_difference(&self, x: f32, y: f32, yaw: f32, observed: &[f32]) -> f32 {
+        let m = &self.map;
         let spec = self.spec;
         let (sin, cos) = (crate::fastmath::sin(yaw), crate::fastmath::cos(yaw));
-        let k = self.px_per_m;
+        let k = m.px_per_m;
         let inv = 1.0 / spec.px_per_m as f32;
-        let (w, max_c, max_r) = (
-            self.width,
-            (self.width - 1) as f32,
-            (self.height - 1) as f32,
-        );
+        let (w, max_c, max_r) = (m.width, (m.width - 1) as f32, (m.height - 1) as f32);
         let w32 = w as i32;
-        let data = &self.data[..];
+        let data = &m.data[..];
         // Map-pixel coordinates of local pixel (row, col) are affine in (row, col): step them.
         let half = spec.cols as f32 / 2.0;
         let rows = spec.rows as f32;
@@ -83,8 +63,8 @@ impl MapPatch {
         for r in 0..spec.rows {
             let fwd = (rows - r as f32 - 0.5) * inv;
             let left0 = (half - 0.5) * inv;
-            let x0 = (x + fwd * cos - left0 * sin - self.origin_x) * k + 0.5;
-            let y0 = (y + fwd * sin + left0 * cos - self.origin_y) * k + 0.5;
+            let x0 = (x + fwd * cos - left0 * sin - m.origin_x) * k + 0.5;
+            let y0 = (y + fwd * sin + left0 * cos - m.origin_y) * k + 0.5;
             let row_obs = &observed[r * cols..(r + 1) * cols];
             for (c, (acc, &o)) in colsum[..cols].iter_mut().zip(row_obs).enumerate() {
                 let cf = c as f32;
@@ -121,12 +101,13 @@ impl MapPatch {
         yaw: &[f32; PARTICLE_LANES],
         observed: &[f32],
     ) -> [f32; PARTICLE_LANES] {
+        let m = &self.map;
         let spec = self.spec;
-        let k = self.px_per_m;
+        let k = m.px_per_m;
         let inv = 1.0 / spec.px_per_m as f32;
-        let (max_c, max_r) = ((self.width - 1) as f32, (self.height - 1) as f32);
-        let w32 = self.width as i32;
-        let data = &self.data[..];
+        let (max_c, max_r) = ((m.width - 1) as f32, (m.height - 1) as f32);
+        let w32 = m.width as i32;
+        let data = &m.data[..];
         let half = spec.cols as f32 / 2.0;
         let rows = spec.rows as f32;
         let cols = spec.cols;
@@ -144,8 +125,8 @@ impl MapPatch {
             let left0 = (half - 0.5) * inv;
             let (mut x0, mut y0) = ([0.0f32; PARTICLE_LANES], [0.0f32; PARTICLE_LANES]);
             for l in 0..PARTICLE_LANES {
-                x0[l] = (x[l] + fwd * cos[l] - left0 * sin[l] - self.origin_x) * k + 0.5;
-                y0[l] = (y[l] + fwd * sin[l] + left0 * cos[l] - self.origin_y) * k + 0.5;
+                x0[l] = (x[l] + fwd * cos[l] - left0 * sin[l] - m.origin_x) * k + 0.5;
+                y0[l] = (y[l] + fwd * sin[l] + left0 * cos[l] - m.origin_y) * k + 0.5;
             }
             let row_obs = &observed[r * cols..(r + 1) * cols];
             for (c, (acc, &o)) in colsum[..cols].iter_mut().zip(row_obs).enumerate() {
