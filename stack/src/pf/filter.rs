@@ -225,9 +225,17 @@ impl ParticleFilter {
                     group.copy_from_slice(&image_sums(patch, xs, ys, yaws, observed));
                     g0 += PARTICLE_LANES;
                 }
-                for (j, o) in groups.into_remainder().iter_mut().enumerate() {
-                    let i = g0 + j;
-                    *o = image_sum(patch, px[i], py[i], psi[i], observed);
+                let rest = groups.into_remainder();
+                if !rest.is_empty() {
+                    // The last few particles ride in one more group, padded with copies of the
+                    // last one; lanes are independent, so the padding changes nothing.
+                    let last = g0 + rest.len() - 1;
+                    let lane = |v: &[f32], l: usize| v[(g0 + l).min(last)];
+                    let xs = std::array::from_fn(|l| lane(px, l));
+                    let ys = std::array::from_fn(|l| lane(py, l));
+                    let yaws = std::array::from_fn(|l| lane(psi, l));
+                    let sums = image_sums(patch, &xs, &ys, &yaws, observed);
+                    rest.copy_from_slice(&sums[..rest.len()]);
                 }
             });
         let ln_lambda = lambda.ln();
@@ -349,40 +357,6 @@ impl ParticleFilter {
             self.psi[i] = fastmath::wrap_pi(self.psi[i] + dyaw);
         }
     }
-}
-
-/// The per-particle image term, compiled for the widest vector instructions the CPU has
-/// (picked at run time; the portable build stays baseline x86-64). Only AVX-512 turns the
-/// pixel lookups into vector gathers; the AVX2 build still vectorises the index arithmetic.
-#[inline]
-fn image_sum(patch: &MapPatch, x: f32, y: f32, yaw: f32, observed: &[f32]) -> f32 {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f")
-            && std::arch::is_x86_feature_detected!("avx512vl")
-        {
-            // SAFETY: the CPU was just checked for the features the function enables.
-            return unsafe { image_sum_avx512(patch, x, y, yaw, observed) };
-        }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the CPU was just checked for the features the function enables.
-            return unsafe { image_sum_avx2(patch, x, y, yaw, observed) };
-        }
-    }
-    patch.abs_difference(x, y, yaw, observed)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
-unsafe fn image_sum_avx512(patch: &MapPatch, x: f32, y: f32, yaw: f32, observed: &[f32]) -> f32 {
-    patch.abs_difference(x, y, yaw, observed)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn image_sum_avx2(patch: &MapPatch, x: f32, y: f32, yaw: f32, observed: &[f32]) -> f32 {
-    patch.abs_difference(x, y, yaw, observed)
 }
 
 /// The image term of `PARTICLE_LANES` particles, on the widest vector instructions available.
