@@ -3,16 +3,19 @@
 use std::path::PathBuf;
 
 /// Why the harness could not do what it was asked. Every variant names the file involved.
+///
+/// Underlying errors are part of the message (fields named `error`, not `source`), so a
+/// report that prints the error chain does not say the same thing twice.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum RallyError {
     /// A file could not be read or written.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Io {
         /// The file.
         path: PathBuf,
         /// The underlying error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// A scenario or model file did not parse or match its schema.
     #[error("{path}:{line}:{column}: {message}")]
@@ -44,20 +47,20 @@ pub enum RallyError {
     #[error(transparent)]
     Track(#[from] tracks::TrackError),
     /// The simulator rejected its settings.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Sim {
         /// The scenario.
         path: PathBuf,
         /// The simulator's error.
-        source: sim::SimError,
+        error: sim::SimError,
     },
     /// The controller rejected its settings.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Controller {
         /// The scenario.
         path: PathBuf,
         /// The controller's error.
-        source: stack::MppiError,
+        error: stack::MppiError,
     },
     /// An output could not be encoded.
     #[error("{path}: {message}")]
@@ -71,10 +74,10 @@ pub enum RallyError {
 
 impl RallyError {
     /// An I/O error on `path`.
-    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+    pub fn io(path: impl Into<PathBuf>, error: std::io::Error) -> Self {
         RallyError::Io {
             path: path.into(),
-            source,
+            error,
         }
     }
 

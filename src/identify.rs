@@ -150,9 +150,9 @@ pub fn collect(plan: &CollectionPlan) -> Result<Vec<Vec<Sample>>, RallyError> {
         start,
         plan.seed,
     )
-    .map_err(|source| RallyError::Sim {
+    .map_err(|error| RallyError::Sim {
         path: "identify".into(),
-        source,
+        error,
     })?;
     let mut rng = SplitMix64::new(derive_seed(plan.seed, "identify.excitation"));
     let mut steer_noise = Ou {

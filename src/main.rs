@@ -31,7 +31,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Runs one scenario closed-loop and writes results/<name>/ (summary.json, trace.csv,
-    /// trajectory.png).
+    /// trajectory.png, position_error.png).
     Run {
         /// The scenario file.
         scenario: PathBuf,

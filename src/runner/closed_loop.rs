@@ -140,9 +140,9 @@ impl ClosedLoop {
             start,
             f.seed,
         )
-        .map_err(|source| RallyError::Sim {
+        .map_err(|error| RallyError::Sim {
             path: scenario.path.clone(),
-            source,
+            error,
         })?;
         if f.start.speed_mps > 0.0 {
             sim.set_forward_speed(f.start.speed_mps);
@@ -167,9 +167,9 @@ impl ClosedLoop {
             sampler,
             derive_seed(f.seed, "controller.mppi"),
         )
-        .map_err(|source| RallyError::Controller {
+        .map_err(|error| RallyError::Controller {
             path: scenario.path.clone(),
-            source,
+            error,
         })?;
         let e = &f.estimation;
         let estimator = match e.mode {

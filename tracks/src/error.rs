@@ -5,12 +5,12 @@ use std::path::PathBuf;
 #[non_exhaustive]
 pub enum TrackError {
     /// The file could not be read.
-    #[error("{path}: cannot read the track file: {source}")]
+    #[error("{path}: cannot read the track file: {error}")]
     Io {
         /// The file.
         path: PathBuf,
         /// The underlying error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// The YAML did not parse or did not match the schema (unknown field, wrong type).
     #[error("{path}:{line}:{column}: {message}")]

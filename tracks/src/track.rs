@@ -18,9 +18,9 @@ impl Track {
     /// Loads and validates a track file.
     pub fn load(path: impl AsRef<Path>) -> Result<Track, TrackError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| TrackError::Io {
+        let text = std::fs::read_to_string(path).map_err(|error| TrackError::Io {
             path: path.to_owned(),
-            source,
+            error,
         })?;
         Track::from_yaml_str(&text, path)
     }
