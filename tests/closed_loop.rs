@@ -3,15 +3,11 @@
 use rally::report::Summary;
 use rally::runner::{ClosedLoop, Outcome};
 use rally::scenario::Scenario;
-use std::path::Path;
+
+mod common;
 
 fn scenario(extra: &str) -> Scenario {
-    let text = format!("track: ../tracks/oval.yaml\nseed: 3\nobjective: {{ target_speed_mps: 5.0 }}\noutput: {{ plot: false }}\n{extra}");
-    Scenario::from_yaml_str(
-        &text,
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/test.yaml"),
-    )
-    .unwrap()
+    common::scenario_on("oval", 3, extra)
 }
 
 #[test]

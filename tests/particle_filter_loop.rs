@@ -3,17 +3,11 @@
 use rally::runner::{ClosedLoop, Outcome};
 use rally::scenario::Scenario;
 use rally::scoring_errors::EstimatorOutcome;
-use std::path::Path;
+
+mod common;
 
 fn scenario_on(track: &str, extra: &str) -> Scenario {
-    let text = format!(
-        "track: ../tracks/{track}.yaml\nseed: 4\nobjective: {{ target_speed_mps: 5.0 }}\noutput: {{ plot: false }}\n{extra}"
-    );
-    Scenario::from_yaml_str(
-        &text,
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/test.yaml"),
-    )
-    .unwrap()
+    common::scenario_on(track, 4, extra)
 }
 
 fn scenario(extra: &str) -> Scenario {
