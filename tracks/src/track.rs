@@ -240,18 +240,13 @@ impl Track {
     /// Surface friction at progress `s` and lateral offset (patches cover the full width).
     pub fn friction_at(&self, s: f64) -> f64 {
         let len = self.centreline.length();
-        let s = self.centreline.wrap(s);
         for patch in &self.file.patches {
-            let (a, b) = (
-                self.centreline.wrap(patch.from_s),
-                self.centreline.wrap(patch.to_s),
-            );
-            let inside = if a <= b {
-                s >= a && s < b
-            } else {
-                s >= a || s < b
-            };
-            if inside && (patch.to_s - patch.from_s).abs() < len {
+            // A patch runs forward from `from_s` for `to_s - from_s` metres (wrapping past the
+            // start line; a length of a lap or more covers the whole track).
+            let extent = (patch.to_s - patch.from_s).rem_euclid(len);
+            let covers_all = patch.to_s - patch.from_s >= len;
+            let along = (s - patch.from_s).rem_euclid(len);
+            if covers_all || along < extent {
                 return patch.friction;
             }
         }

@@ -218,3 +218,23 @@ fn a_missing_file_names_the_file() {
     let msg = Track::load("no/such/track.yaml").unwrap_err().to_string();
     assert!(msg.contains("no/such/track.yaml"), "{msg}");
 }
+
+#[test]
+fn friction_patches_cover_their_stretch_and_may_wrap() {
+    let base = stadium_yaml(40.0, 8.0, 4.0);
+    let len = Track::from_yaml_str(&base, Path::new("s.yaml"))
+        .unwrap()
+        .centreline()
+        .length();
+    let with = base.replace(
+        "start: { s: 5.0 }",
+        &format!("start: {{ s: 5.0 }}\npatches:\n  - {{ name: mud, from_s: 10, to_s: 20, friction: 0.4 }}\n  - {{ name: gravel, from_s: {}, to_s: {}, friction: 0.6 }}", len - 3.0, len + 2.0),
+    );
+    let t = Track::from_yaml_str(&with, Path::new("s.yaml")).unwrap();
+    assert_eq!(t.friction_at(15.0), 0.4);
+    assert_eq!(t.friction_at(9.9), 0.9);
+    assert_eq!(t.friction_at(20.1), 0.9);
+    assert_eq!(t.friction_at(len - 1.0), 0.6, "before the line");
+    assert_eq!(t.friction_at(1.0), 0.6, "wrapped past the line");
+    assert_eq!(t.friction_at(3.0), 0.9);
+}
