@@ -55,19 +55,6 @@ impl ImuModel {
         }
     }
 
-    /// Adds to the biases (a fault: a bias step).
-    pub fn add_bias(&mut self, accel: [f64; 3], gyro: [f64; 3]) {
-        for i in 0..3 {
-            self.accel_bias[i] += accel[i];
-            self.gyro_bias[i] += gyro[i];
-        }
-    }
-
-    /// The parameters in force (a scenario may change them during a run).
-    pub fn params_mut(&mut self) -> &mut ImuParams {
-        &mut self.params
-    }
-
     /// Takes a sample at `stamp`: the filtered signal plus bias and white noise.
     pub fn sample(&mut self, stamp: SimTime) -> ImuSample {
         let dt = self

@@ -89,8 +89,6 @@ pub struct Simulator {
     last_linvel: Vector,
     crash: CrashDetector,
     last_control: Control,
-    /// Multiplies every wheel-speed reading (1 = healthy; a fault may change it).
-    pub wheel_speed_scale: f64,
 }
 
 impl Simulator {
@@ -143,7 +141,6 @@ impl Simulator {
             last_linvel: Vector::ZERO,
             crash: CrashDetector::default(),
             last_control: Control::default(),
-            wheel_speed_scale: 1.0,
         })
     }
 
@@ -165,16 +162,6 @@ impl Simulator {
     /// The car's parameters.
     pub fn vehicle_params(&self) -> &VehicleParams {
         &self.vehicle.params
-    }
-
-    /// Number of barrier pieces in the world.
-    pub fn barrier_pieces(&self) -> usize {
-        self.world.barrier_pieces
-    }
-
-    /// The IMU (to inject faults).
-    pub fn imu_mut(&mut self) -> &mut ImuModel {
-        &mut self.imu
     }
 
     /// Advances one physics step under `control`; returns the crashes that began in it.
@@ -311,14 +298,13 @@ impl Simulator {
         self.imu.sample(stamp)
     }
 
-    /// Wheel-encoder speeds now (omega * r per wheel, with noise and the scale fault).
+    /// Wheel-encoder speeds now (omega * r per wheel, with noise).
     pub fn wheel_speeds(&mut self) -> WheelSpeeds {
         let r = self.vehicle.params.tire.radius;
         let mut speeds = [0.0; 4];
         for (i, s) in speeds.iter_mut().enumerate() {
             let n: f64 = StandardNormal.sample(&mut self.wheel_rng);
-            *s = (self.vehicle.omega[i] as f64 * r + self.config.wheel_speed_noise * n)
-                * self.wheel_speed_scale;
+            *s = self.vehicle.omega[i] as f64 * r + self.config.wheel_speed_noise * n;
         }
         WheelSpeeds {
             stamp: self.time(),

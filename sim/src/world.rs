@@ -20,10 +20,6 @@ pub(crate) const TAG_CHASSIS: u128 = 3;
 pub struct TrackWorld {
     /// The rapier world (bodies, colliders, pipelines).
     pub physics: PhysicsWorld,
-    /// The ground collider.
-    pub ground: ColliderHandle,
-    /// Number of barrier pieces.
-    pub barrier_pieces: usize,
 }
 
 impl TrackWorld {
@@ -33,19 +29,13 @@ impl TrackWorld {
         physics.gravity = Vector::new(0.0, 0.0, -9.81);
         physics.integration_parameters.dt = dt as Real;
 
-        let ground = physics.insert_collider(terrain_collider(track), None);
-        let mut barrier_pieces = 0;
+        physics.insert_collider(terrain_collider(track), None);
         for side in [-1.0, 1.0] {
             for piece in barrier_colliders(track, side) {
                 physics.insert_collider(piece, None);
-                barrier_pieces += 1;
             }
         }
-        TrackWorld {
-            physics,
-            ground,
-            barrier_pieces,
-        }
+        TrackWorld { physics }
     }
 }
 

@@ -167,28 +167,6 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
         &self.config
     }
 
-    /// The cost (to change its objective during a run).
-    pub fn cost_mut(&mut self) -> &mut C {
-        &mut self.cost
-    }
-
-    /// The dynamics model.
-    pub fn dynamics(&self) -> &D {
-        &self.dynamics
-    }
-
-    /// The current nominal control sequence.
-    pub fn nominal(&self) -> &[ModelControl] {
-        &self.nominal
-    }
-
-    /// Forgets the nominal sequence (after a reset of the car).
-    pub fn reset(&mut self) {
-        self.nominal
-            .iter_mut()
-            .for_each(|u| *u = ModelControl::default());
-    }
-
     /// Runs the optimisation from `state`, returns the command to apply now and shifts the
     /// nominal sequence by one step for the next call.
     pub fn compute(&mut self, state: &ModelState) -> (ModelControl, MppiStats) {

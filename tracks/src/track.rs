@@ -257,11 +257,6 @@ impl Track {
     pub fn barrier_distance_at(&self, s: f64) -> f64 {
         self.centreline.width_at(s) / 2.0 + self.file.barrier.offset
     }
-
-    /// Adds a friction patch (used by scenarios to script mud on a stretch of track).
-    pub fn add_patch(&mut self, patch: crate::FrictionPatch) {
-        self.file.patches.insert(0, patch);
-    }
 }
 
 fn signed_area(c: &Centreline) -> f64 {

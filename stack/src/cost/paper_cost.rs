@@ -76,16 +76,6 @@ impl PaperCost {
         }
     }
 
-    /// The speed objective in force.
-    pub fn speed_objective(&self) -> SpeedObjective {
-        self.speed
-    }
-
-    /// Changes the speed objective (scenarios may change the target during a run).
-    pub fn set_speed_objective(&mut self, speed: SpeedObjective) {
-        self.speed = speed;
-    }
-
     /// The track cost at a state: the mean of the map ahead of and behind the centre of mass.
     #[inline(always)]
     pub fn track_cost(&self, s: &ModelState) -> f32 {

@@ -348,15 +348,6 @@ impl ParticleFilter {
         }
         self.log_w.iter_mut().for_each(|l| *l = 0.0);
     }
-
-    /// Moves every particle by the same offset (a fault: kidnapping the estimate).
-    pub fn shift(&mut self, dx: f32, dy: f32, dyaw: f32) {
-        for i in 0..self.px.len() {
-            self.px[i] += dx;
-            self.py[i] += dy;
-            self.psi[i] = fastmath::wrap_pi(self.psi[i] + dyaw);
-        }
-    }
 }
 
 /// The image term of `PARTICLE_LANES` particles, on the widest vector instructions available.
