@@ -5,47 +5,15 @@ use std::path::PathBuf;
 /// Why the harness could not do what it was asked. Every variant names the file involved.
 ///
 /// Underlying errors are part of the message (fields named `error`, not `source`), so a
-/// report that prints the error chain does not say the same thing twice.
+/// report that prints the error chain does not say the same thing twice. File errors are the
+/// shared [`tracks::FileError`].
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum RallyError {
-    /// A file could not be read or written.
-    #[error("{path}: {error}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The underlying error.
-        error: std::io::Error,
-    },
-    /// A scenario or model file did not parse or match its schema.
-    #[error("{path}:{line}:{column}: {message}")]
-    Syntax {
-        /// The file.
-        path: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// A value in a file parsed but is not acceptable.
-    #[error("{path}:{line}:{column}: field `{field}`: {message}")]
-    Invalid {
-        /// The file.
-        path: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// Dotted path of the field.
-        field: String,
-        /// What is wrong.
-        message: String,
-    },
-    /// A track file is bad.
+    /// A track, scenario or model file could not be read, did not match its schema, or holds
+    /// an unacceptable value (with line and column).
     #[error(transparent)]
-    Track(#[from] tracks::TrackError),
+    File(#[from] tracks::FileError),
     /// The simulator rejected its settings.
     #[error("{path}: {error}")]
     Sim {
@@ -75,24 +43,12 @@ pub enum RallyError {
 impl RallyError {
     /// An I/O error on `path`.
     pub fn io(path: impl Into<PathBuf>, error: std::io::Error) -> Self {
-        RallyError::Io {
-            path: path.into(),
-            error,
-        }
+        tracks::FileError::io(path, error).into()
     }
 
     /// A serde_yaml error on `path`, with its line and column.
     pub fn yaml(path: impl Into<PathBuf>, e: &serde_yaml::Error) -> Self {
-        let (line, column) = e
-            .location()
-            .map(|l| (l.line(), l.column()))
-            .unwrap_or((1, 1));
-        RallyError::Syntax {
-            path: path.into(),
-            line,
-            column,
-            message: e.to_string(),
-        }
+        tracks::FileError::yaml(path, e).into()
     }
 
     /// An invalid field of the YAML file `text` read from `path`.
@@ -102,13 +58,6 @@ impl RallyError {
         field: &str,
         message: impl Into<String>,
     ) -> Self {
-        let (line, column) = tracks::yaml::locate(text, field);
-        RallyError::Invalid {
-            path: path.into(),
-            line,
-            column,
-            field: field.to_owned(),
-            message: message.into(),
-        }
+        tracks::FileError::invalid(path, text, field, message).into()
     }
 }

@@ -24,7 +24,7 @@ pub mod yaml;
 
 pub use centreline::{Centreline, Projection};
 pub use costmap::{GlobalCostMap, LocalMapSpec};
-pub use error::TrackError;
+pub use error::{FileError, TrackError};
 pub use format::{BarrierSpec, FrictionPatch, StartSpec, TerrainSpec, TrackFile};
 pub use progress::{Direction, ProgressTracker};
 pub use terrain::Terrain;

@@ -1,7 +1,7 @@
 use crate::centreline::Centreline;
 use crate::format::TrackFile;
 use crate::terrain::Terrain;
-use crate::{yaml, Direction, TrackError, CAR_WIDTH_M};
+use crate::{Direction, TrackError, CAR_WIDTH_M};
 use std::path::{Path, PathBuf};
 
 /// A validated track, ready for geometry queries, cost maps and the simulator.
@@ -18,44 +18,23 @@ impl Track {
     /// Loads and validates a track file.
     pub fn load(path: impl AsRef<Path>) -> Result<Track, TrackError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|error| TrackError::Io {
-            path: path.to_owned(),
-            error,
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|error| TrackError::io(path, error))?;
         Track::from_yaml_str(&text, path)
     }
 
     /// Parses and validates a track from YAML text; `path` is used in error messages.
     pub fn from_yaml_str(text: &str, path: impl AsRef<Path>) -> Result<Track, TrackError> {
         let path = path.as_ref().to_owned();
-        let file: TrackFile = serde_yaml::from_str(text).map_err(|e| {
-            let (line, column) = e
-                .location()
-                .map(|l| (l.line(), l.column()))
-                .unwrap_or((1, 1));
-            TrackError::Syntax {
-                path: path.clone(),
-                line,
-                column,
-                message: e.to_string(),
-            }
-        })?;
+        let file: TrackFile =
+            serde_yaml::from_str(text).map_err(|e| TrackError::yaml(path.clone(), &e))?;
         Track::from_file(file, &path, text)
     }
 
     /// Validates a parsed track file. `text` is the YAML it came from (to locate errors; may be
     /// empty for a track built in code).
     pub fn from_file(file: TrackFile, path: &Path, text: &str) -> Result<Track, TrackError> {
-        let invalid = |field: &str, message: String| {
-            let (line, column) = yaml::locate(text, field);
-            TrackError::Invalid {
-                path: path.to_owned(),
-                line,
-                column,
-                field: field.to_owned(),
-                message,
-            }
-        };
+        let invalid =
+            |field: &str, message: String| TrackError::invalid(path, text, field, message);
         if file.centreline.len() < 4 {
             return Err(invalid(
                 "centreline",
