@@ -9,7 +9,7 @@ use stack::identify::{identify, Identified, Sample};
 use stack::SingleTrackParams;
 use std::path::Path;
 use std::sync::Arc;
-use tracks::{BarrierSpec, Direction, StartSpec, TerrainSpec, Track, TrackFile};
+use tracks::{CircleSpec, Track, TrackFile};
 
 /// Prediction horizon of the fit, model steps (0.2 s).
 pub const IDENTIFICATION_HORIZON: usize = 10;
@@ -88,30 +88,13 @@ pub struct CollectionPlan {
 
 /// A flat circular skid pad, wide enough to drive at the limit and slide.
 pub fn skid_pad() -> Arc<Track> {
-    let (radius, n) = (22.0, 40);
-    let centreline = (0..n)
-        .map(|i| {
-            let a = i as f64 / n as f64 * std::f64::consts::TAU;
-            vec![radius * a.cos(), radius * a.sin()]
-        })
-        .collect();
-    let file = TrackFile {
-        name: "skid-pad".into(),
-        description: "flat circular pad for identification".into(),
-        centreline,
+    let pad = CircleSpec {
+        radius: 22.0,
         width: 14.0,
-        friction: 0.9,
-        patches: vec![],
-        barrier: BarrierSpec {
-            height: 0.5,
-            offset: 0.5,
-            thickness: 0.2,
-        },
-        start: StartSpec { s: 0.0 },
-        nominal_direction: Direction::CounterClockwise,
-        terrain: TerrainSpec::default(),
-        map_px_per_m: 4.0,
+        points: 40,
+        barrier_offset: 0.5,
     };
+    let file = TrackFile::circle("skid-pad", "flat circular pad for identification", pad);
     Arc::new(
         Track::from_file(file, Path::new("skid-pad (built in)"), "")
             .expect("the built-in skid pad is valid"),

@@ -105,3 +105,45 @@ impl Default for TerrainSpec {
         }
     }
 }
+
+/// The shape of a flat circular pad built in code (identification runs, tests).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CircleSpec {
+    /// Centreline radius, m.
+    pub radius: f64,
+    /// Width, m.
+    pub width: f64,
+    /// Control points on the circle.
+    pub points: usize,
+    /// Gap between the edge and the barriers, m.
+    pub barrier_offset: f64,
+}
+
+impl TrackFile {
+    /// A flat circular track, counter-clockwise, friction 0.9, start line at s = 0.
+    pub fn circle(name: &str, description: &str, c: CircleSpec) -> TrackFile {
+        let centreline = (0..c.points)
+            .map(|i| {
+                let a = i as f64 / c.points as f64 * std::f64::consts::TAU;
+                vec![c.radius * a.cos(), c.radius * a.sin()]
+            })
+            .collect();
+        TrackFile {
+            name: name.into(),
+            description: description.into(),
+            centreline,
+            width: c.width,
+            friction: 0.9,
+            patches: vec![],
+            barrier: BarrierSpec {
+                height: 0.5,
+                offset: c.barrier_offset,
+                thickness: 0.2,
+            },
+            start: StartSpec { s: 0.0 },
+            nominal_direction: crate::Direction::CounterClockwise,
+            terrain: TerrainSpec::default(),
+            map_px_per_m: 5.0,
+        }
+    }
+}

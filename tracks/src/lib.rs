@@ -25,7 +25,7 @@ pub mod yaml;
 pub use centreline::{Centreline, Projection};
 pub use costmap::{GlobalCostMap, LocalMapSpec};
 pub use error::{FileError, TrackError};
-pub use format::{BarrierSpec, FrictionPatch, StartSpec, TerrainSpec, TrackFile};
+pub use format::{BarrierSpec, CircleSpec, FrictionPatch, StartSpec, TerrainSpec, TrackFile};
 pub use progress::{Direction, ProgressTracker};
 pub use terrain::Terrain;
 pub use track::Track;
