@@ -242,13 +242,15 @@ impl ClosedLoop {
         let laps = f.laps.map(|l| l as usize);
         let mut measure_rate = Rate::new(f.estimation.measurement_hz);
         let mut resample_rate = Rate::new(f.estimation.resample_hz);
+        // The true state after each physics step serves the scorer and the next tick's sensors.
+        let mut truth = self.sim.true_state();
         let outcome = loop {
             let now = self.sim.time();
             // sense: sensors at their rates.
-            let (truth, imu, wheels) = timer.time(Stage::Sense, || {
+            let (imu, wheels) = timer.time(Stage::Sense, || {
                 let imu = imu_rate.fire(now).then(|| self.sim.imu_sample());
                 let wheels = wheel_rate.fire(now).then(|| self.sim.wheel_speeds());
-                (self.sim.true_state(), imu, wheels)
+                (imu, wheels)
             });
             // perceive: a camera frame becomes a local cost map.
             let frame = measure_rate.fire(now);
@@ -318,7 +320,7 @@ impl ClosedLoop {
             let crashes = timer.time(Stage::Physics, || self.sim.step(applied));
             // score
             let t = self.sim.time();
-            let truth = self.sim.true_state();
+            truth = self.sim.true_state();
             let crashed = timer.time(Stage::Score, || {
                 self.scorer.update(t.as_secs_f64(), &truth);
                 let any = !crashes.is_empty();
