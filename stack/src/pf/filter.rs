@@ -247,13 +247,13 @@ impl ParticleFilter {
     /// Normalised weights (in a fixed order) and their effective sample size.
     fn weights(&self) -> (Vec<f64>, f64) {
         let max = self.log_w.iter().cloned().fold(f32::NEG_INFINITY, f32::max);
-        let w: Vec<f64> = self
+        let mut w: Vec<f64> = self
             .log_w
             .iter()
             .map(|l| ((l - max) as f64).exp())
             .collect();
         let sum: f64 = w.iter().sum();
-        let w: Vec<f64> = w.iter().map(|v| v / sum).collect();
+        w.iter_mut().for_each(|v| *v /= sum);
         let ess = 1.0 / w.iter().map(|v| v * v).sum::<f64>();
         (w, ess)
     }
