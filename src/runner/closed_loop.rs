@@ -262,9 +262,10 @@ impl ClosedLoop {
             };
             // estimate
             let errors = &mut self.errors;
+            let estimate_due = estimate_rate.fire(now);
             timer.time(Stage::Estimate, || {
                 let produced = match &mut self.estimator {
-                    Estimation::Truth(gt) => estimate_rate.fire(now).then(|| gt.estimate(&truth)),
+                    Estimation::Truth(gt) => estimate_due.then(|| gt.estimate(&truth)),
                     Estimation::Filter(fe) => {
                         if let Some(w) = wheels {
                             fe.wheels = Some(w);
@@ -278,7 +279,7 @@ impl ClosedLoop {
                         if resample_rate.fire(now) {
                             fe.filter.resample();
                         }
-                        estimate_rate.fire(now).then(|| fe.estimate(&truth))
+                        estimate_due.then(|| fe.estimate(&truth))
                     }
                 };
                 if let Some(e) = produced {
