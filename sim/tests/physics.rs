@@ -92,6 +92,10 @@ fn steady_circles_show_a_lateral_limit_near_mu_g() {
             }
             best = best.max(sum / n as f64);
         }
+        println!(
+            "steer {steer}: settled lateral acceleration {best:.2} m/s^2 ({:.2} mu g)",
+            best / mu_g
+        );
         assert!(
             best > 0.7 * mu_g && best < 1.05 * mu_g,
             "steer {steer}: settled lateral acceleration {best:.2} vs mu g {mu_g:.2}"
