@@ -30,6 +30,14 @@ pub enum RallyError {
         /// The controller's error.
         error: stack::MppiError,
     },
+    /// The camera could not be set up or failed to render.
+    #[error("{path}: camera: {error}")]
+    Camera {
+        /// The scenario.
+        path: PathBuf,
+        /// The camera's error.
+        error: sim::camera::CameraError,
+    },
     /// An output could not be encoded.
     #[error("{path}: {message}")]
     Output {

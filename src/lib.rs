@@ -7,6 +7,7 @@
 pub mod error;
 pub mod identify;
 pub mod perception;
+pub mod render;
 pub mod report;
 pub mod runner;
 pub mod scenario;

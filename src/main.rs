@@ -5,7 +5,7 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use rally::identify::{run_identification, CollectionPlan, IdentificationRecord, ModelFile};
-use rally::report::{draw_track, write_atomic, write_run, Summary};
+use rally::report::{draw_track, write_atomic, write_run, FrameWriter, Summary};
 use rally::runner::ClosedLoop;
 use rally::scenario::Scenario;
 use std::path::{Path, PathBuf};
@@ -41,6 +41,44 @@ enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Save the camera frames under <name>/frames/ with a contact sheet frames.png
+        /// (as the scenario's output.save_frames).
+        #[arg(long)]
+        save_frames: bool,
+    },
+    /// Renders camera frames along a lap (or at one pose) and writes PNGs and a contact sheet.
+    Render {
+        /// A track file (default camera), or a scenario file (its track, direction, camera,
+        /// lighting and seed).
+        file: PathBuf,
+        /// Frames evenly spaced around the lap.
+        #[arg(long, default_value_t = 24)]
+        frames: usize,
+        /// Direction around the lap: forward (the scenario's or the track's nominal), reverse
+        /// or both.
+        #[arg(long, value_enum, default_value_t = Directions::Both)]
+        direction: Directions,
+        /// Lateral offset from the centreline, m (positive left).
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        lateral: f64,
+        /// One view at map pose X,Y,YAW_DEG instead of a lap.
+        #[arg(long, value_parser = parse_pose, allow_hyphen_values = true)]
+        pose: Option<[f64; 3]>,
+        /// Image width, pixels (overrides the camera's).
+        #[arg(long)]
+        width: Option<u32>,
+        /// Image height, pixels (overrides the camera's).
+        #[arg(long)]
+        height: Option<u32>,
+        /// Scene seed (textures, landmarks, noise); default the scenario's seed or 1.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Sheet columns.
+        #[arg(long, default_value_t = 6)]
+        columns: usize,
+        /// Output directory.
+        #[arg(long, default_value = "results/render")]
+        out: PathBuf,
     },
     /// Track tools.
     Track {
@@ -62,6 +100,28 @@ enum Command {
         #[arg(long, default_value = "vehicles/autorally-single-track.yaml")]
         out: PathBuf,
     },
+}
+
+/// Which ways round the lap `rally render` looks.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Directions {
+    /// The nominal (or the scenario's) direction.
+    Forward,
+    /// The other way.
+    Reverse,
+    /// Both: the forward frames, then the reverse ones.
+    Both,
+}
+
+fn parse_pose(text: &str) -> Result<[f64; 3], String> {
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|p| p.trim().parse::<f64>().map_err(|e| format!("`{p}`: {e}")))
+        .collect::<Result<_, _>>()?;
+    match v.as_slice() {
+        [x, y, yaw] => Ok([*x, *y, *yaw]),
+        _ => Err(format!("expected X,Y,YAW_DEG, got `{text}`")),
+    }
 }
 
 #[derive(Subcommand)]
@@ -102,13 +162,91 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             } else {
                 Path::new(env!("CARGO_MANIFEST_DIR")).join(DEFAULT_SCENARIO)
             };
-            run_scenario(&path, None, false)
+            run_scenario(&path, None, false, false)
         }
         Some(Command::Run {
             scenario,
             out,
             quiet,
-        }) => run_scenario(&scenario, out, quiet),
+            save_frames,
+        }) => run_scenario(&scenario, out, quiet, save_frames),
+        Some(Command::Render {
+            file,
+            frames,
+            direction,
+            lateral,
+            pose,
+            width,
+            height,
+            seed,
+            columns,
+            out,
+        }) => {
+            let text =
+                std::fs::read_to_string(&file).map_err(|e| rally::RallyError::io(&file, e))?;
+            let is_track = serde_yaml::from_str::<serde_yaml::Value>(&text)
+                .ok()
+                .and_then(|v| v.get("centreline").map(|_| ()))
+                .is_some();
+            let (track, forward, mut camera, run_seed) = if is_track {
+                let track = tracks::Track::from_yaml_str(&text, &file)?;
+                let d = track.spec().nominal_direction;
+                (
+                    std::sync::Arc::new(track),
+                    d,
+                    rally::scenario::CameraFile::default(),
+                    1,
+                )
+            } else {
+                let s = Scenario::from_yaml_str(&text, &file)?;
+                (
+                    s.track.clone(),
+                    s.direction,
+                    s.file.camera.clone(),
+                    s.file.seed,
+                )
+            };
+            camera.width = width.unwrap_or(camera.width);
+            camera.height = height.unwrap_or(camera.height);
+            let seed = seed.unwrap_or(run_seed);
+            let views = match pose {
+                Some([x, y, yaw]) => vec![rally::render::pose_view(&track, x, y, yaw.to_radians())],
+                None => {
+                    let dirs = match direction {
+                        Directions::Forward => vec![forward],
+                        Directions::Reverse => vec![forward.reversed()],
+                        Directions::Both => vec![forward, forward.reversed()],
+                    };
+                    dirs.into_iter()
+                        .flat_map(|d| rally::render::lap_views(&track, d, frames, lateral))
+                        .collect()
+                }
+            };
+            let t0 = std::time::Instant::now();
+            let rendered = rally::render::render_views(&track, &camera, seed, &views)
+                .with_context(|| format!("rendering {}", file.display()))?;
+            let ms = t0.elapsed().as_secs_f64() * 1e3 / rendered.len().max(1) as f64;
+            std::fs::create_dir_all(&out).map_err(|e| rally::RallyError::io(&out, e))?;
+            let mut index = String::from("file\tview\n");
+            for (k, (f, v)) in rendered.iter().zip(&views).enumerate() {
+                let path = out.join(format!("frame_{k:03}.png"));
+                write_atomic(&path, &rally::report::frame_png(f)?)?;
+                index.push_str(&format!("frame_{k:03}.png\t{}\n", v.label));
+            }
+            write_atomic(&out.join("views.tsv"), index.as_bytes())?;
+            let sheet = out.join("contact_sheet.png");
+            rally::report::write_png(&sheet, &rally::report::contact_sheet(&rendered, columns))?;
+            println!(
+                "rendered {} frames of {}x{} on {} ({ms:.2} ms a frame with set-up); wrote {} and {}",
+                rendered.len(),
+                camera.width,
+                camera.height,
+                track.name(),
+                out.join("frame_*.png").display(),
+                sheet.display()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
         Some(Command::Track {
             command: TrackCommand::Show { file, png },
         }) => {
@@ -167,8 +305,14 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     }
 }
 
-fn run_scenario(path: &Path, out: Option<PathBuf>, quiet: bool) -> anyhow::Result<ExitCode> {
-    let scenario = Scenario::load(path)?;
+fn run_scenario(
+    path: &Path,
+    out: Option<PathBuf>,
+    quiet: bool,
+    save_frames: bool,
+) -> anyhow::Result<ExitCode> {
+    let mut scenario = Scenario::load(path)?;
+    scenario.file.output.save_frames |= save_frames;
     let bar = if quiet {
         ProgressBar::hidden()
     } else {
@@ -180,7 +324,22 @@ fn run_scenario(path: &Path, out: Option<PathBuf>, quiet: bool) -> anyhow::Resul
             .progress_chars("=> "),
     );
     let laps = scenario.file.laps;
-    let closed_loop = ClosedLoop::new(&scenario)?;
+    let dir = out
+        .unwrap_or_else(|| scenario.file.output.dir.clone())
+        .join(&scenario.name);
+    let mut closed_loop = ClosedLoop::new(&scenario)?;
+    let frame_writer = if scenario.file.output.save_frames {
+        let writer = std::sync::Arc::new(std::sync::Mutex::new(FrameWriter::new(
+            &dir.join("frames"),
+            scenario.file.output.frames_every,
+        )?));
+        let w = writer.clone();
+        closed_loop =
+            closed_loop.with_frame_sink(Box::new(move |f| w.lock().expect("frame writer").push(f)));
+        Some(writer)
+    } else {
+        None
+    };
     let result = closed_loop.run(|t, l| {
         bar.set_position((t * 10.0) as u64);
         bar.set_message(match laps {
@@ -189,11 +348,18 @@ fn run_scenario(path: &Path, out: Option<PathBuf>, quiet: bool) -> anyhow::Resul
         });
     });
     bar.finish_and_clear();
+    let result = result?;
     let summary = Summary::new(&scenario, &result);
-    let dir = out
-        .unwrap_or_else(|| scenario.file.output.dir.clone())
-        .join(&scenario.name);
     write_run(&dir, &scenario, &result, &summary)?;
+    if let Some(w) = frame_writer {
+        let sheet = dir.join("frames.png");
+        let n = w.lock().expect("frame writer").finish(&sheet)?;
+        println!(
+            "  {n} camera frames in {}, contact sheet {}",
+            dir.join("frames").display(),
+            sheet.display()
+        );
+    }
     print_summary(&summary, &dir);
     Ok(if summary.passed {
         ExitCode::SUCCESS

@@ -13,7 +13,7 @@ fn scenario(extra: &str) -> Scenario {
 #[test]
 fn mppi_on_the_true_state_laps_the_oval_counter_clockwise() {
     let s = scenario("laps: 2\ndirection: counter_clockwise\n");
-    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {});
+    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
     assert_eq!(
         r.outcome,
         Outcome::Completed,
@@ -31,7 +31,7 @@ fn mppi_on_the_true_state_laps_the_oval_counter_clockwise() {
 #[test]
 fn mppi_on_the_true_state_laps_the_oval_clockwise() {
     let s = scenario("laps: 1\ndirection: clockwise\n");
-    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {});
+    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
     assert_eq!(
         r.outcome,
         Outcome::Completed,
@@ -49,7 +49,7 @@ fn mppi_on_the_true_state_laps_the_oval_clockwise() {
 #[test]
 fn a_run_that_cannot_finish_times_out_and_fails() {
     let s = scenario("laps: 3\nduration_s: 4\n");
-    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {});
+    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
     assert_eq!(r.outcome, Outcome::TimedOut);
     assert!(r.scores.laps_completed < 3);
 }
@@ -62,7 +62,7 @@ fn deterministic_bytes(threads: usize) -> (String, Vec<u8>) {
         .num_threads(threads)
         .build()
         .unwrap();
-    let r = pool.install(|| ClosedLoop::new(&s).unwrap().run(|_, _| {}));
+    let r = pool.install(|| ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap());
     let mut json = serde_json::to_value(Summary::new(&s, &r)).unwrap();
     json.as_object_mut().unwrap().remove("compute");
     let mut w = csv::Writer::from_writer(Vec::new());

@@ -19,7 +19,7 @@ fn mppi_on_the_filter_laps_the_oval_and_the_filter_tracks() {
     let s = scenario(
         "laps: 1\nestimation:\n  mode: particle_filter\n  particle_filter:\n    particles: 1600\n",
     );
-    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {});
+    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
     assert_eq!(
         r.outcome,
         Outcome::Completed,
@@ -38,7 +38,7 @@ fn global_initialisation_finds_the_car_within_a_few_seconds() {
         "gtarf",
         "duration_s: 10\nestimation:\n  mode: particle_filter\n  particle_filter:\n    particles: 6400\n    init:\n      mode: global\n",
     );
-    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {});
+    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
     let t = r.errors.converged_at().expect("the filter converges");
     assert!(t < 6.0, "converged after {t:.1} s");
     assert_eq!(r.errors.outcome(), EstimatorOutcome::Tracked);
@@ -50,6 +50,6 @@ fn a_blind_filter_is_scored_as_failing_to_initialise() {
     let s = scenario(
         "duration_s: 12\ncrash_policy: count\nestimation:\n  mode: particle_filter\n  particle_filter:\n    particles: 400\n    init:\n      mode: global\n  perception:\n    oracle:\n      drop_probability: 1.0\n",
     );
-    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {});
+    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
     assert_eq!(r.errors.outcome(), EstimatorOutcome::FailedToInitialise);
 }

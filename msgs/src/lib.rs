@@ -7,12 +7,14 @@
 //! z up, heading counter-clockwise from +x; body frame x forward, y left, z up.
 #![deny(missing_docs)]
 
+mod camera;
 mod control;
 mod seed;
 mod sensors;
 mod state;
 mod time;
 
+pub use camera::CameraFrame;
 pub use control::Control;
 pub use seed::{derive_seed, SplitMix64};
 pub use sensors::{ImuSample, WheelSpeeds};

@@ -8,6 +8,7 @@
 //! public interface speaks `msgs` types in f64.
 #![deny(missing_docs)]
 
+pub mod camera;
 mod crash;
 mod imu;
 mod motor;

@@ -292,6 +292,16 @@ impl Simulator {
         }
     }
 
+    /// The chassis pose now (centre of mass and orientation), for the camera.
+    pub fn chassis_pose(&self) -> crate::camera::ChassisPose {
+        let pose = self.world.physics.bodies[self.vehicle.body].position();
+        let (p, q) = (pose.translation, pose.rotation);
+        crate::camera::ChassisPose {
+            position: [p.x as f64, p.y as f64, p.z as f64],
+            rotation: [q.w as f64, q.x as f64, q.y as f64, q.z as f64],
+        }
+    }
+
     /// An IMU sample now.
     pub fn imu_sample(&mut self) -> ImuSample {
         let stamp = self.time();

@@ -2,10 +2,12 @@
 //! not at all (write to a temporary name, then rename).
 
 mod atomic;
+mod frames;
 mod picture;
 mod summary;
 
 pub use atomic::write_atomic;
+pub use frames::{contact_sheet, frame_png, write_png, FrameWriter};
 pub use picture::{draw_error_plot, draw_track, draw_trajectory, Canvas};
 pub use summary::{Compute, Summary};
 

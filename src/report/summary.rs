@@ -51,6 +51,8 @@ pub struct Summary {
     pub estimator_outcome: EstimatorOutcome,
     /// When the estimate first came within the convergence distance, s.
     pub estimator_converged_s: Option<f64>,
+    /// Camera frames taken (0 when the run had no camera).
+    pub camera_frames: u64,
     /// Wall-clock figures: vary from run to run and machine to machine.
     pub compute: Compute,
 }
@@ -68,6 +70,8 @@ pub struct Compute {
     pub stage_calls: BTreeMap<Stage, u64>,
     /// Threads in the worker pool.
     pub threads: usize,
+    /// The camera's graphics adapter (name, backend, device type), when the run had a camera.
+    pub camera_adapter: Option<String>,
 }
 
 impl Summary {
@@ -103,12 +107,14 @@ impl Summary {
             heading_error_deg: r.errors.heading_stats(),
             estimator_outcome: r.errors.outcome(),
             estimator_converged_s: r.errors.converged_at(),
+            camera_frames: r.frames,
             compute: Compute {
                 wall_s: r.wall_s,
                 real_time_factor: r.sim_time_s / r.wall_s.max(1e-9),
                 stage_ms: r.timer.mean_ms(),
                 stage_calls: r.timer.calls(),
                 threads: rayon::current_num_threads(),
+                camera_adapter: r.camera_adapter.clone(),
             },
         }
     }

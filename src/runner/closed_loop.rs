@@ -4,12 +4,14 @@ use crate::scenario::{CrashPolicy, EstimationMode, Scenario};
 use crate::scoring::{LapScorer, Scores};
 use crate::scoring_errors::{ErrorTracker, OutcomeRules};
 use crate::RallyError;
-use msgs::{derive_seed, Control, Pose2, SimTime, VehicleState};
+use msgs::{derive_seed, CameraFrame, Control, Pose2, SimTime, VehicleState};
 use serde::Serialize;
+use sim::camera::{Camera, ChassisPose};
 use sim::{Simulator, TrueState};
 use stack::cost::MapView;
 use stack::pf::{MapPatch, ParticleFilter};
 use stack::{GaussianSampler, ModelState, Mppi, MppiStats, PaperCost, SingleTrack};
+use std::collections::VecDeque;
 use std::time::Instant;
 use tracks::{GlobalCostMap, LocalMapSpec};
 
@@ -93,7 +95,14 @@ pub struct RunResult {
     pub errors: ErrorTracker,
     /// The estimation mode.
     pub estimation: EstimationMode,
+    /// Camera frames taken.
+    pub frames: u64,
+    /// The camera's graphics adapter, when the run had a camera.
+    pub camera_adapter: Option<String>,
 }
+
+/// Where camera frames go as they are taken (for example PNG files); an error ends the run.
+pub type FrameSink = Box<dyn FnMut(&CameraFrame) -> Result<(), RallyError> + Send>;
 
 /// The estimator a scenario wires in.
 enum Estimation {
@@ -109,6 +118,8 @@ pub struct ClosedLoop {
     estimator: Estimation,
     scorer: LapScorer,
     errors: ErrorTracker,
+    camera: Option<Camera>,
+    frame_sink: Option<FrameSink>,
 }
 
 impl ClosedLoop {
@@ -211,6 +222,25 @@ impl ClosedLoop {
             lost_m: e.lost_m,
             lost_after_s: e.lost_after_s,
         });
+        let camera = if f.output.save_frames {
+            let c = &f.camera;
+            Some(
+                Camera::new(
+                    &track,
+                    &c.scene(f.seed),
+                    &c.params(),
+                    c.lighting,
+                    c.effects,
+                    f.seed,
+                )
+                .map_err(|error| RallyError::Camera {
+                    path: scenario.path.clone(),
+                    error,
+                })?,
+            )
+        } else {
+            None
+        };
         Ok(ClosedLoop {
             scenario: scenario.clone(),
             sim,
@@ -218,11 +248,60 @@ impl ClosedLoop {
             estimator,
             scorer,
             errors,
+            camera,
+            frame_sink: None,
         })
     }
 
+    /// Sends every camera frame to `sink` as it is taken.
+    pub fn with_frame_sink(mut self, sink: FrameSink) -> Self {
+        self.frame_sink = Some(sink);
+        self
+    }
+
+    /// Renders a frame if the camera is due, from the poses of the last physics steps.
+    fn take_frame(
+        &mut self,
+        now: SimTime,
+        poses: &VecDeque<ChassisPose>,
+        frames: &mut u64,
+        timer: &mut StageTimer,
+    ) -> Result<Option<CameraFrame>, RallyError> {
+        let Some(camera) = &mut self.camera else {
+            return Ok(None);
+        };
+        // Motion blur: the requested number of poses spread evenly over the exposure.
+        let fx = camera.effects();
+        let n = fx.motion_blur_samples.max(1);
+        let span = ((fx.exposure_s / self.sim.dt()).round() as usize).min(poses.len() - 1);
+        let exposure: Vec<ChassisPose> = (0..n)
+            .map(|k| {
+                let back = if n == 1 {
+                    0
+                } else {
+                    span * (n - 1 - k) / (n - 1)
+                };
+                poses[poses.len() - 1 - back]
+            })
+            .collect();
+        let t0 = Instant::now();
+        let frame = camera.capture(now, &exposure);
+        timer.add(Stage::Camera, t0.elapsed());
+        let frame = frame.map_err(|error| RallyError::Camera {
+            path: self.scenario.path.clone(),
+            error,
+        })?;
+        *frames += 1;
+        if let Some(sink) = &mut self.frame_sink {
+            sink(&frame)?;
+        }
+        Ok(Some(frame))
+    }
+
     /// Runs to the end; `progress(sim_time_s, laps)` is called about ten times a simulated second.
-    pub fn run(mut self, mut progress: impl FnMut(f64, usize)) -> RunResult {
+    ///
+    /// Fails only when the camera cannot render or the frame sink fails.
+    pub fn run(mut self, mut progress: impl FnMut(f64, usize)) -> Result<RunResult, RallyError> {
         let f = self.scenario.file.clone();
         let wall0 = Instant::now();
         let mut timer = StageTimer::default();
@@ -244,8 +323,19 @@ impl ClosedLoop {
         let mut resample_rate = Rate::new(f.estimation.resample_hz);
         // The true state after each physics step serves the scorer and the next tick's sensors.
         let mut truth = self.sim.true_state();
+        let mut camera_rate = Rate::new(f.camera.rate_hz);
+        let mut frames = 0u64;
+        let blur_span = (f.camera.effects.exposure_s / self.sim.dt()).round() as usize + 1;
+        let mut poses: VecDeque<ChassisPose> = VecDeque::with_capacity(blur_span + 1);
+        if self.camera.is_some() {
+            poses.push_back(self.sim.chassis_pose());
+        }
         let outcome = loop {
             let now = self.sim.time();
+            // camera: a frame at the camera rate from the pose of this tick.
+            if self.camera.is_some() && camera_rate.fire(now) {
+                let _frame = self.take_frame(now, &poses, &mut frames, &mut timer)?;
+            }
             // sense: sensors at their rates.
             let (imu, wheels) = timer.time(Stage::Sense, || {
                 let imu = imu_rate.fire(now).then(|| self.sim.imu_sample());
@@ -322,6 +412,12 @@ impl ClosedLoop {
             // score
             let t = self.sim.time();
             truth = self.sim.true_state();
+            if self.camera.is_some() {
+                if poses.len() >= blur_span {
+                    poses.pop_front();
+                }
+                poses.push_back(self.sim.chassis_pose());
+            }
             let crashed = timer.time(Stage::Score, || {
                 self.scorer.update(t.as_secs_f64(), &truth);
                 let any = !crashes.is_empty();
@@ -357,7 +453,7 @@ impl ClosedLoop {
                 };
             }
         };
-        RunResult {
+        Ok(RunResult {
             outcome,
             scores: self.scorer.scores(),
             sim_time_s: self.sim.time().as_secs_f64(),
@@ -366,7 +462,12 @@ impl ClosedLoop {
             timer,
             errors: self.errors,
             estimation: f.estimation.mode,
-        }
+            frames,
+            camera_adapter: self
+                .camera
+                .as_ref()
+                .map(|c| c.renderer().adapter().to_string()),
+        })
     }
 }
 

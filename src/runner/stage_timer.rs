@@ -8,6 +8,8 @@ use std::time::{Duration, Instant};
 pub enum Stage {
     /// Sensor sampling (IMU, wheel speeds, truth).
     Sense,
+    /// Rendering a camera frame.
+    Camera,
     /// Camera frame to local cost map.
     Perceive,
     /// State estimation.
@@ -37,6 +39,13 @@ impl StageTimer {
         e.0 += t0.elapsed();
         e.1 += 1;
         r
+    }
+
+    /// Books `elapsed` as one call of `stage`.
+    pub fn add(&mut self, stage: Stage, elapsed: Duration) {
+        let e = self.totals.entry(stage).or_default();
+        e.0 += elapsed;
+        e.1 += 1;
     }
 
     /// Mean milliseconds per call of each stage.

@@ -1,4 +1,7 @@
 use serde::{Deserialize, Serialize};
+use sim::camera::{
+    CameraEffects, CameraMount, CameraParams, GraphicsBackend, Lighting, SceneParams,
+};
 use sim::{SimConfig, VehicleParams};
 use stack::{CostWeights, MppiConfig};
 use std::path::PathBuf;
@@ -48,9 +51,81 @@ pub struct ScenarioFile {
     /// What a crash does to the run.
     #[serde(default)]
     pub crash_policy: CrashPolicy,
+    /// The camera: resolution, mount, lighting, effects and scene (used when frames are saved
+    /// or a perception network needs them).
+    #[serde(default)]
+    pub camera: CameraFile,
     /// What the run writes.
     #[serde(default)]
     pub output: OutputFile,
+}
+
+/// The camera section of a scenario.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CameraFile {
+    /// Image width, pixels.
+    pub width: u32,
+    /// Image height, pixels.
+    pub height: u32,
+    /// Horizontal field of view, degrees.
+    pub fov_deg: f64,
+    /// Frame rate, Hz.
+    pub rate_hz: f64,
+    /// Mounting on the chassis.
+    pub mount: CameraMount,
+    /// Graphics API (`auto`, `vulkan`, `gl`, `metal`, `dx12`).
+    pub backend: GraphicsBackend,
+    /// Sun, sky light, exposure and white balance.
+    pub lighting: Lighting,
+    /// Sensor noise, vibration and motion blur.
+    pub effects: CameraEffects,
+    /// Seed of the scene's textures and landmarks (defaults to the run's seed).
+    pub scene_seed: Option<u64>,
+    /// Trees, poles, a building and fences beyond the barriers.
+    pub landmarks: bool,
+}
+
+impl Default for CameraFile {
+    fn default() -> Self {
+        let p = CameraParams::default();
+        CameraFile {
+            width: p.width,
+            height: p.height,
+            fov_deg: p.fov_deg,
+            rate_hz: p.rate_hz,
+            mount: p.mount,
+            backend: p.backend,
+            lighting: Lighting::default(),
+            effects: CameraEffects::default(),
+            scene_seed: None,
+            landmarks: true,
+        }
+    }
+}
+
+impl CameraFile {
+    /// The camera parameters.
+    pub fn params(&self) -> CameraParams {
+        CameraParams {
+            width: self.width,
+            height: self.height,
+            fov_deg: self.fov_deg,
+            rate_hz: self.rate_hz,
+            mount: self.mount,
+            backend: self.backend,
+            ..CameraParams::default()
+        }
+    }
+
+    /// The scene of a run with seed `run_seed`.
+    pub fn scene(&self, run_seed: u64) -> SceneParams {
+        SceneParams {
+            seed: self.scene_seed.unwrap_or(run_seed),
+            landmarks: self.landmarks,
+            ..SceneParams::default()
+        }
+    }
 }
 
 fn default_seed() -> u64 {
@@ -230,6 +305,10 @@ pub struct OutputFile {
     pub trace_hz: f64,
     /// Write the trajectory PNG.
     pub plot: bool,
+    /// Save the camera frames as PNGs under `<name>/frames/` with a contact sheet.
+    pub save_frames: bool,
+    /// Save every n-th frame.
+    pub frames_every: u32,
 }
 
 impl Default for OutputFile {
@@ -239,6 +318,8 @@ impl Default for OutputFile {
             trace: true,
             trace_hz: 50.0,
             plot: true,
+            save_frames: false,
+            frames_every: 1,
         }
     }
 }

@@ -142,6 +142,42 @@ impl Scenario {
                 "must be at least 1".to_string(),
             ));
         }
+        let cam = &file.camera;
+        if !(1..=4096).contains(&cam.width) || !(1..=4096).contains(&cam.height) {
+            return Err(invalid(
+                "camera.width",
+                format!(
+                    "{}x{} must be between 1x1 and 4096x4096",
+                    cam.width, cam.height
+                ),
+            ));
+        }
+        if !(cam.fov_deg > 1.0 && cam.fov_deg < 170.0) {
+            return Err(invalid(
+                "camera.fov_deg",
+                format!("must be between 1 and 170 degrees, got {}", cam.fov_deg),
+            ));
+        }
+        positive("camera.rate_hz", cam.rate_hz)?;
+        positive("camera.lighting.exposure", cam.lighting.exposure)?;
+        not_negative("camera.lighting.ambient", cam.lighting.ambient)?;
+        not_negative("camera.lighting.sun_intensity", cam.lighting.sun_intensity)?;
+        positive("camera.lighting.haze_m", cam.lighting.haze_m)?;
+        for (k, g) in cam.lighting.white_balance.iter().enumerate() {
+            positive(&format!("camera.lighting.white_balance.{k}"), *g)?;
+        }
+        not_negative("camera.effects.noise_std", cam.effects.noise_std)?;
+        not_negative("camera.effects.vibration_deg", cam.effects.vibration_deg)?;
+        positive("camera.effects.exposure_s", cam.effects.exposure_s)?;
+        if cam.effects.motion_blur_samples == 0 || cam.effects.motion_blur_samples > 16 {
+            return Err(invalid(
+                "camera.effects.motion_blur_samples",
+                format!("must be in 1..16, got {}", cam.effects.motion_blur_samples),
+            ));
+        }
+        if file.output.frames_every == 0 {
+            return Err(invalid("output.frames_every", "must be at least 1".into()));
+        }
         not_negative("start.speed_mps", file.start.speed_mps)?;
         if file.start.lateral_m.abs() > track.centreline().min_width() / 2.0 {
             return Err(invalid(
@@ -154,6 +190,7 @@ impl Scenario {
             ("controller.rate_hz", file.controller.rate_hz),
             ("estimation.rate_hz", file.estimation.rate_hz),
             ("output.trace_hz", file.output.trace_hz),
+            ("camera.rate_hz", cam.rate_hz),
         ] {
             if hz > physics_hz {
                 return Err(invalid(

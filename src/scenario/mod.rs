@@ -5,7 +5,7 @@ mod file;
 mod load;
 
 pub use file::{
-    ControllerFile, CrashPolicy, EstimationFile, EstimationMode, ObjectiveFile, OutputFile,
-    ScenarioFile, StartFile,
+    CameraFile, ControllerFile, CrashPolicy, EstimationFile, EstimationMode, ObjectiveFile,
+    OutputFile, ScenarioFile, StartFile,
 };
 pub use load::Scenario;
