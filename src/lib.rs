@@ -13,5 +13,6 @@ pub mod runner;
 pub mod scenario;
 pub mod scoring;
 pub mod scoring_errors;
+pub mod sweep;
 
 pub use error::RallyError;

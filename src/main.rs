@@ -80,6 +80,38 @@ enum Command {
         #[arg(long, default_value = "results/render")]
         out: PathBuf,
     },
+    /// Runs a parameter sweep: a base scenario times a grid of field values times seeds, in
+    /// parallel; resumable (finished runs are skipped); writes runs/<id>.json per run, then
+    /// results.csv, results.json, table.md and plots (error.svg, compute.svg, crash_rate.svg).
+    Sweep {
+        /// The sweep file.
+        file: PathBuf,
+        /// Run only shard I of N (I/N, 0-based): run index mod N == I. Merge with `rally merge`.
+        #[arg(long, value_parser = rally::sweep::Shard::parse)]
+        shard: Option<rally::sweep::Shard>,
+        /// Runs at a time (default: the number of cores). Compute figures are cleanest with 1.
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Directory under which <name>/ is written (overrides the sweep's output).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Merges the run records of sweep shards (directories holding runs/) and writes the
+    /// combined results.csv, results.json, table.md and plots.
+    Merge {
+        /// Shard directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Where to write the merged sweep.
+        #[arg(long)]
+        out: PathBuf,
+        /// Merge even when runs of the grid are missing.
+        #[arg(long)]
+        allow_partial: bool,
+    },
     /// Track tools.
     Track {
         #[command(subcommand)]
@@ -170,6 +202,36 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             quiet,
             save_frames,
         }) => run_scenario(&scenario, out, quiet, save_frames),
+        Some(Command::Sweep {
+            file,
+            shard,
+            jobs,
+            out,
+            quiet,
+        }) => run_sweep_command(&file, shard, jobs, out, quiet),
+        Some(Command::Merge {
+            dirs,
+            out,
+            allow_partial,
+        }) => {
+            let records = rally::sweep::merge_records(&dirs, allow_partial)?;
+            for r in &records {
+                let path = out.join("runs").join(format!("{}.json", r.id));
+                write_atomic(&path, &serde_json::to_vec_pretty(r)?)?;
+            }
+            rally::sweep::write_reports(&out, &records)?;
+            println!(
+                "merged {} runs from {} directories into {}",
+                records.len(),
+                dirs.len(),
+                out.display()
+            );
+            print!(
+                "{}",
+                std::fs::read_to_string(out.join("table.md")).unwrap_or_default()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
         Some(Command::Render {
             file,
             frames,
@@ -366,6 +428,87 @@ fn run_scenario(
     } else {
         ExitCode::from(1)
     })
+}
+
+fn run_sweep_command(
+    file: &Path,
+    shard: Option<rally::sweep::Shard>,
+    jobs: Option<usize>,
+    out: Option<PathBuf>,
+    quiet: bool,
+) -> anyhow::Result<ExitCode> {
+    let sweep = rally::sweep::Sweep::load(file)?;
+    let shard = shard.unwrap_or(rally::sweep::Shard::ALL);
+    let dir = sweep.dir(out.as_deref());
+    let jobs = jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let mine = sweep
+        .points
+        .iter()
+        .filter(|p| shard.contains(p.index))
+        .count();
+    let bar = if quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(mine as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {pos}/{len} runs, {elapsed_precise} elapsed, about {eta} left")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_message(format!(
+        "sweep {} (shard {}/{})",
+        sweep.name, shard.index, shard.count
+    ));
+    let progress = rally::sweep::run_sweep(&sweep, &dir, shard, jobs, &|r| {
+        bar.inc(1);
+        bar.println(format!(
+            "  {} {:?} seed {}: error {:.3} m, laps {}, crashes {}",
+            r.id,
+            r.values
+                .iter()
+                .map(rally::sweep::yaml_scalar)
+                .collect::<Vec<_>>(),
+            r.seed,
+            r.metrics.position_error_mean_m,
+            r.metrics.laps_completed,
+            r.metrics.crashes
+        ));
+    });
+    bar.finish_and_clear();
+    let progress = progress?;
+    println!(
+        "sweep {}: {} runs in this shard, {} already done, {} run now; records in {}",
+        sweep.name,
+        progress.in_shard,
+        progress.skipped,
+        progress.ran,
+        dir.join("runs").display()
+    );
+    let records = rally::sweep::load_records(&dir)?;
+    let complete = records.len() >= sweep.points.len();
+    if shard == rally::sweep::Shard::ALL || complete {
+        rally::sweep::write_reports(&dir, &records)?;
+        print!(
+            "{}",
+            std::fs::read_to_string(dir.join("table.md")).unwrap_or_default()
+        );
+        println!(
+            "wrote results.csv, results.json, table.md and plots in {}",
+            dir.display()
+        );
+    } else {
+        println!(
+            "{} of {} runs of the grid are here; combine the shards with `rally merge`",
+            records.len(),
+            sweep.points.len()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn print_summary(s: &Summary, dir: &Path) {

@@ -1,0 +1,17 @@
+//! Parameter sweeps: a base scenario, a grid over any of its fields, times seeds; run in
+//! parallel, resumable, shardable across machines, merged and reported as tables and plots.
+
+mod file;
+mod grid;
+mod overrides;
+mod plots;
+mod record;
+mod report;
+mod run;
+
+pub use file::{yaml_scalar, Seeds, Sweep, SweepFile};
+pub use grid::{GridPoint, Shard};
+pub use overrides::set_field;
+pub use record::{RunMetrics, RunRecord};
+pub use report::{aggregate, write_reports, GroupRow};
+pub use run::{load_records, merge_records, run_sweep, SweepProgress};

@@ -1,0 +1,176 @@
+//! Sweeps: the grid expands as written, shards partition it, merged shards equal the unsharded
+//! sweep, a resumed sweep skips finished runs, and bad sweep files are clear errors.
+use rally::sweep::{merge_records, run_sweep, RunRecord, Shard, Sweep};
+use std::path::{Path, PathBuf};
+
+/// A sweep file written into a fresh temporary directory, with the scenarios directory as base.
+fn sweep_file(name: &str, body: &str) -> (PathBuf, PathBuf) {
+    let dir = std::env::temp_dir().join(format!("rally-sweep-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/oval-6ms-pf-oracle.yaml");
+    let text = format!("base: {}\n{body}", base.display());
+    let path = dir.join(format!("{name}.yaml"));
+    std::fs::write(&path, text).unwrap();
+    (path, dir)
+}
+
+const SHORT: &str = "overrides:\n  laps: null\n  duration_s: 1.5\n";
+
+#[test]
+fn the_grid_is_the_product_of_the_values_in_file_order_times_seeds() {
+    let (path, _) = sweep_file(
+        "grid",
+        &format!("grid:\n  estimation.particle_filter.particles: [100, 400, 1600]\n  objective.target_speed_mps: [4.0, 6.0]\nseeds: [7, 9]\n{SHORT}"),
+    );
+    let s = Sweep::load(&path).unwrap();
+    assert_eq!(s.points.len(), 3 * 2 * 2);
+    let mut expect = Vec::new();
+    for p in [100u64, 400, 1600] {
+        for v in [4.0, 6.0] {
+            for seed in [7u64, 9] {
+                expect.push((p, v, seed));
+            }
+        }
+    }
+    for (point, (p, v, seed)) in s.points.iter().zip(expect) {
+        let sc = s.scenario(point).unwrap();
+        assert_eq!(sc.file.estimation.particle_filter.particles as u64, p);
+        assert_eq!(sc.file.objective.target_speed_mps, Some(v));
+        assert_eq!(sc.file.seed, seed);
+        assert_eq!(point.seed, seed);
+        assert_eq!(
+            sc.file.duration_s,
+            Some(1.5),
+            "overrides apply to every run"
+        );
+        assert!(!sc.file.output.trace, "sweep runs keep only their summary");
+    }
+}
+
+#[test]
+fn shards_partition_the_grid_exactly() {
+    for count in 1..6 {
+        let mut owners = vec![0; 37];
+        for index in 0..count {
+            let shard = Shard { index, count };
+            for (i, o) in owners.iter_mut().enumerate() {
+                if shard.contains(i) {
+                    *o += 1;
+                }
+            }
+        }
+        assert!(owners.iter().all(|&o| o == 1), "{count} shards: {owners:?}");
+    }
+    assert!(Shard::parse("2/2").is_err());
+    assert!(Shard::parse("0/0").is_err());
+    assert_eq!(Shard::parse("1/3"), Ok(Shard { index: 1, count: 3 }));
+}
+
+/// A record without its wall-clock figures.
+fn deterministic(r: &RunRecord) -> RunRecord {
+    let mut r = r.clone();
+    r.metrics.real_time_factor = 0.0;
+    r.metrics.estimator_ms_per_update = 0.0;
+    if let Some(o) = r.summary.as_object_mut() {
+        o.remove("compute");
+    }
+    r
+}
+
+#[test]
+fn merged_shards_equal_the_unsharded_sweep_and_resume_skips_finished_runs() {
+    let (path, dir) = sweep_file(
+        "merge",
+        &format!("grid:\n  estimation.particle_filter.particles: [200, 800]\nseeds: 2\n{SHORT}"),
+    );
+    let sweep = Sweep::load(&path).unwrap();
+    let whole = dir.join("whole");
+    let p = run_sweep(&sweep, &whole, Shard::ALL, 2, &|_| {}).unwrap();
+    assert_eq!((p.in_shard, p.skipped, p.ran), (4, 0, 4));
+    let shards: Vec<PathBuf> = (0..2)
+        .map(|i| {
+            let d = dir.join(format!("shard{i}"));
+            let p = run_sweep(&sweep, &d, Shard { index: i, count: 2 }, 1, &|_| {}).unwrap();
+            assert_eq!(p.ran, 2);
+            d
+        })
+        .collect();
+    let merged = merge_records(&shards, false).unwrap();
+    let unsharded = rally::sweep::load_records(&whole).unwrap();
+    assert_eq!(
+        merged.iter().map(deterministic).collect::<Vec<_>>(),
+        unsharded.iter().map(deterministic).collect::<Vec<_>>()
+    );
+    // One shard alone is not the whole grid.
+    assert!(merge_records(&shards[..1], false).is_err());
+    assert_eq!(merge_records(&shards[..1], true).unwrap().len(), 2);
+
+    // Resume: shard 0's directory already holds two runs; the whole sweep there runs only two.
+    let p = run_sweep(&sweep, &shards[0], Shard::ALL, 2, &|_| {}).unwrap();
+    assert_eq!((p.skipped, p.ran), (2, 2));
+    let p = run_sweep(&sweep, &shards[0], Shard::ALL, 2, &|_| {}).unwrap();
+    assert_eq!((p.skipped, p.ran), (4, 0));
+    // A record of a different scenario (the sweep file changed) is run again.
+    let (path2, _) = sweep_file(
+        "merge-changed",
+        &format!("grid:\n  estimation.particle_filter.particles: [200, 800]\nseeds: 2\noverrides:\n  laps: null\n  duration_s: 1.0\n"),
+    );
+    let mut changed = Sweep::load(&path2).unwrap();
+    changed.name = sweep.name.clone();
+    let p = run_sweep(&changed, &shards[0], Shard::ALL, 2, &|_| {}).unwrap();
+    assert_eq!((p.skipped, p.ran), (0, 4));
+    // The combined outputs are written.
+    let files = rally::sweep::write_reports(&whole, &unsharded).unwrap();
+    for f in [
+        "results.csv",
+        "results.json",
+        "table.md",
+        "error.svg",
+        "compute.svg",
+        "crash_rate.svg",
+    ] {
+        assert!(files.iter().any(|p| p.ends_with(f)), "{f} missing");
+    }
+}
+
+fn load_err(name: &str, body: &str) -> String {
+    let (path, _) = sweep_file(name, body);
+    Sweep::load(&path).unwrap_err().to_string()
+}
+
+#[test]
+fn bad_sweep_files_are_clear_errors() {
+    let e = load_err("unknown", "grid:\n  seed_count: [1]\nsedes: 3\n");
+    assert!(
+        e.contains("unknown field `sedes`") && e.contains("line 4"),
+        "{e}"
+    );
+    let e = load_err(
+        "badvalue",
+        "grid:\n  estimation.particle_filter.particles: [100, 0]\n",
+    );
+    assert!(
+        e.contains("grid.estimation.particle_filter.particles") && e.contains("particles=0"),
+        "{e}"
+    );
+    assert!(e.contains("badvalue.yaml:3:3:"), "{e}");
+    let e = load_err(
+        "badfield",
+        "grid:\n  estimation.particle_filter.bogus: [1]\n",
+    );
+    assert!(e.contains("unknown field `bogus`"), "{e}");
+    let e = load_err("empty", "grid:\n  laps: []\n");
+    assert!(
+        e.contains("grid.laps") && e.contains("non-empty list"),
+        "{e}"
+    );
+    let (path, dir) = sweep_file("nobase", "grid:\n  laps: [1]\n");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("oval-6ms-pf-oracle", "missing");
+    std::fs::write(&path, text).unwrap();
+    let e = Sweep::load(&path).unwrap_err().to_string();
+    assert!(e.contains("base") && e.contains("missing.yaml"), "{e}");
+    let _ = dir;
+}
