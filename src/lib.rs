@@ -4,7 +4,9 @@
 //! closed-loop runner and its clock, scoring, reports and the `rally` command line.
 #![deny(missing_docs)]
 
+pub mod assertions;
 pub mod error;
+pub mod faults;
 pub mod identify;
 pub mod perception;
 pub mod render;
@@ -13,6 +15,7 @@ pub mod runner;
 pub mod scenario;
 pub mod scoring;
 pub mod scoring_errors;
+pub mod suite;
 pub mod sweep;
 
 pub use error::RallyError;

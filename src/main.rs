@@ -112,6 +112,54 @@ enum Command {
         #[arg(long)]
         allow_partial: bool,
     },
+    /// Runs every scenario of a directory in parallel (each over its seeds), prints a table,
+    /// writes report.md, junit.xml and suite.json; exit code 1 when any scenario fails.
+    Suite {
+        /// The suite directory (its *.yaml files).
+        dir: PathBuf,
+        /// Output directory (default results/suite-<dir name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Runs at a time (default: the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Runs a suite and records its figures (lap times, crash rates, errors) to a baseline file
+    /// to commit.
+    Baseline {
+        /// The suite directory.
+        dir: PathBuf,
+        /// The baseline file to write.
+        #[arg(long)]
+        out: PathBuf,
+        /// Runs at a time (default: the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Runs a suite and compares it with a baseline: exit code 1 when a lap time or crash rate
+    /// regressed beyond the seeds' spread, or a scenario failed.
+    Check {
+        /// The suite directory.
+        dir: PathBuf,
+        /// The baseline file.
+        #[arg(long)]
+        baseline: PathBuf,
+        /// Output directory (default results/suite-<dir name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Runs at a time (default: the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Track tools.
     Track {
         #[command(subcommand)]
@@ -202,6 +250,36 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             quiet,
             save_frames,
         }) => run_scenario(&scenario, out, quiet, save_frames),
+        Some(Command::Suite { dir, out, jobs, quiet }) => {
+            let report = suite_cli(&dir, out, jobs, quiet)?;
+            Ok(if report.passed { ExitCode::SUCCESS } else { ExitCode::from(1) })
+        }
+        Some(Command::Baseline { dir, out, jobs, quiet }) => {
+            let report = suite_cli(&dir, None, jobs, quiet)?;
+            let b = rally::suite::Baseline::of(&report, &format!("rally baseline {} --out {}", dir.display(), out.display()));
+            let text = format!("# Figures of the suite {}, recorded by `rally baseline`; `rally check` compares with them.\n{}", dir.display(), serde_yaml::to_string(&b)?);
+            write_atomic(&out, text.as_bytes())?;
+            println!("recorded {} scenarios in {}", b.scenarios.len(), out.display());
+            Ok(if report.passed { ExitCode::SUCCESS } else { ExitCode::from(1) })
+        }
+        Some(Command::Check { dir, baseline, out, jobs, quiet }) => {
+            let b = rally::suite::Baseline::load(&baseline)?;
+            let report = suite_cli(&dir, out, jobs, quiet)?;
+            let rows = rally::suite::check_against(&report, &b);
+            println!("\ncompared with {}:", baseline.display());
+            let mut regressed = false;
+            for r in &rows {
+                regressed |= r.verdict == rally::suite::Verdict::Regressed;
+                println!("  {:<28} {:<10} {}", r.scenario, format!("{:?}", r.verdict), r.detail.join("; "));
+            }
+            Ok(if regressed || !report.passed {
+                println!("check FAILED: {}", if regressed { "regression against the baseline" } else { "a scenario failed" });
+                ExitCode::from(1)
+            } else {
+                println!("check passed");
+                ExitCode::SUCCESS
+            })
+        }
         Some(Command::Sweep {
             file,
             shard,
@@ -375,6 +453,9 @@ fn run_scenario(
 ) -> anyhow::Result<ExitCode> {
     let mut scenario = Scenario::load(path)?;
     scenario.file.output.save_frames |= save_frames;
+    if scenario.file.seeds.unwrap_or(1) > 1 {
+        return run_repeated(&scenario, out, quiet);
+    }
     let bar = if quiet {
         ProgressBar::hidden()
     } else {
@@ -428,6 +509,34 @@ fn run_scenario(
     } else {
         ExitCode::from(1)
     })
+}
+
+fn suite_cli(
+    dir: &Path,
+    out: Option<PathBuf>,
+    jobs: Option<usize>,
+    quiet: bool,
+) -> anyhow::Result<rally::suite::SuiteReport> {
+    let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "suite".into());
+    let out = out.unwrap_or_else(|| PathBuf::from("results").join(format!("suite-{name}")));
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+    let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(0) };
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} suite {msg} [{bar:40}] {pos}/{len} runs, {elapsed_precise} elapsed, about {eta} left")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_message(name.clone());
+    let report = rally::suite::run_suite(dir, &out, jobs, &|n| bar.set_length(n as u64), &|| bar.inc(1));
+    bar.finish_and_clear();
+    let report = report?;
+    let md = rally::suite::report_markdown(&report);
+    write_atomic(&out.join("report.md"), md.as_bytes())?;
+    write_atomic(&out.join("junit.xml"), rally::suite::junit_xml(&report).as_bytes())?;
+    write_atomic(&out.join("suite.json"), &serde_json::to_vec_pretty(&report)?)?;
+    print!("{md}");
+    println!("\nwrote report.md, junit.xml and suite.json in {}", out.display());
+    Ok(report)
 }
 
 fn run_sweep_command(
@@ -511,6 +620,50 @@ fn run_sweep_command(
     Ok(ExitCode::SUCCESS)
 }
 
+/// `rally run` of a scenario with `seeds: N`: every seed in parallel, each written to
+/// `seed-<s>/`, the statistics and over-seeds assertions to `summary.json`.
+fn run_repeated(scenario: &Scenario, out: Option<PathBuf>, quiet: bool) -> anyhow::Result<ExitCode> {
+    let dir = out.unwrap_or_else(|| scenario.file.output.dir.clone()).join(&scenario.name);
+    let n = scenario.file.seeds.unwrap_or(1) as u64;
+    let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(n) };
+    bar.set_style(ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {pos}/{len} seeds, about {eta} left").expect("valid template").progress_chars("=> "));
+    bar.set_message(scenario.name.clone());
+    let t0 = std::time::Instant::now();
+    let runs = rally::suite::run_seeds(scenario, &|| bar.inc(1));
+    bar.finish_and_clear();
+    let runs = runs?;
+    for r in &runs {
+        let d = dir.join(format!("seed-{}", r.scenario.file.seed));
+        write_run(&d, &r.scenario, &r.result, &r.summary)?;
+        print_summary(&r.summary, &d);
+    }
+    let report = rally::suite::ScenarioReport::of(scenario, &runs, t0.elapsed().as_secs_f64());
+    write_atomic(&dir.join("summary.json"), &serde_json::to_vec_pretty(&report)?)?;
+    let st = &report.stats;
+    println!(
+        "{} over {} seeds: {}; crash rate {:.2} [{:.2}, {:.2}], lap time mean {} s, sd {} s, p10/p50/p90 {} / {} / {} s",
+        report.scenario,
+        st.runs,
+        if report.passed { "PASS" } else { "FAIL" },
+        st.crash_rate,
+        st.crash_rate_ci[0],
+        st.crash_rate_ci[1],
+        fmt_opt(st.lap_time_mean_s),
+        fmt_opt(st.lap_time_sd_s),
+        fmt_opt(st.lap_time_p10_s),
+        fmt_opt(st.lap_time_p50_s),
+        fmt_opt(st.lap_time_p90_s)
+    );
+    for a in &report.assertions {
+        println!("  assert {} {}: measured {} -> {}", a.name, a.bound, fmt_opt(a.measured), if a.passed { "ok" } else { "FAILED" });
+    }
+    Ok(if report.passed { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
+fn fmt_opt(v: Option<f64>) -> String {
+    v.map(|x| format!("{x:.2}")).unwrap_or_else(|| "-".into())
+}
+
 fn print_summary(s: &Summary, dir: &Path) {
     let laps: Vec<String> = s.lap_times_s.iter().map(|t| format!("{t:.2}")).collect();
     println!(
@@ -560,5 +713,23 @@ fn print_summary(s: &Summary, dir: &Path) {
         s.compute.real_time_factor,
         stages.join(", ")
     );
+    for a in &s.assertions {
+        println!(
+            "  assert {} {}: measured {} -> {}",
+            a.name,
+            a.bound,
+            fmt_opt(a.measured),
+            if a.passed { "ok" } else { "FAILED" }
+        );
+    }
+    for f in &s.faults {
+        println!(
+            "  fault {} from {:.2} s to {} s, estimate back within bounds after {} s",
+            f.name,
+            f.start_s,
+            fmt_opt(f.end_s),
+            fmt_opt(f.recovered_after_s)
+        );
+    }
     println!("  results in {}", dir.display());
 }

@@ -114,6 +114,16 @@ impl LapScorer {
         self.lap_times.len()
     }
 
+    /// The lap being driven (1 before the first lap is done) and the distance past the start
+    /// line in it, m (negative before the car first reaches the line).
+    pub fn lap_position(&self) -> (usize, f64) {
+        let laps = self.lap_times.len();
+        (
+            laps + 1,
+            self.progress.progress() - self.line_at - self.length * laps as f64,
+        )
+    }
+
     /// Net progress so far, m.
     pub fn progress_m(&self) -> f64 {
         self.progress.progress()

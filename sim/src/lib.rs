@@ -13,6 +13,7 @@ mod crash;
 mod imu;
 mod motor;
 mod params;
+mod sensor_faults;
 mod simulator;
 mod tire;
 mod vehicle;
@@ -25,6 +26,7 @@ pub use params::{
     ChassisParams, ImuParams, MotorParams, SteeringParams, SuspensionParams, TireParams,
     VehicleParams,
 };
-pub use simulator::{SimConfig, SimError, Simulator, TrueState};
+pub use sensor_faults::{SensorFaultInjector, SensorFaults};
+pub use simulator::{MudPatch, SimConfig, SimError, Simulator, TrueState};
 pub use tire::{combined_slip_force, TireForce};
 pub use world::TrackWorld;

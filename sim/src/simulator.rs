@@ -89,6 +89,29 @@ pub struct Simulator {
     last_linvel: Vector,
     crash: CrashDetector,
     last_control: Control,
+    mud: Vec<MudPatch>,
+}
+
+/// A stretch of track whose friction a scenario changed while the run goes (mud, water).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MudPatch {
+    /// Start of the stretch, track progress in m (the track's own `s`).
+    pub from_s: f64,
+    /// End of the stretch, m; a stretch may wrap past the start line.
+    pub to_s: f64,
+    /// Friction on it.
+    pub friction: f64,
+}
+
+impl MudPatch {
+    fn covers(&self, s: f64, length: f64) -> bool {
+        let (a, b) = (self.from_s.rem_euclid(length), self.to_s.rem_euclid(length));
+        if a <= b {
+            (a..=b).contains(&s)
+        } else {
+            s >= a || s <= b
+        }
+    }
 }
 
 impl Simulator {
@@ -141,6 +164,7 @@ impl Simulator {
             last_linvel: Vector::ZERO,
             crash: CrashDetector::default(),
             last_control: Control::default(),
+            mud: Vec::new(),
         })
     }
 
@@ -168,9 +192,14 @@ impl Simulator {
     pub fn step(&mut self, control: Control) -> Vec<CrashEvent> {
         self.last_control = control;
         let track = self.track.clone();
+        let mud = &self.mud;
+        let length = track.centreline().length();
         let mu_at = |x: f32, y: f32| {
             let proj = track.centreline().project([x as f64, y as f64]);
-            track.friction_at(proj.s) as f32
+            match mud.iter().rev().find(|m| m.covers(proj.s, length)) {
+                Some(m) => m.friction as f32,
+                None => track.friction_at(proj.s) as f32,
+            }
         };
         self.vehicle
             .apply_forces(&mut self.world.physics, control, self.dt as f32, mu_at);
@@ -338,6 +367,30 @@ impl Simulator {
         body.set_angvel(Vector::ZERO, true);
         self.vehicle.omega = [0.0; 4];
         self.last_linvel = Vector::ZERO;
+    }
+
+    /// The surface friction under the car's centre of mass now (mud included).
+    pub fn friction_under_car(&self) -> f64 {
+        let p = self.world.physics.bodies[self.vehicle.body].position().translation;
+        let proj = self.track.centreline().project([p.x as f64, p.y as f64]);
+        let length = self.track.centreline().length();
+        match self.mud.iter().rev().find(|m| m.covers(proj.s, length)) {
+            Some(m) => m.friction,
+            None => self.track.friction_at(proj.s),
+        }
+    }
+
+    /// Replaces the run-time friction patches (mud faults); the latest patch wins where they
+    /// overlap, and the track's own patches apply elsewhere.
+    pub fn set_mud(&mut self, patches: Vec<MudPatch>) {
+        self.mud = patches;
+    }
+
+    /// Moves the car to `pose` keeping its forward speed (a kidnapping).
+    pub fn relocate(&mut self, pose: Pose2) {
+        let speed = self.true_state().state.vx;
+        self.teleport(pose);
+        self.set_forward_speed(speed.max(0.0));
     }
 
     /// Sets the car's velocity along its heading (tests start runs already moving).

@@ -9,7 +9,7 @@ mod summary;
 pub use atomic::write_atomic;
 pub use frames::{contact_sheet, frame_png, write_png, FrameWriter};
 pub use picture::{draw_error_plot, draw_track, draw_trajectory, Canvas};
-pub use summary::{Compute, Summary};
+pub use summary::{run_figures, Compute, FaultReport, Summary};
 
 use crate::runner::RunResult;
 use crate::scenario::Scenario;

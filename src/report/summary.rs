@@ -1,3 +1,4 @@
+use crate::assertions::{check_run, AssertionResult, RunFigures};
 use crate::runner::{Outcome, RunResult, Stage};
 use crate::scenario::EstimationMode;
 use crate::scenario::Scenario;
@@ -53,8 +54,27 @@ pub struct Summary {
     pub estimator_converged_s: Option<f64>,
     /// Camera frames taken (0 when the run had no camera).
     pub camera_frames: u64,
+    /// Each fault: when it started and ended and how long the estimate took to recover.
+    pub faults: Vec<FaultReport>,
+    /// Each assertion with its measured value and verdict (the defaults when the scenario has
+    /// no `assert:` section).
+    pub assertions: Vec<AssertionResult>,
     /// Wall-clock figures: vary from run to run and machine to machine.
     pub compute: Compute,
+}
+
+/// A fault of the run.
+#[derive(Debug, Clone, Serialize)]
+pub struct FaultReport {
+    /// Its name.
+    pub name: String,
+    /// Start, s.
+    pub start_s: f64,
+    /// End, s (None: lasted to the end of the run).
+    pub end_s: Option<f64>,
+    /// Seconds from its end until the position error was within `estimation.converged_m`
+    /// (None: it never was again, or the fault lasted to the end).
+    pub recovered_after_s: Option<f64>,
 }
 
 /// Wall-clock compute figures of a run.
@@ -74,10 +94,51 @@ pub struct Compute {
     pub camera_adapter: Option<String>,
 }
 
+/// The figures of a run that assertions read.
+pub fn run_figures(scenario: &Scenario, r: &RunResult, faults: &[FaultReport]) -> RunFigures {
+    let s = &r.scores;
+    let p = r.errors.position_stats();
+    let ended: Vec<&FaultReport> = faults.iter().filter(|f| f.end_s.is_some()).collect();
+    RunFigures {
+        laps: s.laps_completed,
+        lap_times_s: s.lap_times_s.clone(),
+        crashes: s.crashes.len(),
+        position_error: (!r.errors.samples.is_empty()).then_some([p.mean, p.p95, p.max]),
+        worst_recovery_s: (!ended.is_empty()).then(|| {
+            ended
+                .iter()
+                .map(|f| f.recovered_after_s.unwrap_or(f64::INFINITY))
+                .fold(0.0, f64::max)
+        }),
+        tracked: r.errors.outcome() == EstimatorOutcome::Tracked,
+        laps_asked: scenario.file.laps.map(|l| l as usize),
+        completed: r.outcome == Outcome::Completed,
+    }
+}
+
 impl Summary {
     /// The summary of a run.
     pub fn new(scenario: &Scenario, r: &RunResult) -> Self {
         let s = &r.scores;
+        let converged_m = scenario.file.estimation.converged_m;
+        let faults: Vec<FaultReport> = r
+            .fault_events
+            .iter()
+            .map(|e| FaultReport {
+                name: e.name.clone(),
+                start_s: e.start_s,
+                end_s: e.end_s,
+                recovered_after_s: e.end_s.and_then(|end| {
+                    r.errors
+                        .samples
+                        .iter()
+                        .find(|x| x.0 >= end && x.2 <= converged_m)
+                        .map(|x| x.0 - end)
+                }),
+            })
+            .collect();
+        let figures = run_figures(scenario, r, &faults);
+        let assertions = check_run(scenario.file.assert.as_ref(), &figures);
         let mean_lap_s = if s.lap_times_s.is_empty() {
             None
         } else {
@@ -89,9 +150,7 @@ impl Summary {
             direction: scenario.direction,
             seed: scenario.file.seed,
             outcome: r.outcome,
-            passed: r.outcome == Outcome::Completed
-                && s.crashes.is_empty()
-                && r.errors.outcome() == EstimatorOutcome::Tracked,
+            passed: assertions.iter().all(|a| a.passed),
             laps_completed: s.laps_completed,
             lap_times_s: s.lap_times_s.clone(),
             best_lap_s: s.best_lap_s,
@@ -108,6 +167,8 @@ impl Summary {
             estimator_outcome: r.errors.outcome(),
             estimator_converged_s: r.errors.converged_at(),
             camera_frames: r.frames,
+            faults,
+            assertions,
             compute: Compute {
                 wall_s: r.wall_s,
                 real_time_factor: r.sim_time_s / r.wall_s.max(1e-9),

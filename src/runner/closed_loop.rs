@@ -1,4 +1,5 @@
-use super::{DelayLine, FilterEstimator, GroundTruthEstimator, Rate, Stage, StageTimer};
+use super::fault_state::Instant as FaultInstant;
+use super::{DelayLine, FaultState, FilterEstimator, GroundTruthEstimator, Rate, Stage, StageTimer};
 use crate::perception::OraclePerception;
 use crate::scenario::{CrashPolicy, EstimationMode, Scenario};
 use crate::scoring::{LapScorer, Scores};
@@ -28,7 +29,7 @@ pub enum Outcome {
 }
 
 /// One row of the time-series trace.
-#[derive(Debug, Clone, Copy, Serialize)]
+#[derive(Debug, Clone, Serialize)]
 pub struct TraceRow {
     /// Simulated time, s.
     pub t: f64,
@@ -74,6 +75,34 @@ pub struct TraceRow {
     pub mppi_ess: f64,
     /// Inverse temperature of the latest optimisation.
     pub mppi_gamma: f64,
+    /// Faults active now, joined by `+`.
+    pub faults: String,
+    /// The last delivered IMU sample since the previous row: body x acceleration, m/s^2 (NaN:
+    /// none delivered).
+    pub imu_accel_x: f64,
+    /// ... and yaw rate, rad/s.
+    pub imu_gyro_z: f64,
+    /// The last delivered front wheel speed since the previous row, m/s (NaN: none).
+    pub wheel_front: f64,
+    /// Mean of the last local cost map delivered to the estimator since the previous row (NaN:
+    /// none).
+    pub map_mean: f64,
+    /// Surface friction under the car.
+    pub friction: f64,
+    /// Age of the estimate the controller uses, ms.
+    pub estimate_age_ms: f64,
+    /// Age of the command applied, ms.
+    pub command_age_ms: f64,
+    /// Age of the last cost map delivered, ms.
+    pub map_age_ms: f64,
+}
+
+/// What the sensors delivered since the last trace row.
+#[derive(Debug, Default, Clone, Copy)]
+struct SensorTap {
+    imu: Option<(f64, f64)>,
+    wheel: Option<f64>,
+    map_mean: Option<f64>,
 }
 
 /// Everything a run produced.
@@ -99,6 +128,8 @@ pub struct RunResult {
     pub frames: u64,
     /// The camera's graphics adapter, when the run had a camera.
     pub camera_adapter: Option<String>,
+    /// When each fault started and ended.
+    pub fault_events: Vec<crate::faults::FaultEvent>,
 }
 
 /// Where camera frames go as they are taken (for example PNG files); an error ends the run.
@@ -120,6 +151,7 @@ pub struct ClosedLoop {
     errors: ErrorTracker,
     camera: Option<Camera>,
     frame_sink: Option<FrameSink>,
+    faults: FaultState,
 }
 
 impl ClosedLoop {
@@ -250,6 +282,7 @@ impl ClosedLoop {
             errors,
             camera,
             frame_sink: None,
+            faults: FaultState::new(scenario.faults.clone(), f.seed),
         })
     }
 
@@ -312,7 +345,13 @@ impl ClosedLoop {
         let mut trace_rate = Rate::new(f.output.trace_hz);
         let mut progress_rate = Rate::new(10.0);
         let mut estimates: DelayLine<VehicleState> = DelayLine::new(f.estimation.latency_ms);
-        let mut commands: DelayLine<Control> = DelayLine::new(f.controller.latency_ms);
+        let mut commands: DelayLine<(SimTime, Control)> = DelayLine::new(f.controller.latency_ms);
+        let mut maps: DelayLine<(SimTime, Vec<f32>)> = DelayLine::new(0.0);
+        let mut last_map: Option<Vec<f32>> = None;
+        let mut command_stamp = SimTime(0);
+        let mut map_stamp: Option<SimTime> = None;
+        let sign = self.scenario.track.progress_sign(self.scenario.direction);
+        let mut tap = SensorTap::default();
         let mut estimate: Option<VehicleState> = None;
         let mut applied = Control::default();
         let mut stats = MppiStats::default();
@@ -332,24 +371,102 @@ impl ClosedLoop {
         }
         let outcome = loop {
             let now = self.sim.time();
+            // faults: start and end them, then apply what changed.
+            let (lap, in_lap) = self.scorer.lap_position();
+            let (instants, changed) = self.faults.update(
+                now.as_secs_f64(),
+                lap,
+                in_lap,
+                truth.state.pose,
+                &self.scenario.track,
+                sign,
+            );
+            if changed {
+                if let Some(cam) = &mut self.camera {
+                    cam.set_faults(&self.faults.camera);
+                }
+                self.sim.set_mud(self.faults.mud.clone());
+                let l = self.faults.latency_ms;
+                maps.set_delay_ms(l[0]);
+                estimates.set_delay_ms(f.estimation.latency_ms + l[1]);
+                commands.set_delay_ms(f.controller.latency_ms + l[2]);
+            }
+            for i in instants {
+                match i {
+                    FaultInstant::MoveVehicle(pose) => {
+                        self.sim.relocate(pose);
+                        truth = self.sim.true_state();
+                    }
+                    FaultInstant::ShiftEstimate(d) => {
+                        if let Estimation::Filter(fe) = &mut self.estimator {
+                            let shifted: Vec<[f32; 5]> = (0..fe.filter.len())
+                                .map(|k| {
+                                    let mut p = fe.filter.particle(k);
+                                    p[0] += d[0] as f32;
+                                    p[1] += d[1] as f32;
+                                    p[2] += d[2] as f32;
+                                    p
+                                })
+                                .collect();
+                            fe.filter.set_particles(&shifted);
+                        }
+                    }
+                }
+            }
             // camera: a frame at the camera rate from the pose of this tick.
             if self.camera.is_some() && camera_rate.fire(now) {
                 let _frame = self.take_frame(now, &poses, &mut frames, &mut timer)?;
             }
             // sense: sensors at their rates.
+            let injector = &mut self.faults.sensors;
             let (imu, wheels) = timer.time(Stage::Sense, || {
-                let imu = imu_rate.fire(now).then(|| self.sim.imu_sample());
-                let wheels = wheel_rate.fire(now).then(|| self.sim.wheel_speeds());
+                let imu = imu_rate
+                    .fire(now)
+                    .then(|| self.sim.imu_sample())
+                    .and_then(|s| injector.imu(s));
+                let wheels = wheel_rate
+                    .fire(now)
+                    .then(|| self.sim.wheel_speeds())
+                    .and_then(|w| injector.wheels(w));
                 (imu, wheels)
             });
+            if let Some(s) = &imu {
+                tap.imu = Some((s.accel[0], s.gyro[2]));
+            }
+            if let Some(w) = &wheels {
+                tap.wheel = Some(w.front_mean());
+            }
             // perceive: a camera frame becomes a local cost map.
             let frame = measure_rate.fire(now);
-            let map = match &mut self.estimator {
+            let perceived = match &mut self.estimator {
                 Estimation::Filter(fe) if frame => {
                     timer.time(Stage::Perceive, || fe.perceive(&truth))
                 }
                 _ => None,
             };
+            // Camera faults as oracle perception sees them: a blacked-out camera gives no map,
+            // a frozen one the last map again; then corruption and the perception latency.
+            if frame {
+                let delivered = if self.faults.blackout() {
+                    None
+                } else if self.faults.frozen() && last_map.is_some() {
+                    last_map.clone()
+                } else {
+                    perceived.map(|mut m| {
+                        self.faults.corrupt_map(&mut m, tracks::LocalMapSpec::SMALL.cols);
+                        m
+                    })
+                };
+                if let Some(m) = delivered {
+                    last_map = Some(m.clone());
+                    maps.push(now, (now, m));
+                }
+            }
+            let map = maps.pop_latest(now).map(|(stamp, m)| {
+                map_stamp = Some(stamp);
+                tap.map_mean = Some(m.iter().sum::<f32>() as f64 / m.len().max(1) as f64);
+                m
+            });
             // estimate
             let errors = &mut self.errors;
             let estimate_due = estimate_rate.fire(now);
@@ -394,17 +511,21 @@ impl ClosedLoop {
                     stats = s;
                     commands.push(
                         now,
-                        Control {
-                            steering: u.steering as f64,
-                            throttle: u.throttle as f64,
-                        },
+                        (
+                            now,
+                            Control {
+                                steering: u.steering as f64,
+                                throttle: u.throttle as f64,
+                            },
+                        ),
                     );
                 }
             }
             // actuate
             timer.time(Stage::Actuate, || {
-                if let Some(c) = commands.pop_latest(now) {
+                if let Some((stamp, c)) = commands.pop_latest(now) {
                     applied = c;
+                    command_stamp = stamp;
                 }
             });
             // physics
@@ -425,14 +546,26 @@ impl ClosedLoop {
                     self.scorer.crash(c);
                 }
                 if f.output.trace && trace_rate.fire(t) {
-                    trace.push(trace_row(
+                    let mut row = trace_row(
                         t,
                         &truth,
                         &applied,
                         estimate.as_ref(),
                         self.scorer.laps(),
                         &stats,
-                    ));
+                    );
+                    let age = |s: SimTime| (t.0.saturating_sub(s.0)) as f64 * 1e-6;
+                    row.faults = self.faults.timeline.active_names();
+                    row.imu_accel_x = tap.imu.map_or(f64::NAN, |v| v.0);
+                    row.imu_gyro_z = tap.imu.map_or(f64::NAN, |v| v.1);
+                    row.wheel_front = tap.wheel.unwrap_or(f64::NAN);
+                    row.map_mean = tap.map_mean.unwrap_or(f64::NAN);
+                    row.friction = self.sim.friction_under_car();
+                    row.estimate_age_ms = estimate.map_or(f64::NAN, |e| age(e.stamp));
+                    row.command_age_ms = age(command_stamp);
+                    row.map_age_ms = map_stamp.map_or(f64::NAN, age);
+                    tap = SensorTap::default();
+                    trace.push(row);
                 }
                 any
             });
@@ -467,6 +600,7 @@ impl ClosedLoop {
                 .camera
                 .as_ref()
                 .map(|c| c.renderer().adapter().to_string()),
+            fault_events: self.faults.timeline.events().to_vec(),
         })
     }
 }
@@ -504,5 +638,14 @@ fn trace_row(
         mppi_min_cost: stats.min_cost as f64,
         mppi_ess: stats.effective_samples as f64,
         mppi_gamma: stats.gamma as f64,
+        faults: String::new(),
+        imu_accel_x: f64::NAN,
+        imu_gyro_z: f64::NAN,
+        wheel_front: f64::NAN,
+        map_mean: f64::NAN,
+        friction: f64::NAN,
+        estimate_age_ms: f64::NAN,
+        command_age_ms: f64::NAN,
+        map_age_ms: f64::NAN,
     }
 }

@@ -17,6 +17,11 @@ impl<T> DelayLine<T> {
         }
     }
 
+    /// Changes the delay of values pushed from now on, milliseconds.
+    pub fn set_delay_ms(&mut self, delay_ms: f64) {
+        self.delay_ns = (delay_ms * 1e6).round() as u64;
+    }
+
     /// Queues `value`, produced at `now`.
     pub fn push(&mut self, now: SimTime, value: T) {
         self.queue.push_back((now.0 + self.delay_ns, value));

@@ -6,10 +6,12 @@ mod clock;
 mod closed_loop;
 mod delay;
 mod estimator;
+mod fault_state;
 mod stage_timer;
 
 pub use clock::Rate;
 pub use closed_loop::{ClosedLoop, Outcome, RunResult, TraceRow};
 pub use delay::DelayLine;
 pub use estimator::{FilterEstimator, GroundTruthEstimator};
+pub use fault_state::FaultState;
 pub use stage_timer::{Stage, StageTimer};

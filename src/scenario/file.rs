@@ -51,6 +51,15 @@ pub struct ScenarioFile {
     /// What a crash does to the run.
     #[serde(default)]
     pub crash_policy: CrashPolicy,
+    /// Runs of the scenario: seeds `seed` to `seed + seeds - 1` (default 1).
+    #[serde(default)]
+    pub seeds: Option<u32>,
+    /// Faults on a timeline.
+    #[serde(default)]
+    pub faults: Vec<crate::faults::FaultFile>,
+    /// What must hold (default: the laps asked for, no crash, the estimator tracked).
+    #[serde(default)]
+    pub assert: Option<crate::assertions::AssertFile>,
     /// The camera: resolution, mount, lighting, effects and scene (used when frames are saved
     /// or a perception network needs them).
     #[serde(default)]

@@ -29,6 +29,8 @@ pub struct Scenario {
     pub model: SingleTrackParams,
     /// The speed objective.
     pub objective: SpeedObjective,
+    /// The faults, resolved and checked.
+    pub faults: Vec<crate::faults::Fault>,
 }
 
 impl Scenario {
@@ -41,10 +43,24 @@ impl Scenario {
 
     /// Parses a scenario from YAML text; `path` locates relative files and names errors.
     pub fn from_yaml_str(text: &str, path: &Path) -> Result<Scenario, RallyError> {
-        let file: ScenarioFile =
-            serde_yaml::from_str(text).map_err(|e| RallyError::yaml(path, &e))?;
+        let (merged, layers) = super::extends::resolve(text, path)?;
+        let file: ScenarioFile = if layers.len() == 1 {
+            serde_yaml::from_str(text).map_err(|e| RallyError::yaml(path, &e))?
+        } else {
+            // serde_yaml names the field path of a schema error ("a.b: unknown field ..."):
+            // report it in the file of the chain that sets that field.
+            serde_yaml::from_value(merged).map_err(|e| {
+                let message = e.to_string();
+                let field = message.split_once(": ").map(|(f, _)| f).unwrap_or("");
+                let l = super::extends::layer_of(&layers, field);
+                RallyError::invalid(&l.path, &l.text, field, message.clone())
+            })?
+        };
         let base = path.parent().unwrap_or(Path::new("."));
-        let invalid = |field: &str, msg: String| RallyError::invalid(path, text, field, msg);
+        let invalid = |field: &str, msg: String| {
+            let l = super::extends::layer_of(&layers, field);
+            RallyError::invalid(&l.path, &l.text, field, msg)
+        };
 
         let track_path = base.join(&file.track);
         if !track_path.exists() {
@@ -251,7 +267,22 @@ impl Scenario {
                 format!("`{name}` cannot name a results directory"),
             ));
         }
+        if file.seeds == Some(0) {
+            return Err(invalid("seeds", "must be at least 1".into()));
+        }
+        let stages = crate::faults::RunStages {
+            perception: file.estimation.mode == super::EstimationMode::ParticleFilter,
+            particle_filter: file.estimation.mode == super::EstimationMode::ParticleFilter,
+        };
+        let mut faults = Vec::with_capacity(file.faults.len());
+        for (i, f) in file.faults.iter().enumerate() {
+            faults.push(
+                f.resolve(i, stages)
+                    .map_err(|(field, msg)| invalid(&format!("faults[{i}].{field}"), msg))?,
+            );
+        }
         Ok(Scenario {
+            faults,
             file,
             path: path.to_owned(),
             name,

@@ -1,6 +1,7 @@
 //! Scenario files: the YAML schema (every field documented in `scenarios/README.md`) and its
 //! resolution into the typed settings the runner uses.
 
+mod extends;
 mod file;
 mod load;
 

@@ -13,5 +13,5 @@ pub use file::{yaml_scalar, Seeds, Sweep, SweepFile};
 pub use grid::{GridPoint, Shard};
 pub use overrides::set_field;
 pub use record::{RunMetrics, RunRecord};
-pub use report::{aggregate, write_reports, GroupRow};
+pub use report::{aggregate, wilson, write_reports, GroupRow};
 pub use run::{load_records, merge_records, run_sweep, SweepProgress};

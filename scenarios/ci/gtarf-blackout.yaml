@@ -1,0 +1,2 @@
+# CI: a 1 s camera blackout on the straight is survived on IMU and wheel speeds.
+extends: ../faults/camera-blackout-straight.yaml

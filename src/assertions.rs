@@ -1,0 +1,233 @@
+//! What a scenario asserts about its run (or its runs over seeds), each checked against the
+//! measured value and reported with its verdict.
+
+use serde::{Deserialize, Serialize};
+
+/// The `assert:` section of a scenario. Every bound is optional; per-run bounds must hold in
+/// every run, the `*_rate` and `*_mean`/`*_p90` bounds apply to the runs over all seeds.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AssertFile {
+    /// At least this many laps completed.
+    pub min_laps: Option<usize>,
+    /// Every lap at most this long, s.
+    pub max_lap_time_s: Option<f64>,
+    /// Best lap at most this long, s.
+    pub max_best_lap_s: Option<f64>,
+    /// At most this many crash events.
+    pub max_crashes: Option<usize>,
+    /// Mean position error at most, m.
+    pub max_position_error_mean_m: Option<f64>,
+    /// 95th-percentile position error at most, m.
+    pub max_position_error_p95_m: Option<f64>,
+    /// Largest position error at most, m.
+    pub max_position_error_max_m: Option<f64>,
+    /// After every fault ends, the estimate is back within `estimation.converged_m` of the
+    /// truth within this many seconds.
+    pub max_recovery_s: Option<f64>,
+    /// The estimator initialises and is never lost.
+    pub filter_never_lost: Option<bool>,
+    /// Over seeds: the fraction of runs with a crash at most this.
+    pub max_crash_rate: Option<f64>,
+    /// Over seeds: mean lap time at most, s.
+    pub max_lap_time_mean_s: Option<f64>,
+    /// Over seeds: 90th-percentile lap time at most, s.
+    pub max_lap_time_p90_s: Option<f64>,
+}
+
+/// One assertion's verdict.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AssertionResult {
+    /// The assertion (its field name in `assert:`).
+    pub name: String,
+    /// The bound, in words (`<= 37`).
+    pub bound: String,
+    /// The measured value (None: nothing to measure, which fails).
+    pub measured: Option<f64>,
+    /// Whether it holds.
+    pub passed: bool,
+}
+
+impl AssertionResult {
+    /// `measured <= bound`.
+    pub fn at_most(name: &str, measured: Option<f64>, bound: f64) -> Self {
+        AssertionResult {
+            name: name.into(),
+            bound: format!("<= {bound}"),
+            measured,
+            passed: measured.is_some_and(|m| m <= bound),
+        }
+    }
+
+    /// `measured >= bound`.
+    pub fn at_least(name: &str, measured: Option<f64>, bound: f64) -> Self {
+        AssertionResult {
+            name: name.into(),
+            bound: format!(">= {bound}"),
+            measured,
+            passed: measured.is_some_and(|m| m >= bound),
+        }
+    }
+
+    /// `measured == 1` (a flag).
+    pub fn holds(name: &str, value: bool) -> Self {
+        AssertionResult {
+            name: name.into(),
+            bound: "true".into(),
+            measured: Some(if value { 1.0 } else { 0.0 }),
+            passed: value,
+        }
+    }
+}
+
+/// The per-run figures the assertions read.
+#[derive(Debug, Clone, Default)]
+pub struct RunFigures {
+    /// Laps completed.
+    pub laps: usize,
+    /// Every lap time, s.
+    pub lap_times_s: Vec<f64>,
+    /// Crash events.
+    pub crashes: usize,
+    /// Position error mean, p95, max, m (None without an estimator error series).
+    pub position_error: Option<[f64; 3]>,
+    /// The slowest recovery after a fault, s (Some(inf) when one never recovered; None when
+    /// no fault ended).
+    pub worst_recovery_s: Option<f64>,
+    /// The estimator tracked the car.
+    pub tracked: bool,
+    /// The laps asked for.
+    pub laps_asked: Option<usize>,
+    /// The run completed.
+    pub completed: bool,
+}
+
+/// Checks the per-run assertions of `a` (or, with no `assert:` section, the defaults: the laps
+/// asked for, no crash, the estimator tracked).
+pub fn check_run(a: Option<&AssertFile>, f: &RunFigures) -> Vec<AssertionResult> {
+    let Some(a) = a else {
+        let mut out = vec![
+            AssertionResult::holds("completed", f.completed),
+            AssertionResult::at_most("max_crashes", Some(f.crashes as f64), 0.0),
+            AssertionResult::holds("filter_never_lost", f.tracked),
+        ];
+        if let Some(l) = f.laps_asked {
+            out.insert(1, AssertionResult::at_least("min_laps", Some(f.laps as f64), l as f64));
+        }
+        return out;
+    };
+    let mut out = Vec::new();
+    let max_lap = f.lap_times_s.iter().copied().reduce(f64::max);
+    let best = f.lap_times_s.iter().copied().reduce(f64::min);
+    if let Some(b) = a.min_laps {
+        out.push(AssertionResult::at_least("min_laps", Some(f.laps as f64), b as f64));
+    }
+    if let Some(b) = a.max_lap_time_s {
+        out.push(AssertionResult::at_most("max_lap_time_s", max_lap, b));
+    }
+    if let Some(b) = a.max_best_lap_s {
+        out.push(AssertionResult::at_most("max_best_lap_s", best, b));
+    }
+    if let Some(b) = a.max_crashes {
+        out.push(AssertionResult::at_most("max_crashes", Some(f.crashes as f64), b as f64));
+    }
+    let e = f.position_error;
+    if let Some(b) = a.max_position_error_mean_m {
+        out.push(AssertionResult::at_most("max_position_error_mean_m", e.map(|e| e[0]), b));
+    }
+    if let Some(b) = a.max_position_error_p95_m {
+        out.push(AssertionResult::at_most("max_position_error_p95_m", e.map(|e| e[1]), b));
+    }
+    if let Some(b) = a.max_position_error_max_m {
+        out.push(AssertionResult::at_most("max_position_error_max_m", e.map(|e| e[2]), b));
+    }
+    if let Some(b) = a.max_recovery_s {
+        out.push(AssertionResult::at_most("max_recovery_s", f.worst_recovery_s, b));
+    }
+    if a.filter_never_lost == Some(true) {
+        out.push(AssertionResult::holds("filter_never_lost", f.tracked));
+    }
+    out
+}
+
+/// Checks the over-seeds assertions of `a` on the runs' figures.
+pub fn check_seeds(a: Option<&AssertFile>, runs: &[RunFigures]) -> Vec<AssertionResult> {
+    let Some(a) = a else { return Vec::new() };
+    let stats = SeedStats::of(runs);
+    let mut out = Vec::new();
+    if let Some(b) = a.max_crash_rate {
+        out.push(AssertionResult::at_most("max_crash_rate", Some(stats.crash_rate), b));
+    }
+    if let Some(b) = a.max_lap_time_mean_s {
+        out.push(AssertionResult::at_most("max_lap_time_mean_s", stats.lap_time_mean_s, b));
+    }
+    if let Some(b) = a.max_lap_time_p90_s {
+        out.push(AssertionResult::at_most("max_lap_time_p90_s", stats.lap_time_p90_s, b));
+    }
+    out
+}
+
+/// Statistics of runs over seeds.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SeedStats {
+    /// Runs.
+    pub runs: usize,
+    /// Runs with a crash.
+    pub crashed_runs: usize,
+    /// Fraction of runs with a crash.
+    pub crash_rate: f64,
+    /// Wilson 95% interval of the crash rate.
+    pub crash_rate_ci: [f64; 2],
+    /// Laps timed over all runs.
+    pub laps: usize,
+    /// Mean lap time over all laps of all runs, s.
+    pub lap_time_mean_s: Option<f64>,
+    /// Standard deviation of the lap times, s.
+    pub lap_time_sd_s: Option<f64>,
+    /// 10th, 50th and 90th percentile lap times, s.
+    pub lap_time_p10_s: Option<f64>,
+    /// Median lap time, s.
+    pub lap_time_p50_s: Option<f64>,
+    /// 90th percentile lap time, s.
+    pub lap_time_p90_s: Option<f64>,
+}
+
+/// The `q` quantile of sorted `v` by linear interpolation.
+fn quantile(v: &[f64], q: f64) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    let x = q * (v.len() - 1) as f64;
+    let (i, f) = (x.floor() as usize, x - x.floor());
+    Some(v[i] + f * (v[(i + 1).min(v.len() - 1)] - v[i]))
+}
+
+impl SeedStats {
+    /// The statistics of `runs`.
+    pub fn of(runs: &[RunFigures]) -> SeedStats {
+        let crashed = runs.iter().filter(|r| r.crashes > 0).count();
+        let mut laps: Vec<f64> = runs.iter().flat_map(|r| r.lap_times_s.iter().copied()).collect();
+        laps.sort_by(f64::total_cmp);
+        let n = laps.len() as f64;
+        let mean = (!laps.is_empty()).then(|| laps.iter().sum::<f64>() / n);
+        let sd = mean.map(|m| {
+            if laps.len() < 2 {
+                0.0
+            } else {
+                (laps.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+            }
+        });
+        SeedStats {
+            runs: runs.len(),
+            crashed_runs: crashed,
+            crash_rate: if runs.is_empty() { 0.0 } else { crashed as f64 / runs.len() as f64 },
+            crash_rate_ci: crate::sweep::wilson(crashed, runs.len()),
+            laps: laps.len(),
+            lap_time_mean_s: mean,
+            lap_time_sd_s: sd,
+            lap_time_p10_s: quantile(&laps, 0.1),
+            lap_time_p50_s: quantile(&laps, 0.5),
+            lap_time_p90_s: quantile(&laps, 0.9),
+        }
+    }
+}

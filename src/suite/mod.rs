@@ -1,0 +1,11 @@
+//! Repetitions over seeds, suites of scenarios, and baselines that catch regressions.
+
+mod baseline;
+mod junit;
+mod repeat;
+mod suite;
+
+pub use baseline::{check_against, Baseline, BaselineEntry, CheckRow, Verdict};
+pub use junit::junit_xml;
+pub use repeat::{run_seeds, RunBrief, ScenarioReport, SeedRun};
+pub use suite::{find_scenarios, report_markdown, run_suite, SuiteReport};

@@ -1,0 +1,132 @@
+//! A scenario over its seeds: every run, their statistics and the assertions on them.
+
+use crate::assertions::{check_seeds, AssertionResult, RunFigures, SeedStats};
+use crate::report::{run_figures, Summary};
+use crate::runner::{ClosedLoop, RunResult};
+use crate::scenario::Scenario;
+use crate::RallyError;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// One run of a repeated scenario.
+pub struct SeedRun {
+    /// The scenario with this run's seed.
+    pub scenario: Scenario,
+    /// What the run produced.
+    pub result: RunResult,
+    /// Its summary.
+    pub summary: Summary,
+}
+
+/// A run in brief, for reports.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunBrief {
+    /// Seed.
+    pub seed: u64,
+    /// Whether its own assertions held.
+    pub passed: bool,
+    /// Laps completed.
+    pub laps_completed: usize,
+    /// Lap times, s.
+    pub lap_times_s: Vec<f64>,
+    /// Crash events.
+    pub crashes: usize,
+    /// Mean position error, m.
+    pub position_error_mean_m: f64,
+    /// Its assertions that failed.
+    pub failed: Vec<String>,
+}
+
+/// A scenario over its seeds.
+#[derive(Debug, Clone, Serialize)]
+pub struct ScenarioReport {
+    /// Scenario name.
+    pub scenario: String,
+    /// Its file.
+    pub file: String,
+    /// Whether every run passed and every over-seeds assertion held.
+    pub passed: bool,
+    /// Statistics over the runs.
+    pub stats: SeedStats,
+    /// Mean over runs of the mean position error, m.
+    pub position_error_mean_m: f64,
+    /// Over-seeds assertions.
+    pub assertions: Vec<AssertionResult>,
+    /// Every run.
+    pub runs: Vec<RunBrief>,
+    /// Wall time of all runs together, s.
+    pub wall_s: f64,
+}
+
+/// The seeds a scenario runs with.
+pub fn seeds_of(scenario: &Scenario) -> Vec<u64> {
+    let n = scenario.file.seeds.unwrap_or(1) as u64;
+    (0..n).map(|k| scenario.file.seed + k).collect()
+}
+
+/// Runs `scenario` once per seed, in parallel in the current thread pool.
+pub fn run_seeds(scenario: &Scenario, done: &(dyn Fn() + Sync)) -> Result<Vec<SeedRun>, RallyError> {
+    seeds_of(scenario)
+        .into_par_iter()
+        .with_max_len(1)
+        .map(|seed| {
+            let mut s = scenario.clone();
+            s.file.seed = seed;
+            let result = ClosedLoop::new(&s)?.run(|_, _| {})?;
+            let summary = Summary::new(&s, &result);
+            done();
+            Ok(SeedRun { scenario: s, result, summary })
+        })
+        .collect()
+}
+
+impl ScenarioReport {
+    /// The report of `runs` of `scenario`.
+    pub fn of(scenario: &Scenario, runs: &[SeedRun], wall_s: f64) -> ScenarioReport {
+        let figures: Vec<RunFigures> = runs
+            .iter()
+            .map(|r| {
+                let faults = r.summary.faults.clone();
+                run_figures(&r.scenario, &r.result, &faults)
+            })
+            .collect();
+        let stats = SeedStats::of(&figures);
+        let assertions = check_seeds(scenario.file.assert.as_ref(), &figures);
+        let briefs: Vec<RunBrief> = runs
+            .iter()
+            .map(|r| RunBrief {
+                seed: r.scenario.file.seed,
+                passed: r.summary.passed,
+                laps_completed: r.summary.laps_completed,
+                lap_times_s: r.summary.lap_times_s.clone(),
+                crashes: r.summary.crashes.len(),
+                position_error_mean_m: r.summary.position_error_m.mean,
+                failed: r
+                    .summary
+                    .assertions
+                    .iter()
+                    .filter(|a| !a.passed)
+                    .map(|a| {
+                        format!(
+                            "{}: measured {} (bound {})",
+                            a.name,
+                            a.measured.map(|m| format!("{m:.3}")).unwrap_or_else(|| "nothing".into()),
+                            a.bound
+                        )
+                    })
+                    .collect(),
+            })
+            .collect();
+        let n = runs.len().max(1) as f64;
+        ScenarioReport {
+            scenario: scenario.name.clone(),
+            file: scenario.path.display().to_string(),
+            passed: briefs.iter().all(|b| b.passed) && assertions.iter().all(|a| a.passed),
+            stats,
+            position_error_mean_m: runs.iter().map(|r| r.summary.position_error_m.mean).sum::<f64>() / n,
+            assertions,
+            runs: briefs,
+            wall_s,
+        }
+    }
+}
