@@ -112,7 +112,10 @@ pub fn check_run(a: Option<&AssertFile>, f: &RunFigures) -> Vec<AssertionResult>
             AssertionResult::holds("filter_never_lost", f.tracked),
         ];
         if let Some(l) = f.laps_asked {
-            out.insert(1, AssertionResult::at_least("min_laps", Some(f.laps as f64), l as f64));
+            out.insert(
+                1,
+                AssertionResult::at_least("min_laps", Some(f.laps as f64), l as f64),
+            );
         }
         return out;
     };
@@ -120,7 +123,11 @@ pub fn check_run(a: Option<&AssertFile>, f: &RunFigures) -> Vec<AssertionResult>
     let max_lap = f.lap_times_s.iter().copied().reduce(f64::max);
     let best = f.lap_times_s.iter().copied().reduce(f64::min);
     if let Some(b) = a.min_laps {
-        out.push(AssertionResult::at_least("min_laps", Some(f.laps as f64), b as f64));
+        out.push(AssertionResult::at_least(
+            "min_laps",
+            Some(f.laps as f64),
+            b as f64,
+        ));
     }
     if let Some(b) = a.max_lap_time_s {
         out.push(AssertionResult::at_most("max_lap_time_s", max_lap, b));
@@ -129,20 +136,40 @@ pub fn check_run(a: Option<&AssertFile>, f: &RunFigures) -> Vec<AssertionResult>
         out.push(AssertionResult::at_most("max_best_lap_s", best, b));
     }
     if let Some(b) = a.max_crashes {
-        out.push(AssertionResult::at_most("max_crashes", Some(f.crashes as f64), b as f64));
+        out.push(AssertionResult::at_most(
+            "max_crashes",
+            Some(f.crashes as f64),
+            b as f64,
+        ));
     }
     let e = f.position_error;
     if let Some(b) = a.max_position_error_mean_m {
-        out.push(AssertionResult::at_most("max_position_error_mean_m", e.map(|e| e[0]), b));
+        out.push(AssertionResult::at_most(
+            "max_position_error_mean_m",
+            e.map(|e| e[0]),
+            b,
+        ));
     }
     if let Some(b) = a.max_position_error_p95_m {
-        out.push(AssertionResult::at_most("max_position_error_p95_m", e.map(|e| e[1]), b));
+        out.push(AssertionResult::at_most(
+            "max_position_error_p95_m",
+            e.map(|e| e[1]),
+            b,
+        ));
     }
     if let Some(b) = a.max_position_error_max_m {
-        out.push(AssertionResult::at_most("max_position_error_max_m", e.map(|e| e[2]), b));
+        out.push(AssertionResult::at_most(
+            "max_position_error_max_m",
+            e.map(|e| e[2]),
+            b,
+        ));
     }
     if let Some(b) = a.max_recovery_s {
-        out.push(AssertionResult::at_most("max_recovery_s", f.worst_recovery_s, b));
+        out.push(AssertionResult::at_most(
+            "max_recovery_s",
+            f.worst_recovery_s,
+            b,
+        ));
     }
     if a.filter_never_lost == Some(true) {
         out.push(AssertionResult::holds("filter_never_lost", f.tracked));
@@ -156,13 +183,25 @@ pub fn check_seeds(a: Option<&AssertFile>, runs: &[RunFigures]) -> Vec<Assertion
     let stats = SeedStats::of(runs);
     let mut out = Vec::new();
     if let Some(b) = a.max_crash_rate {
-        out.push(AssertionResult::at_most("max_crash_rate", Some(stats.crash_rate), b));
+        out.push(AssertionResult::at_most(
+            "max_crash_rate",
+            Some(stats.crash_rate),
+            b,
+        ));
     }
     if let Some(b) = a.max_lap_time_mean_s {
-        out.push(AssertionResult::at_most("max_lap_time_mean_s", stats.lap_time_mean_s, b));
+        out.push(AssertionResult::at_most(
+            "max_lap_time_mean_s",
+            stats.lap_time_mean_s,
+            b,
+        ));
     }
     if let Some(b) = a.max_lap_time_p90_s {
-        out.push(AssertionResult::at_most("max_lap_time_p90_s", stats.lap_time_p90_s, b));
+        out.push(AssertionResult::at_most(
+            "max_lap_time_p90_s",
+            stats.lap_time_p90_s,
+            b,
+        ));
     }
     out
 }
@@ -206,7 +245,10 @@ impl SeedStats {
     /// The statistics of `runs`.
     pub fn of(runs: &[RunFigures]) -> SeedStats {
         let crashed = runs.iter().filter(|r| r.crashes > 0).count();
-        let mut laps: Vec<f64> = runs.iter().flat_map(|r| r.lap_times_s.iter().copied()).collect();
+        let mut laps: Vec<f64> = runs
+            .iter()
+            .flat_map(|r| r.lap_times_s.iter().copied())
+            .collect();
         laps.sort_by(f64::total_cmp);
         let n = laps.len() as f64;
         let mean = (!laps.is_empty()).then(|| laps.iter().sum::<f64>() / n);
@@ -220,7 +262,11 @@ impl SeedStats {
         SeedStats {
             runs: runs.len(),
             crashed_runs: crashed,
-            crash_rate: if runs.is_empty() { 0.0 } else { crashed as f64 / runs.len() as f64 },
+            crash_rate: if runs.is_empty() {
+                0.0
+            } else {
+                crashed as f64 / runs.len() as f64
+            },
             crash_rate_ci: crate::sweep::wilson(crashed, runs.len()),
             laps: laps.len(),
             lap_time_mean_s: mean,
@@ -229,5 +275,67 @@ impl SeedStats {
             lap_time_p50_s: quantile(&laps, 0.5),
             lap_time_p90_s: quantile(&laps, 0.9),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(laps: &[f64], crashes: usize) -> RunFigures {
+        RunFigures {
+            laps: laps.len(),
+            lap_times_s: laps.to_vec(),
+            crashes,
+            ..RunFigures::default()
+        }
+    }
+
+    #[test]
+    fn seed_statistics_and_their_assertions() {
+        let runs = [
+            run(&[10.0, 11.0], 0),
+            run(&[12.0], 1),
+            run(&[13.0, 14.0], 0),
+        ];
+        let s = SeedStats::of(&runs);
+        assert_eq!((s.runs, s.crashed_runs, s.laps), (3, 1, 5));
+        assert!((s.crash_rate - 1.0 / 3.0).abs() < 1e-12);
+        assert_eq!(s.lap_time_mean_s, Some(12.0));
+        assert_eq!(s.lap_time_p50_s, Some(12.0));
+        assert!((s.lap_time_p90_s.unwrap() - 13.6).abs() < 1e-9);
+        assert!((s.lap_time_sd_s.unwrap() - 2.5f64.sqrt()).abs() < 1e-12);
+        // Wilson 95% for 1 of 3: [0.0615, 0.7923].
+        assert!(
+            (s.crash_rate_ci[0] - 0.0615).abs() < 1e-3
+                && (s.crash_rate_ci[1] - 0.7923).abs() < 1e-3
+        );
+        let a = AssertFile {
+            max_crash_rate: Some(0.3),
+            max_lap_time_mean_s: Some(12.5),
+            ..AssertFile::default()
+        };
+        let r = check_seeds(Some(&a), &runs);
+        assert_eq!(r.len(), 2);
+        assert!(!r[0].passed && r[0].measured == Some(1.0 / 3.0), "{r:?}");
+        assert!(r[1].passed);
+    }
+
+    #[test]
+    fn without_an_assert_section_the_defaults_apply() {
+        let mut f = run(&[10.0], 0);
+        f.completed = true;
+        f.tracked = true;
+        f.laps_asked = Some(2);
+        let r = check_run(None, &f);
+        assert!(r.iter().any(|a| a.name == "min_laps" && !a.passed));
+        f.laps = 2;
+        assert!(check_run(None, &f).iter().all(|a| a.passed));
+        let a = AssertFile {
+            max_recovery_s: Some(1.0),
+            ..AssertFile::default()
+        };
+        f.worst_recovery_s = Some(f64::INFINITY);
+        assert!(!check_run(Some(&a), &f)[0].passed, "never recovered fails");
     }
 }

@@ -5,6 +5,7 @@
 #![deny(missing_docs)]
 
 pub mod assertions;
+pub mod dataset;
 pub mod error;
 pub mod faults;
 pub mod identify;

@@ -160,6 +160,29 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Drives runs under MPPI with the true state (both directions, speeds 4-8 m/s, steering
+    /// dither for off-centre views, random lighting and scenes) and writes camera frames with
+    /// their true local cost maps and poses for training (format in training/README.md).
+    Dataset {
+        /// Output directory.
+        #[arg(long, default_value = "data/gtarf")]
+        out: PathBuf,
+        /// The track.
+        #[arg(long, default_value = "tracks/gtarf.yaml")]
+        track: PathBuf,
+        /// Runs.
+        #[arg(long, default_value_t = 21)]
+        runs: usize,
+        /// Simulated seconds per run.
+        #[arg(long, default_value_t = 40.0)]
+        seconds: f64,
+        /// First seed.
+        #[arg(long, default_value_t = 100)]
+        seed: u64,
+        /// Keep every n-th frame of the 20 Hz camera.
+        #[arg(long, default_value_t = 2)]
+        frames_every: u32,
+    },
     /// Track tools.
     Track {
         #[command(subcommand)]
@@ -250,19 +273,61 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             quiet,
             save_frames,
         }) => run_scenario(&scenario, out, quiet, save_frames),
-        Some(Command::Suite { dir, out, jobs, quiet }) => {
-            let report = suite_cli(&dir, out, jobs, quiet)?;
-            Ok(if report.passed { ExitCode::SUCCESS } else { ExitCode::from(1) })
+        Some(Command::Dataset { out, track, runs, seconds, seed, frames_every }) => {
+            let plan = rally::dataset::DatasetPlan { track, runs, seconds, seed, frames_every };
+            let bar = ProgressBar::new(runs as u64);
+            bar.set_style(ProgressStyle::with_template("{spinner} dataset [{bar:40}] {pos}/{len} runs, {elapsed_precise} elapsed, about {eta} left").expect("valid template").progress_chars("=> "));
+            let index = rally::dataset::collect(&plan, &out, &|_| bar.inc(1));
+            bar.finish_and_clear();
+            let index = index?;
+            let frames: usize = index.runs.iter().map(|r| r.frames).sum();
+            println!("{} runs, {frames} frames in {}", index.runs.len(), out.display());
+            Ok(ExitCode::SUCCESS)
         }
-        Some(Command::Baseline { dir, out, jobs, quiet }) => {
+        Some(Command::Suite {
+            dir,
+            out,
+            jobs,
+            quiet,
+        }) => {
+            let report = suite_cli(&dir, out, jobs, quiet)?;
+            Ok(if report.passed {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            })
+        }
+        Some(Command::Baseline {
+            dir,
+            out,
+            jobs,
+            quiet,
+        }) => {
             let report = suite_cli(&dir, None, jobs, quiet)?;
-            let b = rally::suite::Baseline::of(&report, &format!("rally baseline {} --out {}", dir.display(), out.display()));
+            let b = rally::suite::Baseline::of(
+                &report,
+                &format!("rally baseline {} --out {}", dir.display(), out.display()),
+            );
             let text = format!("# Figures of the suite {}, recorded by `rally baseline`; `rally check` compares with them.\n{}", dir.display(), serde_yaml::to_string(&b)?);
             write_atomic(&out, text.as_bytes())?;
-            println!("recorded {} scenarios in {}", b.scenarios.len(), out.display());
-            Ok(if report.passed { ExitCode::SUCCESS } else { ExitCode::from(1) })
+            println!(
+                "recorded {} scenarios in {}",
+                b.scenarios.len(),
+                out.display()
+            );
+            Ok(if report.passed {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            })
         }
-        Some(Command::Check { dir, baseline, out, jobs, quiet }) => {
+        Some(Command::Check {
+            dir,
+            baseline,
+            out,
+            jobs,
+            quiet,
+        }) => {
             let b = rally::suite::Baseline::load(&baseline)?;
             let report = suite_cli(&dir, out, jobs, quiet)?;
             let rows = rally::suite::check_against(&report, &b);
@@ -270,10 +335,22 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             let mut regressed = false;
             for r in &rows {
                 regressed |= r.verdict == rally::suite::Verdict::Regressed;
-                println!("  {:<28} {:<10} {}", r.scenario, format!("{:?}", r.verdict), r.detail.join("; "));
+                println!(
+                    "  {:<28} {:<10} {}",
+                    r.scenario,
+                    format!("{:?}", r.verdict),
+                    r.detail.join("; ")
+                );
             }
             Ok(if regressed || !report.passed {
-                println!("check FAILED: {}", if regressed { "regression against the baseline" } else { "a scenario failed" });
+                println!(
+                    "check FAILED: {}",
+                    if regressed {
+                        "regression against the baseline"
+                    } else {
+                        "a scenario failed"
+                    }
+                );
                 ExitCode::from(1)
             } else {
                 println!("check passed");
@@ -478,7 +555,7 @@ fn run_scenario(
         )?));
         let w = writer.clone();
         closed_loop =
-            closed_loop.with_frame_sink(Box::new(move |f| w.lock().expect("frame writer").push(f)));
+            closed_loop.with_frame_sink(Box::new(move |f, _| w.lock().expect("frame writer").push(f)));
         Some(writer)
     } else {
         None
@@ -517,25 +594,47 @@ fn suite_cli(
     jobs: Option<usize>,
     quiet: bool,
 ) -> anyhow::Result<rally::suite::SuiteReport> {
-    let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "suite".into());
+    let name = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "suite".into());
     let out = out.unwrap_or_else(|| PathBuf::from("results").join(format!("suite-{name}")));
-    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
-    let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(0) };
+    let jobs = jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let bar = if quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(0)
+    };
     bar.set_style(
         ProgressStyle::with_template("{spinner} suite {msg} [{bar:40}] {pos}/{len} runs, {elapsed_precise} elapsed, about {eta} left")
             .expect("valid template")
             .progress_chars("=> "),
     );
     bar.set_message(name.clone());
-    let report = rally::suite::run_suite(dir, &out, jobs, &|n| bar.set_length(n as u64), &|| bar.inc(1));
+    let report = rally::suite::run_suite(dir, &out, jobs, &|n| bar.set_length(n as u64), &|| {
+        bar.inc(1)
+    });
     bar.finish_and_clear();
     let report = report?;
     let md = rally::suite::report_markdown(&report);
     write_atomic(&out.join("report.md"), md.as_bytes())?;
-    write_atomic(&out.join("junit.xml"), rally::suite::junit_xml(&report).as_bytes())?;
-    write_atomic(&out.join("suite.json"), &serde_json::to_vec_pretty(&report)?)?;
+    write_atomic(
+        &out.join("junit.xml"),
+        rally::suite::junit_xml(&report).as_bytes(),
+    )?;
+    write_atomic(
+        &out.join("suite.json"),
+        &serde_json::to_vec_pretty(&report)?,
+    )?;
     print!("{md}");
-    println!("\nwrote report.md, junit.xml and suite.json in {}", out.display());
+    println!(
+        "\nwrote report.md, junit.xml and suite.json in {}",
+        out.display()
+    );
     Ok(report)
 }
 
@@ -622,11 +721,27 @@ fn run_sweep_command(
 
 /// `rally run` of a scenario with `seeds: N`: every seed in parallel, each written to
 /// `seed-<s>/`, the statistics and over-seeds assertions to `summary.json`.
-fn run_repeated(scenario: &Scenario, out: Option<PathBuf>, quiet: bool) -> anyhow::Result<ExitCode> {
-    let dir = out.unwrap_or_else(|| scenario.file.output.dir.clone()).join(&scenario.name);
+fn run_repeated(
+    scenario: &Scenario,
+    out: Option<PathBuf>,
+    quiet: bool,
+) -> anyhow::Result<ExitCode> {
+    let dir = out
+        .unwrap_or_else(|| scenario.file.output.dir.clone())
+        .join(&scenario.name);
     let n = scenario.file.seeds.unwrap_or(1) as u64;
-    let bar = if quiet { ProgressBar::hidden() } else { ProgressBar::new(n) };
-    bar.set_style(ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {pos}/{len} seeds, about {eta} left").expect("valid template").progress_chars("=> "));
+    let bar = if quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(n)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} {msg} [{bar:40}] {pos}/{len} seeds, about {eta} left",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
     bar.set_message(scenario.name.clone());
     let t0 = std::time::Instant::now();
     let runs = rally::suite::run_seeds(scenario, &|| bar.inc(1));
@@ -638,7 +753,10 @@ fn run_repeated(scenario: &Scenario, out: Option<PathBuf>, quiet: bool) -> anyho
         print_summary(&r.summary, &d);
     }
     let report = rally::suite::ScenarioReport::of(scenario, &runs, t0.elapsed().as_secs_f64());
-    write_atomic(&dir.join("summary.json"), &serde_json::to_vec_pretty(&report)?)?;
+    write_atomic(
+        &dir.join("summary.json"),
+        &serde_json::to_vec_pretty(&report)?,
+    )?;
     let st = &report.stats;
     println!(
         "{} over {} seeds: {}; crash rate {:.2} [{:.2}, {:.2}], lap time mean {} s, sd {} s, p10/p50/p90 {} / {} / {} s",
@@ -655,9 +773,19 @@ fn run_repeated(scenario: &Scenario, out: Option<PathBuf>, quiet: bool) -> anyho
         fmt_opt(st.lap_time_p90_s)
     );
     for a in &report.assertions {
-        println!("  assert {} {}: measured {} -> {}", a.name, a.bound, fmt_opt(a.measured), if a.passed { "ok" } else { "FAILED" });
+        println!(
+            "  assert {} {}: measured {} -> {}",
+            a.name,
+            a.bound,
+            fmt_opt(a.measured),
+            if a.passed { "ok" } else { "FAILED" }
+        );
     }
-    Ok(if report.passed { ExitCode::SUCCESS } else { ExitCode::from(1) })
+    Ok(if report.passed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }
 
 fn fmt_opt(v: Option<f64>) -> String {

@@ -13,7 +13,7 @@ fn run(save_frames: bool) -> (rally::runner::RunResult, Vec<CameraFrame>) {
     let sink = frames.clone();
     let r = ClosedLoop::new(&s)
         .unwrap()
-        .with_frame_sink(Box::new(move |f| {
+        .with_frame_sink(Box::new(move |f, _| {
             sink.lock().unwrap().push(f.clone());
             Ok(())
         }))

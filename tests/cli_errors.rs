@@ -19,16 +19,26 @@ fn run_text(name: &str, text: &str) -> (i32, String) {
         .output()
         .unwrap();
     let _ = std::fs::remove_file(&path);
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
-const BASE: &str = "track: ../tracks/oval.yaml\nduration_s: 1.0\nobjective: { target_speed_mps: 5.0 }\n";
+const BASE: &str =
+    "track: ../tracks/oval.yaml\nduration_s: 1.0\nobjective: { target_speed_mps: 5.0 }\n";
 
 #[test]
 fn unknown_field() {
-    let (code, err) = run_text("unknown", &format!("{BASE}estimation:\n  particle_fliter: {{}}\n"));
+    let (code, err) = run_text(
+        "unknown",
+        &format!("{BASE}estimation:\n  particle_fliter: {{}}\n"),
+    );
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("unknown field `particle_fliter`") && err.contains(":5:"), "{err}");
+    assert!(
+        err.contains("unknown field `particle_fliter`") && err.contains(":5:"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -40,26 +50,52 @@ fn wrong_type() {
 
 #[test]
 fn missing_files() {
-    let (code, err) = run_text("notrack", "track: ../tracks/nowhere.yaml\nduration_s: 1.0\nobjective: { target_speed_mps: 5.0 }\n");
+    let (code, err) = run_text(
+        "notrack",
+        "track: ../tracks/nowhere.yaml\nduration_s: 1.0\nobjective: { target_speed_mps: 5.0 }\n",
+    );
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("nowhere.yaml") && err.contains("does not exist") && err.contains(":1:"), "{err}");
-    let out = Command::new(env!("CARGO_BIN_EXE_rally")).args(["run", "no/such/scenario.yaml"]).output().unwrap();
+    assert!(
+        err.contains("nowhere.yaml") && err.contains("does not exist") && err.contains(":1:"),
+        "{err}"
+    );
+    let out = Command::new(env!("CARGO_BIN_EXE_rally"))
+        .args(["run", "no/such/scenario.yaml"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/scenario.yaml"));
     let (code, err) = run_text("nobase", "extends: missing-base.yaml\nlaps: 1\n");
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("missing-base.yaml") && err.contains("extends"), "{err}");
+    assert!(
+        err.contains("missing-base.yaml") && err.contains("extends"),
+        "{err}"
+    );
 }
 
 #[test]
 fn a_fault_that_names_a_missing_stage() {
-    let (code, err) = run_text("stage", &format!("{BASE}faults:\n  - kind: latency\n    stage: planner\n    latency_ms: 10\n"));
+    let (code, err) = run_text(
+        "stage",
+        &format!("{BASE}faults:\n  - kind: latency\n    stage: planner\n    latency_ms: 10\n"),
+    );
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("unknown variant `planner`") && err.contains(":6:"), "{err}");
+    assert!(
+        err.contains("unknown variant `planner`") && err.contains(":6:"),
+        "{err}"
+    );
     // Perception latency in a run without perception.
-    let (code, err) = run_text("noperception", &format!("{BASE}faults:\n  - kind: latency\n    stage: perception\n    latency_ms: 10\n"));
+    let (code, err) = run_text(
+        "noperception",
+        &format!("{BASE}faults:\n  - kind: latency\n    stage: perception\n    latency_ms: 10\n"),
+    );
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("faults[0].stage") && err.contains("no perception stage") && err.contains(":6:"), "{err}");
+    assert!(
+        err.contains("faults[0].stage")
+            && err.contains("no perception stage")
+            && err.contains(":6:"),
+        "{err}"
+    );
     // A fault without its parameter.
     let (code, err) = run_text("param", &format!("{BASE}faults:\n  - kind: wheel_scale\n"));
     assert_eq!(code, 2, "{err}");
@@ -68,7 +104,13 @@ fn a_fault_that_names_a_missing_stage() {
 
 #[test]
 fn an_extending_scenario_reports_errors_in_its_own_file() {
-    let (code, err) = run_text("extends", "extends: oval-6ms-truth.yaml\ncontroller:\n  mppi:\n    rolouts: 10\n");
+    let (code, err) = run_text(
+        "extends",
+        "extends: oval-6ms-truth.yaml\ncontroller:\n  mppi:\n    rolouts: 10\n",
+    );
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("unknown field `rolouts`") && err.contains("test-extends"), "{err}");
+    assert!(
+        err.contains("unknown field `rolouts`") && err.contains("test-extends"),
+        "{err}"
+    );
 }

@@ -21,7 +21,10 @@ fn run_with(faults: &str, extra: &str) -> (Scenario, RunResult) {
 /// Rows strictly inside [from, to) and well outside it (before `from` and after `to`), leaving
 /// one trace period at each edge.
 fn split(trace: &[TraceRow], from: f64, to: f64) -> (Vec<&TraceRow>, Vec<&TraceRow>) {
-    let inside = trace.iter().filter(|r| r.t > from + 0.021 && r.t < to - 0.001).collect();
+    let inside = trace
+        .iter()
+        .filter(|r| r.t > from + 0.021 && r.t < to - 0.001)
+        .collect();
     let outside = trace
         .iter()
         .filter(|r| (r.t < from - 0.001 && r.t > 0.5) || r.t > to + 0.05)
@@ -36,26 +39,38 @@ fn window(r: &RunResult) -> (f64, f64) {
 
 #[test]
 fn a_time_trigger_starts_and_ends_on_time() {
-    let (_, r) = run_with("  - { kind: imu_dropout, at: { time_s: 1.0 }, duration_s: 0.5 }", "");
+    let (_, r) = run_with(
+        "  - { kind: imu_dropout, at: { time_s: 1.0 }, duration_s: 0.5 }",
+        "",
+    );
     let (from, to) = window(&r);
     assert!((from - 1.0).abs() < 0.003, "started at {from}");
     assert!((to - 1.5).abs() < 0.003, "ended at {to}");
     let (inside, outside) = split(&r.trace, from, to);
     assert!(inside.iter().all(|row| row.faults == "imu_dropout#0"));
     assert!(outside.iter().all(|row| row.faults.is_empty()));
-    assert!(inside.iter().all(|row| row.imu_accel_x.is_nan()), "IMU samples in the dropout");
+    assert!(
+        inside.iter().all(|row| row.imu_accel_x.is_nan()),
+        "IMU samples in the dropout"
+    );
     assert!(outside.iter().all(|row| !row.imu_accel_x.is_nan()));
 }
 
 #[test]
 fn a_place_trigger_starts_where_the_car_passes_that_distance() {
-    let (s, r) = run_with("  - { kind: wheel_dropout, at: { lap: 1, s_m: 6.0 }, duration_s: 0.3 }", "");
+    let (s, r) = run_with(
+        "  - { kind: wheel_dropout, at: { lap: 1, s_m: 6.0 }, duration_s: 0.3 }",
+        "",
+    );
     let (from, _) = window(&r);
     let track = &s.track;
     let row = r.trace.iter().find(|row| row.t >= from - 1e-9).unwrap();
     let sign = track.progress_sign(s.direction);
     let past_line = ((row.s - track.start_s()) * sign).rem_euclid(track.centreline().length());
-    assert!((past_line - 6.0).abs() < 0.3, "started {past_line:.2} m past the line");
+    assert!(
+        (past_line - 6.0).abs() < 0.3,
+        "started {past_line:.2} m past the line"
+    );
     let (inside, outside) = split(&r.trace, from, from + 0.3);
     assert!(inside.iter().all(|row| row.wheel_front.is_nan()));
     assert!(outside.iter().all(|row| !row.wheel_front.is_nan()));
@@ -69,35 +84,62 @@ fn imu_bias_and_noise_change_the_delivered_samples() {
     );
     let (from, to) = window(&r);
     let (inside, outside) = split(&r.trace, from, to);
-    let mean = |rows: &[&TraceRow], f: fn(&TraceRow) -> f64| rows.iter().map(|r| f(r)).sum::<f64>() / rows.len() as f64;
+    let mean = |rows: &[&TraceRow], f: fn(&TraceRow) -> f64| {
+        rows.iter().map(|r| f(r)).sum::<f64>() / rows.len() as f64
+    };
     let da = mean(&inside, |r| r.imu_accel_x) - mean(&outside, |r| r.imu_accel_x);
     // The gyro against the true yaw rate: the bends and straights inside and outside the
     // window then do not matter.
-    let dg = mean(&inside, |r| r.imu_gyro_z - r.yaw_rate) - mean(&outside, |r| r.imu_gyro_z - r.yaw_rate);
+    let dg = mean(&inside, |r| r.imu_gyro_z - r.yaw_rate)
+        - mean(&outside, |r| r.imu_gyro_z - r.yaw_rate);
     assert!((da - 4.0).abs() < 1.0, "accel shift {da:.2}");
     assert!((dg - 1.0).abs() < 0.15, "gyro shift {dg:.2}");
 
-    let (_, r) = run_with("  - { kind: imu_noise, at: { time_s: 1.0 }, duration_s: 1.0, accel_std: 3.0 }", "");
+    let (_, r) = run_with(
+        "  - { kind: imu_noise, at: { time_s: 1.0 }, duration_s: 1.0, accel_std: 3.0 }",
+        "",
+    );
     let (from, to) = window(&r);
     let (inside, outside) = split(&r.trace, from, to);
     let jitter = |rows: &[&TraceRow]| {
-        rows.windows(2).map(|w| (w[1].imu_accel_x - w[0].imu_accel_x).abs()).sum::<f64>() / (rows.len() - 1) as f64
+        rows.windows(2)
+            .map(|w| (w[1].imu_accel_x - w[0].imu_accel_x).abs())
+            .sum::<f64>()
+            / (rows.len() - 1) as f64
     };
-    assert!(jitter(&inside) > 5.0 * jitter(&outside), "{} vs {}", jitter(&inside), jitter(&outside));
+    assert!(
+        jitter(&inside) > 5.0 * jitter(&outside),
+        "{} vs {}",
+        jitter(&inside),
+        jitter(&outside)
+    );
 }
 
 #[test]
 fn wheel_scale_scales_the_delivered_speeds() {
-    let (_, r) = run_with("  - { kind: wheel_scale, at: { time_s: 1.0 }, duration_s: 1.0, scale: 1.5 }", "");
+    let (_, r) = run_with(
+        "  - { kind: wheel_scale, at: { time_s: 1.0 }, duration_s: 1.0, scale: 1.5 }",
+        "",
+    );
     let (from, to) = window(&r);
     let (inside, outside) = split(&r.trace, from, to);
-    let ratio = |rows: &[&TraceRow]| rows.iter().map(|r| r.wheel_front / r.vx).sum::<f64>() / rows.len() as f64;
-    assert!((ratio(&inside) / ratio(&outside) - 1.5).abs() < 0.1, "{} vs {}", ratio(&inside), ratio(&outside));
+    let ratio = |rows: &[&TraceRow]| {
+        rows.iter().map(|r| r.wheel_front / r.vx).sum::<f64>() / rows.len() as f64
+    };
+    assert!(
+        (ratio(&inside) / ratio(&outside) - 1.5).abs() < 0.1,
+        "{} vs {}",
+        ratio(&inside),
+        ratio(&outside)
+    );
 }
 
 #[test]
 fn mud_changes_the_friction_on_its_stretch_only() {
-    let (s, r) = run_with("  - { kind: mud, friction: 0.3, from_m: 3.0, to_m: 8.0 }", "");
+    let (s, r) = run_with(
+        "  - { kind: mud, friction: 0.3, from_m: 3.0, to_m: 8.0 }",
+        "",
+    );
     let track = &s.track;
     let sign = track.progress_sign(s.direction);
     let mut seen = false;
@@ -107,7 +149,11 @@ fn mud_changes_the_friction_on_its_stretch_only() {
             assert_eq!(row.friction, 0.3, "in the mud at {past:.2} m");
             seen = true;
         } else if !(2.8..8.2).contains(&past) {
-            assert_eq!(row.friction, track.spec().friction, "outside the mud at {past:.2} m");
+            assert_eq!(
+                row.friction,
+                track.spec().friction,
+                "outside the mud at {past:.2} m"
+            );
         }
     }
     assert!(seen, "the car never reached the mud");
@@ -115,7 +161,10 @@ fn mud_changes_the_friction_on_its_stretch_only() {
 
 #[test]
 fn kidnaps_move_the_car_or_the_estimate_at_the_trigger() {
-    let (_, r) = run_with("  - { kind: kidnap, target: vehicle, at: { time_s: 1.5 }, offset: [0.0, 0.5, 0.0] }", "");
+    let (_, r) = run_with(
+        "  - { kind: kidnap, target: vehicle, at: { time_s: 1.5 }, offset: [0.0, 0.5, 0.0] }",
+        "",
+    );
     let t = r.fault_events[0].start_s;
     let before = r.trace.iter().rfind(|row| row.t < t).unwrap();
     let after = r.trace.iter().find(|row| row.t > t).unwrap();
@@ -123,12 +172,20 @@ fn kidnaps_move_the_car_or_the_estimate_at_the_trigger() {
     // 0.5 m sideways plus at most one trace period of driving (0.1 m at 5 m/s).
     assert!((0.45..0.65).contains(&jump), "the car moved {jump:.3} m");
 
-    let (_, r) = run_with("  - { kind: kidnap, target: estimate, at: { time_s: 1.5 }, offset: [1.0, 0.0, 0.0] }", "");
+    let (_, r) = run_with(
+        "  - { kind: kidnap, target: estimate, at: { time_s: 1.5 }, offset: [1.0, 0.0, 0.0] }",
+        "",
+    );
     let t = r.fault_events[0].start_s;
     let err = |row: &TraceRow| (row.est_x - row.x).hypot(row.est_y - row.y);
     let before = r.trace.iter().rfind(|row| row.t < t).unwrap();
     let after = r.trace.iter().find(|row| row.t > t + 0.025).unwrap();
-    assert!(err(before) < 0.4 && err(after) > 0.7, "error {:.2} -> {:.2}", err(before), err(after));
+    assert!(
+        err(before) < 0.4 && err(after) > 0.7,
+        "error {:.2} -> {:.2}",
+        err(before),
+        err(after)
+    );
 }
 
 #[test]
@@ -139,35 +196,72 @@ fn latency_faults_age_the_stage_they_name() {
             "",
         );
         let (from, to) = window(&r);
-        let age = |row: &TraceRow| [row.command_age_ms, row.estimate_age_ms, row.map_age_ms][column];
+        let age =
+            |row: &TraceRow| [row.command_age_ms, row.estimate_age_ms, row.map_age_ms][column];
         // Values produced during the fault arrive 80 ms late; wait for the old ones to drain.
         let (inside, outside) = split(&r.trace, from + 0.15, to);
-        let worst_outside = outside.iter().filter(|r| r.t < from).map(|r| age(r)).fold(0.0, f64::max);
-        assert!(inside.iter().all(|row| age(row) >= 80.0), "{stage}: ages inside {:?}", inside.iter().map(|r| age(r)).take(5).collect::<Vec<_>>());
-        assert!(worst_outside < 60.0, "{stage}: age before the fault {worst_outside}");
+        let worst_outside = outside
+            .iter()
+            .filter(|r| r.t < from)
+            .map(|r| age(r))
+            .fold(0.0, f64::max);
+        assert!(
+            inside.iter().all(|row| age(row) >= 80.0),
+            "{stage}: ages inside {:?}",
+            inside.iter().map(|r| age(r)).take(5).collect::<Vec<_>>()
+        );
+        assert!(
+            worst_outside < 60.0,
+            "{stage}: age before the fault {worst_outside}"
+        );
     }
 }
 
 #[test]
 fn camera_faults_reach_the_maps_and_corruption_changes_them() {
-    let (_, r) = run_with("  - { kind: camera_blackout, at: { time_s: 1.0 }, duration_s: 0.5 }", "");
+    let (_, r) = run_with(
+        "  - { kind: camera_blackout, at: { time_s: 1.0 }, duration_s: 0.5 }",
+        "",
+    );
     let (from, to) = window(&r);
     let (inside, outside) = split(&r.trace, from, to);
-    assert!(inside.iter().all(|row| row.map_mean.is_nan()), "no maps in a blackout");
+    assert!(
+        inside.iter().all(|row| row.map_mean.is_nan()),
+        "no maps in a blackout"
+    );
     assert!(outside.iter().filter(|row| !row.map_mean.is_nan()).count() > 20);
 
-    let (_, r) = run_with("  - { kind: corrupt_map, mode: zero, at: { time_s: 1.0 }, duration_s: 0.5 }", "");
+    let (_, r) = run_with(
+        "  - { kind: corrupt_map, mode: zero, at: { time_s: 1.0 }, duration_s: 0.5 }",
+        "",
+    );
     let (from, to) = window(&r);
     let (inside, outside) = split(&r.trace, from, to);
-    assert!(inside.iter().filter(|row| !row.map_mean.is_nan()).all(|row| row.map_mean == 0.0));
-    assert!(outside.iter().filter(|row| !row.map_mean.is_nan()).all(|row| row.map_mean > 0.05));
+    assert!(inside
+        .iter()
+        .filter(|row| !row.map_mean.is_nan())
+        .all(|row| row.map_mean == 0.0));
+    assert!(outside
+        .iter()
+        .filter(|row| !row.map_mean.is_nan())
+        .all(|row| row.map_mean > 0.05));
 
     // A frozen camera delivers the same map again.
-    let (_, r) = run_with("  - { kind: camera_frozen, at: { time_s: 1.0 }, duration_s: 0.5 }", "");
+    let (_, r) = run_with(
+        "  - { kind: camera_frozen, at: { time_s: 1.0 }, duration_s: 0.5 }",
+        "",
+    );
     let (from, to) = window(&r);
     let (inside, _) = split(&r.trace, from, to);
-    let means: Vec<f64> = inside.iter().filter(|row| !row.map_mean.is_nan()).map(|r| r.map_mean).collect();
-    assert!(means.len() >= 5 && means.windows(2).all(|w| w[0] == w[1]), "{means:?}");
+    let means: Vec<f64> = inside
+        .iter()
+        .filter(|row| !row.map_mean.is_nan())
+        .map(|r| r.map_mean)
+        .collect();
+    assert!(
+        means.len() >= 5 && means.windows(2).all(|w| w[0] == w[1]),
+        "{means:?}"
+    );
 }
 
 #[test]
@@ -184,17 +278,28 @@ fn camera_image_faults_reach_the_frames_at_their_times() {
     let sink = frames.clone();
     ClosedLoop::new(&s)
         .unwrap()
-        .with_frame_sink(Box::new(move |f| {
+        .with_frame_sink(Box::new(move |f, _| {
             sink.lock().unwrap().push(f.clone());
             Ok(())
         }))
         .run(|_, _| {})
         .unwrap();
     let frames = frames.lock().unwrap();
-    let luma = |f: &msgs::CameraFrame| f.rgb.iter().map(|&v| v as f64).sum::<f64>() / f.rgb.len() as f64;
-    let at = |t: f64| frames.iter().find(|f| (f.stamp.as_secs_f64() - t).abs() < 1e-6).unwrap();
+    let luma =
+        |f: &msgs::CameraFrame| f.rgb.iter().map(|&v| v as f64).sum::<f64>() / f.rgb.len() as f64;
+    let at = |t: f64| {
+        frames
+            .iter()
+            .find(|f| (f.stamp.as_secs_f64() - t).abs() < 1e-6)
+            .unwrap()
+    };
     let roughness = |f: &msgs::CameraFrame| {
-        f.rgb.windows(4).step_by(3).map(|w| (w[0] as f64 - w[3] as f64).abs()).sum::<f64>() / f.rgb.len() as f64
+        f.rgb
+            .windows(4)
+            .step_by(3)
+            .map(|w| (w[0] as f64 - w[3] as f64).abs())
+            .sum::<f64>()
+            / f.rgb.len() as f64
     };
     let normal = at(0.4);
     assert!(luma(at(0.6)) > luma(normal) + 30.0, "exposure");

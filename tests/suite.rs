@@ -5,10 +5,17 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn rally(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rally")).args(args).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rally"))
+        .args(args)
+        .output()
+        .unwrap();
     (
         out.status.code().unwrap_or(-1),
-        format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr)),
+        format!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        ),
     )
 }
 
@@ -36,36 +43,93 @@ fn check_passes_on_its_baseline_and_catches_a_slowed_controller() {
     write_scenario(&suite, "ccw", "direction: counter_clockwise\n");
     let (s, out) = (suite.to_str().unwrap(), d.join("out"));
     let baseline = d.join("baseline.yaml");
-    let (code, text) = rally(&["baseline", s, "--out", baseline.to_str().unwrap(), "--quiet"]);
+    let (code, text) = rally(&[
+        "baseline",
+        s,
+        "--out",
+        baseline.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert_eq!(code, 0, "{text}");
-    let (code, text) = rally(&["check", s, "--baseline", baseline.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
+    let (code, text) = rally(&[
+        "check",
+        s,
+        "--baseline",
+        baseline.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert_eq!(code, 0, "{text}");
     assert!(text.contains("check passed"), "{text}");
     let junit = std::fs::read_to_string(out.join("junit.xml")).unwrap();
-    assert!(junit.contains("name=\"cw\"") && junit.contains("name=\"ccw\"") && junit.contains("failures=\"0\""), "{junit}");
+    assert!(
+        junit.contains("name=\"cw\"")
+            && junit.contains("name=\"ccw\"")
+            && junit.contains("failures=\"0\""),
+        "{junit}"
+    );
     assert!(out.join("report.md").exists());
 
     // Plant a regression: the controller of one scenario slowed to a 5 m/s target.
-    write_scenario(&suite, "ccw", "direction: counter_clockwise\nobjective: { target_speed_mps: 5.0 }\n");
-    let (code, text) = rally(&["check", s, "--baseline", baseline.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
+    write_scenario(
+        &suite,
+        "ccw",
+        "direction: counter_clockwise\nobjective: { target_speed_mps: 5.0 }\n",
+    );
+    let (code, text) = rally(&[
+        "check",
+        s,
+        "--baseline",
+        baseline.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert_eq!(code, 1, "{text}");
-    let line = text.lines().find(|l| l.trim_start().starts_with("ccw")).unwrap_or_default();
-    assert!(line.contains("Regressed") && line.contains("lap time"), "{text}");
-    let cw = text.lines().find(|l| l.trim_start().starts_with("cw ")).unwrap_or_default();
-    assert!(cw.contains("Ok"), "the untouched scenario must pass: {text}");
+    let line = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("ccw"))
+        .unwrap_or_default();
+    assert!(
+        line.contains("Regressed") && line.contains("lap time"),
+        "{text}"
+    );
+    let cw = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("cw "))
+        .unwrap_or_default();
+    assert!(
+        cw.contains("Ok"),
+        "the untouched scenario must pass: {text}"
+    );
 }
 
 #[test]
 fn a_failed_assertion_fails_the_suite_with_a_junit_failure() {
     let d = fresh("assert");
     let suite = d.join("suite");
-    write_scenario(&suite, "too-slow", "assert: { max_lap_time_s: 5.0, max_crash_rate: 0.0 }\n");
+    write_scenario(
+        &suite,
+        "too-slow",
+        "assert: { max_lap_time_s: 5.0, max_crash_rate: 0.0 }\n",
+    );
     let out = d.join("out");
-    let (code, text) = rally(&["suite", suite.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
+    let (code, text) = rally(&[
+        "suite",
+        suite.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert_eq!(code, 1, "{text}");
     let junit = std::fs::read_to_string(out.join("junit.xml")).unwrap();
-    assert!(junit.contains("<failure") && junit.contains("max_lap_time_s"), "{junit}");
-    let report: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("suite.json")).unwrap()).unwrap();
+    assert!(
+        junit.contains("<failure") && junit.contains("max_lap_time_s"),
+        "{junit}"
+    );
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("suite.json")).unwrap()).unwrap();
     let sc = &report["scenarios"][0];
     assert_eq!(sc["stats"]["runs"], 2);
     assert_eq!(sc["stats"]["crash_rate"], 0.0);

@@ -371,7 +371,9 @@ impl Simulator {
 
     /// The surface friction under the car's centre of mass now (mud included).
     pub fn friction_under_car(&self) -> f64 {
-        let p = self.world.physics.bodies[self.vehicle.body].position().translation;
+        let p = self.world.physics.bodies[self.vehicle.body]
+            .position()
+            .translation;
         let proj = self.track.centreline().project([p.x as f64, p.y as f64]);
         let length = self.track.centreline().length();
         match self.mud.iter().rev().find(|m| m.covers(proj.s, length)) {

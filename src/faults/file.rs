@@ -170,7 +170,12 @@ impl FaultFile {
     /// relative to the entry.
     pub fn resolve(&self, index: usize, stages: RunStages) -> Result<Fault, (String, String)> {
         let need = |v: Option<f64>, field: &str| {
-            v.ok_or_else(|| (field.to_owned(), format!("a {:?} fault needs `{field}`", self.kind)))
+            v.ok_or_else(|| {
+                (
+                    field.to_owned(),
+                    format!("a {:?} fault needs `{field}`", self.kind),
+                )
+            })
         };
         let positive = |v: f64, field: &str| {
             if v > 0.0 && v.is_finite() {
@@ -182,8 +187,13 @@ impl FaultFile {
         let action = match self.kind {
             FaultKind::CameraBlackout => FaultAction::Camera(CameraFault::Blackout),
             FaultKind::CameraFrozen => FaultAction::Camera(CameraFault::Frozen),
-            FaultKind::CameraNoise => FaultAction::Camera(CameraFault::Noise(positive(need(self.std, "std")?, "std")?)),
-            FaultKind::CameraExposure => FaultAction::Camera(CameraFault::Exposure(positive(need(self.gain, "gain")?, "gain")?)),
+            FaultKind::CameraNoise => {
+                FaultAction::Camera(CameraFault::Noise(positive(need(self.std, "std")?, "std")?))
+            }
+            FaultKind::CameraExposure => FaultAction::Camera(CameraFault::Exposure(positive(
+                need(self.gain, "gain")?,
+                "gain",
+            )?)),
             FaultKind::CameraGlare => {
                 let s = need(self.strength, "strength")?;
                 if !(0.0..=1.0).contains(&s) {
@@ -193,46 +203,88 @@ impl FaultFile {
             }
             FaultKind::ImuBias => {
                 if self.accel.is_none() && self.gyro.is_none() {
-                    return Err(("accel".into(), "an imu_bias fault needs `accel`, `gyro` or both".into()));
+                    return Err((
+                        "accel".into(),
+                        "an imu_bias fault needs `accel`, `gyro` or both".into(),
+                    ));
                 }
-                FaultAction::ImuBias { accel: self.accel.unwrap_or_default(), gyro: self.gyro.unwrap_or_default() }
+                FaultAction::ImuBias {
+                    accel: self.accel.unwrap_or_default(),
+                    gyro: self.gyro.unwrap_or_default(),
+                }
             }
             FaultKind::ImuNoise => {
                 if self.accel_std.is_none() && self.gyro_std.is_none() {
-                    return Err(("accel_std".into(), "an imu_noise fault needs `accel_std`, `gyro_std` or both".into()));
+                    return Err((
+                        "accel_std".into(),
+                        "an imu_noise fault needs `accel_std`, `gyro_std` or both".into(),
+                    ));
                 }
-                FaultAction::ImuNoise { accel_std: self.accel_std.unwrap_or(0.0), gyro_std: self.gyro_std.unwrap_or(0.0) }
+                FaultAction::ImuNoise {
+                    accel_std: self.accel_std.unwrap_or(0.0),
+                    gyro_std: self.gyro_std.unwrap_or(0.0),
+                }
             }
             FaultKind::ImuDropout => FaultAction::ImuDropout,
             FaultKind::WheelDropout => FaultAction::WheelDropout,
-            FaultKind::WheelScale => FaultAction::WheelScale(positive(need(self.scale, "scale")?, "scale")?),
+            FaultKind::WheelScale => {
+                FaultAction::WheelScale(positive(need(self.scale, "scale")?, "scale")?)
+            }
             FaultKind::Mud => FaultAction::Mud {
                 friction: positive(need(self.friction, "friction")?, "friction")?,
                 from_m: need(self.from_m, "from_m")?,
                 to_m: need(self.to_m, "to_m")?,
             },
             FaultKind::Kidnap => {
-                let target = self.target.ok_or_else(|| ("target".to_string(), "a kidnap needs `target: vehicle` or `target: estimate`".to_string()))?;
+                let target = self.target.ok_or_else(|| {
+                    (
+                        "target".to_string(),
+                        "a kidnap needs `target: vehicle` or `target: estimate`".to_string(),
+                    )
+                })?;
                 if target == KidnapTarget::Estimate && !stages.particle_filter {
                     return Err(("target".into(), "kidnapping the estimate needs the particle filter (estimation.mode: particle_filter)".into()));
                 }
-                let offset = self.offset.ok_or_else(|| ("offset".to_string(), "a kidnap needs `offset: [forward, left, yaw_deg]`".to_string()))?;
+                let offset = self.offset.ok_or_else(|| {
+                    (
+                        "offset".to_string(),
+                        "a kidnap needs `offset: [forward, left, yaw_deg]`".to_string(),
+                    )
+                })?;
                 FaultAction::Kidnap { target, offset }
             }
             FaultKind::Latency => {
-                let stage = self.stage.ok_or_else(|| ("stage".to_string(), "a latency fault needs `stage`".to_string()))?;
+                let stage = self.stage.ok_or_else(|| {
+                    (
+                        "stage".to_string(),
+                        "a latency fault needs `stage`".to_string(),
+                    )
+                })?;
                 if stage == LatencyStage::Perception && !stages.perception {
-                    return Err(("stage".into(), "this run has no perception stage (estimation.mode is ground_truth)".into()));
+                    return Err((
+                        "stage".into(),
+                        "this run has no perception stage (estimation.mode is ground_truth)".into(),
+                    ));
                 }
-                FaultAction::Latency { stage, ms: positive(need(self.latency_ms, "latency_ms")?, "latency_ms")? }
+                FaultAction::Latency {
+                    stage,
+                    ms: positive(need(self.latency_ms, "latency_ms")?, "latency_ms")?,
+                }
             }
             FaultKind::CorruptMap => {
                 if !stages.perception {
                     return Err(("kind".into(), "this run has no perception stage to corrupt (estimation.mode is ground_truth)".into()));
                 }
-                let mode = self.mode.ok_or_else(|| ("mode".to_string(), "a corrupt_map fault needs `mode`".to_string()))?;
+                let mode = self.mode.ok_or_else(|| {
+                    (
+                        "mode".to_string(),
+                        "a corrupt_map fault needs `mode`".to_string(),
+                    )
+                })?;
                 let amount = match mode {
-                    CorruptMode::Noise | CorruptMode::Shift => positive(need(self.amount, "amount")?, "amount")?,
+                    CorruptMode::Noise | CorruptMode::Shift => {
+                        positive(need(self.amount, "amount")?, "amount")?
+                    }
                     _ => self.amount.unwrap_or(0.0),
                 };
                 FaultAction::CorruptMap { mode, amount }
@@ -252,11 +304,22 @@ impl FaultFile {
         }
         Ok(Fault {
             name: self.name.clone().unwrap_or_else(|| {
-                format!("{}#{index}", serde_yaml::to_string(&self.kind).unwrap_or_default().trim())
+                format!(
+                    "{}#{index}",
+                    serde_yaml::to_string(&self.kind).unwrap_or_default().trim()
+                )
             }),
             action,
-            trigger: Trigger { time_s: t.time_s, s_m: t.s_m, lap: t.lap.map(|l| l as usize) },
-            duration_s: if matches!(self.kind, FaultKind::Kidnap) { None } else { self.duration_s },
+            trigger: Trigger {
+                time_s: t.time_s,
+                s_m: t.s_m,
+                lap: t.lap.map(|l| l as usize),
+            },
+            duration_s: if matches!(self.kind, FaultKind::Kidnap) {
+                None
+            } else {
+                self.duration_s
+            },
         })
     }
 }

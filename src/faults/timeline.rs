@@ -131,7 +131,11 @@ impl FaultTimeline {
     /// A timeline of `faults`, none started.
     pub fn new(faults: Vec<Fault>) -> Self {
         let n = faults.len();
-        FaultTimeline { faults, states: vec![State::Pending; n], events: Vec::new() }
+        FaultTimeline {
+            faults,
+            states: vec![State::Pending; n],
+            events: Vec::new(),
+        }
     }
 
     /// Whether there are no faults at all.
@@ -148,7 +152,11 @@ impl FaultTimeline {
             match self.states[i] {
                 State::Pending if f.trigger.holds(t, lap, in_lap_m) => {
                     let instant = matches!(f.action, FaultAction::Kidnap { .. });
-                    self.states[i] = if instant { State::Done } else { State::Active { since: t } };
+                    self.states[i] = if instant {
+                        State::Done
+                    } else {
+                        State::Active { since: t }
+                    };
                     self.events.push(FaultEvent {
                         index: i,
                         name: f.name.clone(),
@@ -209,24 +217,54 @@ mod tests {
     use super::*;
 
     fn fault(trigger: Trigger, duration_s: Option<f64>) -> Fault {
-        Fault { name: "f".into(), action: FaultAction::ImuDropout, trigger, duration_s }
+        Fault {
+            name: "f".into(),
+            action: FaultAction::ImuDropout,
+            trigger,
+            duration_s,
+        }
     }
 
     #[test]
     fn triggers_by_time_place_and_lap() {
-        let t = Trigger { time_s: Some(2.0), ..Default::default() };
+        let t = Trigger {
+            time_s: Some(2.0),
+            ..Default::default()
+        };
         assert!(!t.holds(1.99, 1, 50.0) && t.holds(2.0, 1, -1.0));
-        let p = Trigger { s_m: Some(30.0), ..Default::default() };
+        let p = Trigger {
+            s_m: Some(30.0),
+            ..Default::default()
+        };
         assert!(!p.holds(9.0, 1, 29.9) && p.holds(9.0, 1, 30.0));
-        let l = Trigger { lap: Some(2), s_m: Some(10.0), ..Default::default() };
-        assert!(!l.holds(0.0, 1, 100.0) && !l.holds(0.0, 2, 9.0) && l.holds(0.0, 2, 10.0) && l.holds(0.0, 3, 0.0));
-        let both = Trigger { time_s: Some(5.0), s_m: Some(10.0), lap: None };
+        let l = Trigger {
+            lap: Some(2),
+            s_m: Some(10.0),
+            ..Default::default()
+        };
+        assert!(
+            !l.holds(0.0, 1, 100.0)
+                && !l.holds(0.0, 2, 9.0)
+                && l.holds(0.0, 2, 10.0)
+                && l.holds(0.0, 3, 0.0)
+        );
+        let both = Trigger {
+            time_s: Some(5.0),
+            s_m: Some(10.0),
+            lap: None,
+        };
         assert!(!both.holds(4.0, 1, 20.0) && both.holds(5.0, 1, 20.0));
     }
 
     #[test]
     fn faults_start_once_and_end_after_their_duration() {
-        let mut tl = FaultTimeline::new(vec![fault(Trigger { time_s: Some(1.0), ..Default::default() }, Some(0.5))]);
+        let mut tl = FaultTimeline::new(vec![fault(
+            Trigger {
+                time_s: Some(1.0),
+                ..Default::default()
+            },
+            Some(0.5),
+        )]);
         assert_eq!(tl.update(0.9, 1, 0.0).0.len(), 0);
         assert_eq!(tl.update(1.0, 1, 0.0).0, vec![0]);
         assert_eq!(tl.active().count(), 1);

@@ -1,5 +1,7 @@
 use super::fault_state::Instant as FaultInstant;
-use super::{DelayLine, FaultState, FilterEstimator, GroundTruthEstimator, Rate, Stage, StageTimer};
+use super::{
+    DelayLine, FaultState, FilterEstimator, GroundTruthEstimator, Rate, Stage, StageTimer,
+};
 use crate::perception::OraclePerception;
 use crate::scenario::{CrashPolicy, EstimationMode, Scenario};
 use crate::scoring::{LapScorer, Scores};
@@ -133,7 +135,8 @@ pub struct RunResult {
 }
 
 /// Where camera frames go as they are taken (for example PNG files); an error ends the run.
-pub type FrameSink = Box<dyn FnMut(&CameraFrame) -> Result<(), RallyError> + Send>;
+/// The sink also receives the true state at the frame's time (datasets pair frames with poses).
+pub type FrameSink = Box<dyn FnMut(&CameraFrame, &TrueState) -> Result<(), RallyError> + Send>;
 
 /// The estimator a scenario wires in.
 enum Estimation {
@@ -297,6 +300,7 @@ impl ClosedLoop {
         &mut self,
         now: SimTime,
         poses: &VecDeque<ChassisPose>,
+        truth: &TrueState,
         frames: &mut u64,
         timer: &mut StageTimer,
     ) -> Result<Option<CameraFrame>, RallyError> {
@@ -326,7 +330,7 @@ impl ClosedLoop {
         })?;
         *frames += 1;
         if let Some(sink) = &mut self.frame_sink {
-            sink(&frame)?;
+            sink(&frame, truth)?;
         }
         Ok(Some(frame))
     }
@@ -352,6 +356,9 @@ impl ClosedLoop {
         let mut map_stamp: Option<SimTime> = None;
         let sign = self.scenario.track.progress_sign(self.scenario.direction);
         let mut tap = SensorTap::default();
+        let dither_std = f.controller.steering_dither;
+        let mut dither = 0.0;
+        let mut dither_rng = msgs::SplitMix64::new(derive_seed(f.seed, "controller.steering_dither"));
         let mut estimate: Option<VehicleState> = None;
         let mut applied = Control::default();
         let mut stats = MppiStats::default();
@@ -415,7 +422,7 @@ impl ClosedLoop {
             }
             // camera: a frame at the camera rate from the pose of this tick.
             if self.camera.is_some() && camera_rate.fire(now) {
-                let _frame = self.take_frame(now, &poses, &mut frames, &mut timer)?;
+                let _frame = self.take_frame(now, &poses, &truth, &mut frames, &mut timer)?;
             }
             // sense: sensors at their rates.
             let injector = &mut self.faults.sensors;
@@ -453,7 +460,8 @@ impl ClosedLoop {
                     last_map.clone()
                 } else {
                     perceived.map(|mut m| {
-                        self.faults.corrupt_map(&mut m, tracks::LocalMapSpec::SMALL.cols);
+                        self.faults
+                            .corrupt_map(&mut m, tracks::LocalMapSpec::SMALL.cols);
                         m
                     })
                 };
@@ -528,6 +536,13 @@ impl ClosedLoop {
                     command_stamp = stamp;
                 }
             });
+            if dither_std > 0.0 {
+                // A slowly wandering steering offset (Ornstein-Uhlenbeck, 1 s time constant):
+                // off-centre driving for data collection.
+                let dt = self.sim.dt();
+                dither += -dither * dt + dither_std * (2.0 * dt).sqrt() * dither_rng.next_normal();
+                applied.steering = (applied.steering + dither).clamp(-1.0, 1.0);
+            }
             // physics
             let crashes = timer.time(Stage::Physics, || self.sim.step(applied));
             // score

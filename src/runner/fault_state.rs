@@ -65,9 +65,17 @@ impl FaultState {
         for i in started {
             if let FaultAction::Kidnap { target, offset } = self.timeline.fault(i).action {
                 let (s, c) = pose.yaw.sin_cos();
-                let d = [c * offset[0] - s * offset[1], s * offset[0] + c * offset[1], offset[2].to_radians()];
+                let d = [
+                    c * offset[0] - s * offset[1],
+                    s * offset[0] + c * offset[1],
+                    offset[2].to_radians(),
+                ];
                 instants.push(match target {
-                    KidnapTarget::Vehicle => Instant::MoveVehicle(Pose2 { x: pose.x + d[0], y: pose.y + d[1], yaw: pose.yaw + d[2] }),
+                    KidnapTarget::Vehicle => Instant::MoveVehicle(Pose2 {
+                        x: pose.x + d[0],
+                        y: pose.y + d[1],
+                        yaw: pose.yaw + d[2],
+                    }),
                     KidnapTarget::Estimate => Instant::ShiftEstimate(d),
                 });
             }
@@ -93,19 +101,32 @@ impl FaultState {
                         sensors.gyro_bias_step[k] += gyro[k];
                     }
                 }
-                FaultAction::ImuNoise { accel_std, gyro_std } => {
+                FaultAction::ImuNoise {
+                    accel_std,
+                    gyro_std,
+                } => {
                     sensors.accel_extra_noise = sensors.accel_extra_noise.hypot(accel_std);
                     sensors.gyro_extra_noise = sensors.gyro_extra_noise.hypot(gyro_std);
                 }
                 FaultAction::ImuDropout => sensors.imu_dropout = true,
                 FaultAction::WheelDropout => sensors.wheel_dropout = true,
-                FaultAction::WheelScale(k) => sensors.wheel_scale = Some(sensors.wheel_scale.unwrap_or(1.0) * k),
-                FaultAction::Mud { friction, from_m, to_m } => {
+                FaultAction::WheelScale(k) => {
+                    sensors.wheel_scale = Some(sensors.wheel_scale.unwrap_or(1.0) * k)
+                }
+                FaultAction::Mud {
+                    friction,
+                    from_m,
+                    to_m,
+                } => {
                     // Distances past the start line along the driving direction, to track s.
                     let a = track.start_s() + sign * from_m;
                     let b = track.start_s() + sign * to_m;
                     let (from_s, to_s) = if sign > 0.0 { (a, b) } else { (b, a) };
-                    self.mud.push(MudPatch { from_s, to_s, friction });
+                    self.mud.push(MudPatch {
+                        from_s,
+                        to_s,
+                        friction,
+                    });
                 }
                 FaultAction::Latency { stage, ms } => {
                     let k = match stage {

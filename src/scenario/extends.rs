@@ -41,10 +41,19 @@ pub fn resolve(text: &str, path: &Path) -> Result<(Value, Vec<Layer>), RallyErro
             let abs = std::fs::canonicalize(&dir).unwrap_or_else(|_| dir.clone());
             rebase_paths(&mut value, &abs);
         }
-        layers.push(Layer { path: p.clone(), text: t.clone(), value });
+        layers.push(Layer {
+            path: p.clone(),
+            text: t.clone(),
+            value,
+        });
         let Some(next) = next else { break };
         let Some(rel) = next.as_str() else {
-            return Err(RallyError::invalid(&p, &t, "extends", "must be the path of a scenario file"));
+            return Err(RallyError::invalid(
+                &p,
+                &t,
+                "extends",
+                "must be the path of a scenario file",
+            ));
         };
         let base = dir.join(rel);
         if layers.iter().any(|l| l.path == base) || layers.len() > MAX_DEPTH {
@@ -52,11 +61,19 @@ pub fn resolve(text: &str, path: &Path) -> Result<(Value, Vec<Layer>), RallyErro
                 &p,
                 &t,
                 "extends",
-                format!("{} extends itself or nests deeper than {MAX_DEPTH}", base.display()),
+                format!(
+                    "{} extends itself or nests deeper than {MAX_DEPTH}",
+                    base.display()
+                ),
             ));
         }
         let base_text = std::fs::read_to_string(&base).map_err(|e| {
-            RallyError::invalid(&p, &t, "extends", format!("cannot read {}: {e}", base.display()))
+            RallyError::invalid(
+                &p,
+                &t,
+                "extends",
+                format!("cannot read {}: {e}", base.display()),
+            )
         })?;
         current = (base, base_text);
     }

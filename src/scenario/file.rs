@@ -178,6 +178,9 @@ pub struct ControllerFile {
     /// Planning model file (identified single-track parameters), relative to the scenario;
     /// defaults to the model shipped in `vehicles/`.
     pub model: Option<PathBuf>,
+    /// Standard deviation of a slowly wandering offset added to the steering command (1 s time
+    /// constant), for off-centre views in data collection; 0 for none.
+    pub steering_dither: f64,
 }
 
 impl Default for ControllerFile {
@@ -188,6 +191,7 @@ impl Default for ControllerFile {
             mppi: MppiConfig::default(),
             costs: CostWeights::default(),
             model: None,
+            steering_dither: 0.0,
         }
     }
 }

@@ -100,6 +100,7 @@ impl Scenario {
         };
         positive("controller.rate_hz", file.controller.rate_hz)?;
         not_negative("controller.latency_ms", file.controller.latency_ms)?;
+        not_negative("controller.steering_dither", file.controller.steering_dither)?;
         positive("estimation.rate_hz", file.estimation.rate_hz)?;
         not_negative("estimation.latency_ms", file.estimation.latency_ms)?;
         not_negative(

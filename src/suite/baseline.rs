@@ -111,7 +111,11 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
     let mut rows = Vec::new();
     for s in &report.scenarios {
         let Some(b) = baseline.scenarios.get(&s.scenario) else {
-            rows.push(CheckRow { scenario: s.scenario.clone(), verdict: Verdict::New, detail: vec!["no baseline".into()] });
+            rows.push(CheckRow {
+                scenario: s.scenario.clone(),
+                verdict: Verdict::New,
+                detail: vec!["no baseline".into()],
+            });
             continue;
         };
         let st = &s.stats;
@@ -122,13 +126,17 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
                 let se = (b.lap_time_sd_s.unwrap_or(0.0).powi(2) / b.laps.max(1) as f64
                     + st.lap_time_sd_s.unwrap_or(0.0).powi(2) / st.laps.max(1) as f64)
                     .sqrt();
-                let tol = (LAP_SIGMAS * se).max(LAP_ABS_TOLERANCE_S).max(LAP_REL_TOLERANCE * base);
+                let tol = (LAP_SIGMAS * se)
+                    .max(LAP_ABS_TOLERANCE_S)
+                    .max(LAP_REL_TOLERANCE * base);
                 let d = now - base;
                 if d > tol {
                     regressed = true;
                     detail.push(format!("lap time {now:.3} s vs {base:.3} s: {d:+.3} s ({:+.1}%), tolerance {tol:.3} s", 100.0 * d / base));
                 } else {
-                    detail.push(format!("lap time {now:.3} s vs {base:.3} s ({d:+.3} s, tolerance {tol:.3} s)"));
+                    detail.push(format!(
+                        "lap time {now:.3} s vs {base:.3} s ({d:+.3} s, tolerance {tol:.3} s)"
+                    ));
                 }
             }
             (None, Some(base)) => {
@@ -153,17 +161,28 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
                 st.crash_rate, st.crashed_runs, st.runs, b.crash_rate
             ));
         } else {
-            detail.push(format!("crash rate {:.2} vs {:.2}", st.crash_rate, b.crash_rate));
+            detail.push(format!(
+                "crash rate {:.2} vs {:.2}",
+                st.crash_rate, b.crash_rate
+            ));
         }
         rows.push(CheckRow {
             scenario: s.scenario.clone(),
-            verdict: if regressed { Verdict::Regressed } else { Verdict::Ok },
+            verdict: if regressed {
+                Verdict::Regressed
+            } else {
+                Verdict::Ok
+            },
             detail,
         });
     }
     for name in baseline.scenarios.keys() {
         if !report.scenarios.iter().any(|s| &s.scenario == name) {
-            rows.push(CheckRow { scenario: name.clone(), verdict: Verdict::Missing, detail: vec!["in the baseline, not in the suite".into()] });
+            rows.push(CheckRow {
+                scenario: name.clone(),
+                verdict: Verdict::Missing,
+                detail: vec!["in the baseline, not in the suite".into()],
+            });
         }
     }
     rows

@@ -42,7 +42,9 @@ pub fn junit_xml(r: &SuiteReport) -> String {
             lines.push(format!(
                 "over seeds: {}: measured {} (bound {})",
                 a.name,
-                a.measured.map(|m| format!("{m:.3}")).unwrap_or_else(|| "nothing".into()),
+                a.measured
+                    .map(|m| format!("{m:.3}"))
+                    .unwrap_or_else(|| "nothing".into()),
                 a.bound
             ));
         }

@@ -65,7 +65,10 @@ pub fn seeds_of(scenario: &Scenario) -> Vec<u64> {
 }
 
 /// Runs `scenario` once per seed, in parallel in the current thread pool.
-pub fn run_seeds(scenario: &Scenario, done: &(dyn Fn() + Sync)) -> Result<Vec<SeedRun>, RallyError> {
+pub fn run_seeds(
+    scenario: &Scenario,
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<SeedRun>, RallyError> {
     seeds_of(scenario)
         .into_par_iter()
         .with_max_len(1)
@@ -75,7 +78,11 @@ pub fn run_seeds(scenario: &Scenario, done: &(dyn Fn() + Sync)) -> Result<Vec<Se
             let result = ClosedLoop::new(&s)?.run(|_, _| {})?;
             let summary = Summary::new(&s, &result);
             done();
-            Ok(SeedRun { scenario: s, result, summary })
+            Ok(SeedRun {
+                scenario: s,
+                result,
+                summary,
+            })
         })
         .collect()
 }
@@ -110,7 +117,9 @@ impl ScenarioReport {
                         format!(
                             "{}: measured {} (bound {})",
                             a.name,
-                            a.measured.map(|m| format!("{m:.3}")).unwrap_or_else(|| "nothing".into()),
+                            a.measured
+                                .map(|m| format!("{m:.3}"))
+                                .unwrap_or_else(|| "nothing".into()),
                             a.bound
                         )
                     })
@@ -123,7 +132,11 @@ impl ScenarioReport {
             file: scenario.path.display().to_string(),
             passed: briefs.iter().all(|b| b.passed) && assertions.iter().all(|a| a.passed),
             stats,
-            position_error_mean_m: runs.iter().map(|r| r.summary.position_error_m.mean).sum::<f64>() / n,
+            position_error_mean_m: runs
+                .iter()
+                .map(|r| r.summary.position_error_m.mean)
+                .sum::<f64>()
+                / n,
             assertions,
             runs: briefs,
             wall_s,

@@ -48,11 +48,19 @@ pub fn run_suite(
     let wall0 = Instant::now();
     let files = find_scenarios(dir)?;
     let scenarios: Vec<Scenario> = files.iter().map(Scenario::load).collect::<Result<_, _>>()?;
-    total(scenarios.iter().map(|s| s.file.seeds.unwrap_or(1) as usize).sum());
+    total(
+        scenarios
+            .iter()
+            .map(|s| s.file.seeds.unwrap_or(1) as usize)
+            .sum(),
+    );
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()
-        .map_err(|e| RallyError::Output { path: out.to_owned(), message: e.to_string() })?;
+        .map_err(|e| RallyError::Output {
+            path: out.to_owned(),
+            message: e.to_string(),
+        })?;
     let reports: Vec<ScenarioReport> = pool.install(|| {
         scenarios
             .par_iter()
@@ -62,7 +70,11 @@ pub fn run_suite(
                 let runs = run_seeds(s, done)?;
                 let dir = out.join(&s.name);
                 for r in &runs {
-                    let d = if runs.len() > 1 { dir.join(format!("seed-{}", r.scenario.file.seed)) } else { dir.clone() };
+                    let d = if runs.len() > 1 {
+                        dir.join(format!("seed-{}", r.scenario.file.seed))
+                    } else {
+                        dir.clone()
+                    };
                     write_run(&d, &r.scenario, &r.result, &r.summary)?;
                 }
                 Ok(ScenarioReport::of(s, &runs, t0.elapsed().as_secs_f64()))
@@ -78,7 +90,8 @@ pub fn run_suite(
 }
 
 fn opt(v: Option<f64>, digits: usize) -> String {
-    v.map(|x| format!("{x:.digits$}")).unwrap_or_else(|| "-".into())
+    v.map(|x| format!("{x:.digits$}"))
+        .unwrap_or_else(|| "-".into())
 }
 
 /// The suite as a markdown table plus the failures in detail.

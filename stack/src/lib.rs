@@ -15,6 +15,7 @@ mod lanes;
 mod model_state;
 mod mppi;
 mod padded_map;
+pub mod perception;
 pub mod pf;
 mod sampling;
 

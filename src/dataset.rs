@@ -1,0 +1,257 @@
+//! `rally dataset`: drives many runs under MPPI with the true state and writes camera frames with
+//! their true local cost maps and poses, for training perception networks.
+//!
+//! Layout (`training/README.md` reads it): `<out>/index.json` lists the runs, their settings,
+//! the array shapes and the splits; each run is a directory `<out>/<run>/` with
+//! - `frames.u8`: N x 128 x 160 x 3 bytes, sRGB, rows top to bottom;
+//! - `cost_small.u8`: N x 56 x 40 bytes, the 8 px/m local cost map times 255;
+//! - `cost_large.u8`: N x 128 x 160 bytes, the paper's 15 px/m map times 255;
+//! - `poses.csv`: per frame: index, time, x, y, yaw, vx, vy, yaw rate, track progress, lateral.
+//!
+//! A run's directory is written under a temporary name and renamed when complete.
+
+use crate::report::write_atomic;
+use crate::runner::ClosedLoop;
+use crate::scenario::Scenario;
+use crate::RallyError;
+use msgs::{derive_seed, SplitMix64};
+use serde::Serialize;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+use tracks::{GlobalCostMap, LocalMapSpec, Track};
+
+/// What to collect.
+#[derive(Debug, Clone)]
+pub struct DatasetPlan {
+    /// The track file.
+    pub track: PathBuf,
+    /// Runs to drive.
+    pub runs: usize,
+    /// Simulated seconds per run.
+    pub seconds: f64,
+    /// First seed (run k uses seed + k).
+    pub seed: u64,
+    /// Keep every n-th camera frame (the camera runs at 20 Hz).
+    pub frames_every: u32,
+}
+
+/// One run of the dataset.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunInfo {
+    /// Directory name.
+    pub name: String,
+    /// Frames.
+    pub frames: usize,
+    /// Driving direction.
+    pub direction: tracks::Direction,
+    /// Speed target, m/s.
+    pub target_speed_mps: f64,
+    /// Steering dither.
+    pub steering_dither: f64,
+    /// The run's seed (also its scene seed).
+    pub seed: u64,
+    /// Lighting.
+    pub lighting: sim::camera::Lighting,
+    /// Split by whole runs: `train`, `val` or `test`.
+    pub split: String,
+}
+
+/// The dataset's index.
+#[derive(Debug, Clone, Serialize)]
+pub struct DatasetIndex {
+    /// Format version.
+    pub format: u32,
+    /// Track name.
+    pub track: String,
+    /// Shapes: frame [H, W, 3], small map [rows, cols], large map [rows, cols].
+    pub frame_shape: [usize; 3],
+    /// Small map shape.
+    pub cost_small_shape: [usize; 2],
+    /// Large map shape.
+    pub cost_large_shape: [usize; 2],
+    /// Frames per second kept.
+    pub frame_hz: f64,
+    /// The runs.
+    pub runs: Vec<RunInfo>,
+    /// Leave one direction out: train on clockwise runs, test on counter-clockwise ones.
+    pub leave_direction_out: LeaveOut,
+}
+
+/// A split by direction.
+#[derive(Debug, Clone, Serialize)]
+pub struct LeaveOut {
+    /// Runs to train on.
+    pub train: Vec<String>,
+    /// Runs to test on.
+    pub test: Vec<String>,
+}
+
+/// The split of run `k`: of every seven runs, five train, one validation, one test.
+fn split_of(k: usize) -> &'static str {
+    match k % 7 {
+        5 => "val",
+        6 => "test",
+        _ => "train",
+    }
+}
+
+/// Builds the scenario of run `k`.
+fn run_scenario(plan: &DatasetPlan, track: &Track, k: usize) -> Result<(Scenario, RunInfo), RallyError> {
+    let seed = plan.seed + k as u64;
+    let mut rng = SplitMix64::new(derive_seed(seed, "dataset.variant"));
+    let direction = if k % 2 == 0 { track.spec().nominal_direction } else { track.spec().nominal_direction.reversed() };
+    let speed = [4.0, 5.0, 6.0, 7.0, 8.0][(k / 2) % 5];
+    let dither = [0.05, 0.15, 0.25][k % 3];
+    let lighting = sim::camera::Lighting {
+        sun_azimuth_deg: rng.next_f64() * 360.0,
+        sun_elevation_deg: 20.0 + 50.0 * rng.next_f64(),
+        sun_intensity: 0.6 + 0.6 * rng.next_f64(),
+        ambient: 0.3 + 0.3 * rng.next_f64(),
+        exposure: 0.75 + 0.6 * rng.next_f64(),
+        white_balance: [0.9 + 0.2 * rng.next_f64(), 1.0, 0.9 + 0.2 * rng.next_f64()],
+        haze_m: 300.0 + 300.0 * rng.next_f64(),
+    };
+    let offset = (k as f64 * 37.3) % track.centreline().length();
+    let track_path = std::fs::canonicalize(&plan.track).unwrap_or_else(|_| plan.track.clone());
+    let text = format!(
+        "track: {}\nseed: {seed}\ndirection: {}\nduration_s: {}\nstart: {{ offset_m: {offset:.2} }}\nobjective: {{ target_speed_mps: {speed} }}\ncrash_policy: count\ncontroller: {{ steering_dither: {dither} }}\ncamera:\n  lighting: {}\noutput: {{ trace: false, plot: false, save_frames: true, frames_every: {} }}\n",
+        track_path.display(),
+        serde_yaml::to_string(&direction).unwrap_or_default().trim(),
+        plan.seconds,
+        serde_json::to_string(&lighting).unwrap_or_default(),
+        plan.frames_every,
+    );
+    let name = format!("run{k:03}");
+    let scenario = Scenario::from_yaml_str(&text, Path::new(&format!("{name}.yaml")))?;
+    let info = RunInfo {
+        name,
+        frames: 0,
+        direction,
+        target_speed_mps: speed,
+        steering_dither: dither,
+        seed,
+        lighting,
+        split: split_of(k).to_owned(),
+    };
+    Ok((scenario, info))
+}
+
+struct RunWriter {
+    frames: std::io::BufWriter<std::fs::File>,
+    small: std::io::BufWriter<std::fs::File>,
+    large: std::io::BufWriter<std::fs::File>,
+    poses: String,
+    count: usize,
+    seen: u64,
+    every: u64,
+    map: GlobalCostMap,
+}
+
+fn io(path: &Path) -> impl Fn(std::io::Error) -> RallyError + '_ {
+    move |e| RallyError::io(path, e)
+}
+
+/// Collects the dataset; `done(k)` is called as run k finishes. Runs already complete in `out`
+/// are kept.
+pub fn collect(plan: &DatasetPlan, out: &Path, done: &(dyn Fn(usize) + Sync)) -> Result<DatasetIndex, RallyError> {
+    let track = Arc::new(Track::load(&plan.track)?);
+    std::fs::create_dir_all(out).map_err(io(out))?;
+    let map = GlobalCostMap::from_track(&track);
+    let (small, large) = (LocalMapSpec::SMALL, LocalMapSpec::LARGE);
+    let infos: Vec<RunInfo> = {
+        use rayon::prelude::*;
+        (0..plan.runs)
+            .into_par_iter()
+            .with_max_len(1)
+            .map(|k| {
+                let (scenario, mut info) = run_scenario(plan, &track, k)?;
+                let dir = out.join(&info.name);
+                let count_file = dir.join("count.txt");
+                if let Ok(n) = std::fs::read_to_string(&count_file) {
+                    info.frames = n.trim().parse().unwrap_or(0);
+                    done(k);
+                    return Ok(info);
+                }
+                let tmp = out.join(format!("{}.partial", info.name));
+                let _ = std::fs::remove_dir_all(&tmp);
+                std::fs::create_dir_all(&tmp).map_err(io(&tmp))?;
+                let open = |f: &str| {
+                    let p = tmp.join(f);
+                    std::fs::File::create(&p).map(std::io::BufWriter::new).map_err(|e| RallyError::io(&p, e))
+                };
+                let writer = Arc::new(Mutex::new(RunWriter {
+                    frames: open("frames.u8")?,
+                    small: open("cost_small.u8")?,
+                    large: open("cost_large.u8")?,
+                    poses: String::from("index,t,x,y,yaw,vx,vy,yaw_rate,s,lateral\n"),
+                    count: 0,
+                    seen: 0,
+                    every: 1,
+                    map: map.clone(),
+                }));
+                let w = writer.clone();
+                let tmp_path = tmp.clone();
+                // The sink sees every frame; keep every n-th here.
+                writer.lock().expect("writer").every = plan.frames_every.max(1) as u64;
+                let mut scenario = scenario;
+                scenario.file.output.frames_every = 1;
+                let result = ClosedLoop::new(&scenario)?
+                    .with_frame_sink(Box::new(move |frame, truth| {
+                        let mut w = w.lock().expect("writer");
+                        w.seen += 1;
+                        if (w.seen - 1) % w.every != 0 {
+                            return Ok(());
+                        }
+                        let p = truth.state.pose;
+                        let pose = [p.x, p.y, p.yaw];
+                        let q = |v: &[f32]| v.iter().map(|&c| (c.clamp(0.0, 1.0) * 255.0).round() as u8).collect::<Vec<u8>>();
+                        let s = q(&w.map.local_slice(&small, pose));
+                        let l = q(&w.map.local_slice(&large, pose));
+                        let path = tmp_path.clone();
+                        w.frames.write_all(&frame.rgb).map_err(io(&path))?;
+                        w.small.write_all(&s).map_err(io(&path))?;
+                        w.large.write_all(&l).map_err(io(&path))?;
+                        let st = &truth.state;
+                        let line = format!(
+                            "{},{:.4},{:.5},{:.5},{:.6},{:.5},{:.5},{:.5},{:.4},{:.4}\n",
+                            w.count, frame.stamp.as_secs_f64(), p.x, p.y, p.yaw, st.vx, st.vy, st.yaw_rate, truth.s, truth.lateral
+                        );
+                        w.poses.push_str(&line);
+                        w.count += 1;
+                        Ok(())
+                    }))
+                    .run(|_, _| {})?;
+                let _ = result;
+                let mut guard = writer.lock().expect("writer");
+                let w = &mut *guard;
+                for f in [&mut w.frames, &mut w.small, &mut w.large] {
+                    f.flush().map_err(io(&tmp))?;
+                }
+                std::fs::write(tmp.join("poses.csv"), &w.poses).map_err(io(&tmp))?;
+                std::fs::write(&tmp.join("count.txt"), w.count.to_string()).map_err(io(&tmp))?;
+                info.frames = w.count;
+                let _ = std::fs::remove_dir_all(&dir);
+                std::fs::rename(&tmp, &dir).map_err(io(&dir))?;
+                done(k);
+                Ok(info)
+            })
+            .collect::<Result<Vec<_>, RallyError>>()?
+    };
+    let cw: Vec<String> = infos.iter().filter(|r| r.direction == tracks::Direction::Clockwise).map(|r| r.name.clone()).collect();
+    let ccw: Vec<String> = infos.iter().filter(|r| r.direction == tracks::Direction::CounterClockwise).map(|r| r.name.clone()).collect();
+    let index = DatasetIndex {
+        format: 1,
+        track: track.name().to_owned(),
+        frame_shape: [128, 160, 3],
+        cost_small_shape: [small.rows, small.cols],
+        cost_large_shape: [large.rows, large.cols],
+        frame_hz: 20.0 / plan.frames_every.max(1) as f64,
+        runs: infos,
+        leave_direction_out: LeaveOut { train: cw, test: ccw },
+    };
+    let path = out.join("index.json");
+    let json = serde_json::to_vec_pretty(&index).map_err(|e| RallyError::Output { path: path.clone(), message: e.to_string() })?;
+    write_atomic(&path, &json)?;
+    Ok(index)
+}
