@@ -69,6 +69,18 @@ impl AssertionResult {
         }
     }
 
+    /// `name: measured M (bound B)`, for reports.
+    pub fn describe(&self) -> String {
+        format!(
+            "{}: measured {} (bound {})",
+            self.name,
+            self.measured
+                .map(|m| format!("{m:.3}"))
+                .unwrap_or_else(|| "nothing".into()),
+            self.bound
+        )
+    }
+
     /// `measured == 1` (a flag).
     pub fn holds(name: &str, value: bool) -> Self {
         AssertionResult {

@@ -97,10 +97,18 @@ fn split_of(k: usize) -> &'static str {
 }
 
 /// Builds the scenario of run `k`.
-fn run_scenario(plan: &DatasetPlan, track: &Track, k: usize) -> Result<(Scenario, RunInfo), RallyError> {
+fn run_scenario(
+    plan: &DatasetPlan,
+    track: &Track,
+    k: usize,
+) -> Result<(Scenario, RunInfo), RallyError> {
     let seed = plan.seed + k as u64;
     let mut rng = SplitMix64::new(derive_seed(seed, "dataset.variant"));
-    let direction = if k % 2 == 0 { track.spec().nominal_direction } else { track.spec().nominal_direction.reversed() };
+    let direction = if k % 2 == 0 {
+        track.spec().nominal_direction
+    } else {
+        track.spec().nominal_direction.reversed()
+    };
     let speed = [4.0, 5.0, 6.0, 7.0, 8.0][(k / 2) % 5];
     let dither = [0.05, 0.15, 0.25][k % 3];
     let lighting = sim::camera::Lighting {
@@ -154,7 +162,11 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> RallyError + '_ {
 
 /// Collects the dataset; `done(k)` is called as run k finishes. Runs already complete in `out`
 /// are kept.
-pub fn collect(plan: &DatasetPlan, out: &Path, done: &(dyn Fn(usize) + Sync)) -> Result<DatasetIndex, RallyError> {
+pub fn collect(
+    plan: &DatasetPlan,
+    out: &Path,
+    done: &(dyn Fn(usize) + Sync),
+) -> Result<DatasetIndex, RallyError> {
     let track = Arc::new(Track::load(&plan.track)?);
     std::fs::create_dir_all(out).map_err(io(out))?;
     let map = GlobalCostMap::from_track(&track);
@@ -178,7 +190,9 @@ pub fn collect(plan: &DatasetPlan, out: &Path, done: &(dyn Fn(usize) + Sync)) ->
                 std::fs::create_dir_all(&tmp).map_err(io(&tmp))?;
                 let open = |f: &str| {
                     let p = tmp.join(f);
-                    std::fs::File::create(&p).map(std::io::BufWriter::new).map_err(|e| RallyError::io(&p, e))
+                    std::fs::File::create(&p)
+                        .map(std::io::BufWriter::new)
+                        .map_err(|e| RallyError::io(&p, e))
                 };
                 let writer = Arc::new(Mutex::new(RunWriter {
                     frames: open("frames.u8")?,
@@ -205,7 +219,11 @@ pub fn collect(plan: &DatasetPlan, out: &Path, done: &(dyn Fn(usize) + Sync)) ->
                         }
                         let p = truth.state.pose;
                         let pose = [p.x, p.y, p.yaw];
-                        let q = |v: &[f32]| v.iter().map(|&c| (c.clamp(0.0, 1.0) * 255.0).round() as u8).collect::<Vec<u8>>();
+                        let q = |v: &[f32]| {
+                            v.iter()
+                                .map(|&c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
+                                .collect::<Vec<u8>>()
+                        };
                         let s = q(&w.map.local_slice(&small, pose));
                         let l = q(&w.map.local_slice(&large, pose));
                         let path = tmp_path.clone();
@@ -215,7 +233,16 @@ pub fn collect(plan: &DatasetPlan, out: &Path, done: &(dyn Fn(usize) + Sync)) ->
                         let st = &truth.state;
                         let line = format!(
                             "{},{:.4},{:.5},{:.5},{:.6},{:.5},{:.5},{:.5},{:.4},{:.4}\n",
-                            w.count, frame.stamp.as_secs_f64(), p.x, p.y, p.yaw, st.vx, st.vy, st.yaw_rate, truth.s, truth.lateral
+                            w.count,
+                            frame.stamp.as_secs_f64(),
+                            p.x,
+                            p.y,
+                            p.yaw,
+                            st.vx,
+                            st.vy,
+                            st.yaw_rate,
+                            truth.s,
+                            truth.lateral
                         );
                         w.poses.push_str(&line);
                         w.count += 1;
@@ -238,8 +265,16 @@ pub fn collect(plan: &DatasetPlan, out: &Path, done: &(dyn Fn(usize) + Sync)) ->
             })
             .collect::<Result<Vec<_>, RallyError>>()?
     };
-    let cw: Vec<String> = infos.iter().filter(|r| r.direction == tracks::Direction::Clockwise).map(|r| r.name.clone()).collect();
-    let ccw: Vec<String> = infos.iter().filter(|r| r.direction == tracks::Direction::CounterClockwise).map(|r| r.name.clone()).collect();
+    let cw: Vec<String> = infos
+        .iter()
+        .filter(|r| r.direction == tracks::Direction::Clockwise)
+        .map(|r| r.name.clone())
+        .collect();
+    let ccw: Vec<String> = infos
+        .iter()
+        .filter(|r| r.direction == tracks::Direction::CounterClockwise)
+        .map(|r| r.name.clone())
+        .collect();
     let index = DatasetIndex {
         format: 1,
         track: track.name().to_owned(),
@@ -248,10 +283,16 @@ pub fn collect(plan: &DatasetPlan, out: &Path, done: &(dyn Fn(usize) + Sync)) ->
         cost_large_shape: [large.rows, large.cols],
         frame_hz: 20.0 / plan.frames_every.max(1) as f64,
         runs: infos,
-        leave_direction_out: LeaveOut { train: cw, test: ccw },
+        leave_direction_out: LeaveOut {
+            train: cw,
+            test: ccw,
+        },
     };
     let path = out.join("index.json");
-    let json = serde_json::to_vec_pretty(&index).map_err(|e| RallyError::Output { path: path.clone(), message: e.to_string() })?;
+    let json = serde_json::to_vec_pretty(&index).map_err(|e| RallyError::Output {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
     write_atomic(&path, &json)?;
     Ok(index)
 }

@@ -38,6 +38,14 @@ pub enum RallyError {
         /// The camera's error.
         error: sim::camera::CameraError,
     },
+    /// The perception network could not be loaded or run.
+    #[error("{path}: perception: {error}")]
+    Perception {
+        /// The scenario.
+        path: PathBuf,
+        /// The network's error.
+        error: stack::perception::PerceptionError,
+    },
     /// An output could not be encoded.
     #[error("{path}: {message}")]
     Output {

@@ -10,6 +10,7 @@ pub mod error;
 pub mod faults;
 pub mod identify;
 pub mod perception;
+pub mod perception_eval;
 pub mod render;
 pub mod report;
 pub mod runner;

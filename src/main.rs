@@ -12,11 +12,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// The scenario `rally` runs when given no command.
-const DEFAULT_SCENARIO: &str = "scenarios/gtarf-6ms-truth.yaml";
+const DEFAULT_SCENARIO: &str = "scenarios/gtarf-6ms-pf-edrs.yaml";
 
 /// rally: simulation-in-the-loop test harness for vision-based aggressive driving.
 ///
-/// With no command, runs the default scenario (scenarios/gtarf-6ms-truth.yaml).
+/// With no command, runs the default scenario (scenarios/gtarf-6ms-pf-edrs.yaml).
 /// Exit codes: 0 passed, 1 a crash, time-out or failed assertion, 2 an error.
 #[derive(Parser)]
 #[command(name = "rally", version, about, long_about)]
@@ -183,6 +183,27 @@ enum Command {
         #[arg(long, default_value_t = 2)]
         frames_every: u32,
     },
+    /// The paper's accuracy A_t (100 x (1 - per-frame mean absolute error), the recurrent state
+    /// carried through each run) of ONNX networks on a dataset's splits, as a table; optionally a
+    /// picture like the paper's Fig. 3.
+    EvalPerception {
+        /// The dataset directory (written by `rally dataset`).
+        #[arg(long, default_value = "data/gtarf")]
+        data: PathBuf,
+        /// Networks to evaluate (ONNX files).
+        #[arg(long = "model", required = true)]
+        models: Vec<PathBuf>,
+        /// Write the markdown table here too.
+        #[arg(long)]
+        table: Option<PathBuf>,
+        /// Draw input / first model / second model / truth for a validation run to this PNG
+        /// (give a single-frame model first and a recurrent one second).
+        #[arg(long)]
+        figure: Option<PathBuf>,
+        /// The run the figure is drawn from (default: the first validation run).
+        #[arg(long)]
+        figure_run: Option<String>,
+    },
     /// Track tools.
     Track {
         #[command(subcommand)]
@@ -273,15 +294,111 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             quiet,
             save_frames,
         }) => run_scenario(&scenario, out, quiet, save_frames),
-        Some(Command::Dataset { out, track, runs, seconds, seed, frames_every }) => {
-            let plan = rally::dataset::DatasetPlan { track, runs, seconds, seed, frames_every };
-            let bar = ProgressBar::new(runs as u64);
-            bar.set_style(ProgressStyle::with_template("{spinner} dataset [{bar:40}] {pos}/{len} runs, {elapsed_precise} elapsed, about {eta} left").expect("valid template").progress_chars("=> "));
+        Some(Command::Dataset {
+            out,
+            track,
+            runs,
+            seconds,
+            seed,
+            frames_every,
+        }) => {
+            let plan = rally::dataset::DatasetPlan {
+                track,
+                runs,
+                seconds,
+                seed,
+                frames_every,
+            };
+            let bar = progress_bar(runs as u64, false, "{spinner} dataset [{bar:40}] {pos}/{len} runs, {elapsed_precise} elapsed, about {eta} left");
             let index = rally::dataset::collect(&plan, &out, &|_| bar.inc(1));
             bar.finish_and_clear();
             let index = index?;
             let frames: usize = index.runs.iter().map(|r| r.frames).sum();
-            println!("{} runs, {frames} frames in {}", index.runs.len(), out.display());
+            println!(
+                "{} runs, {frames} frames in {}",
+                index.runs.len(),
+                out.display()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        Some(Command::EvalPerception {
+            data,
+            models,
+            table,
+            figure,
+            figure_run,
+        }) => {
+            let runs = rally::perception_eval::read_dataset(&data)?;
+            let (rows, cols) = rally::perception_eval::MAP_SHAPE;
+            let mut md = String::from("| split |");
+            for m in &models {
+                md.push_str(&format!(
+                    " {} |",
+                    m.file_stem()
+                        .map(|s| s.to_string_lossy().into_owned())
+                        .unwrap_or_default()
+                ));
+            }
+            md.push_str("\n| --- |");
+            md.push_str(&" ---: |".repeat(models.len()));
+            md.push('\n');
+            let mut loaded = Vec::new();
+            for m in &models {
+                loaded.push(
+                    stack::perception::OnnxPerception::load(m, rows, cols).map_err(|error| {
+                        rally::RallyError::Perception {
+                            path: m.clone(),
+                            error,
+                        }
+                    })?,
+                );
+            }
+            for split in ["train", "test", "val"] {
+                let subset: Vec<&rally::perception_eval::DatasetRun> =
+                    runs.iter().filter(|r| r.split == split).collect();
+                md.push_str(&format!(
+                    "| {split} ({} runs, {} frames) |",
+                    subset.len(),
+                    subset.iter().map(|r| r.frames.len()).sum::<usize>()
+                ));
+                for model in loaded.iter_mut() {
+                    let a = rally::perception_eval::accuracy(model, &subset)?;
+                    md.push_str(
+                        &a.map(|v| format!(" {v:.2} |"))
+                            .unwrap_or_else(|| " - |".into()),
+                    );
+                }
+                md.push('\n');
+            }
+            print!("{md}");
+            if let Some(t) = table {
+                write_atomic(&t, md.as_bytes())?;
+            }
+            if let Some(fig) = figure {
+                anyhow::ensure!(
+                    loaded.len() >= 2,
+                    "--figure needs two models: single-frame, then recurrent"
+                );
+                let run = runs
+                    .iter()
+                    .find(|r| match &figure_run {
+                        Some(name) => &r.name == name,
+                        None => r.split == "val",
+                    })
+                    .or(runs.first())
+                    .context("the dataset has no runs")?;
+                let n = run.frames.len();
+                let picks = [n / 5, 2 * n / 5, 3 * n / 5, 4 * n / 5];
+                let (a, b) = loaded.split_at_mut(1);
+                let img = rally::perception_eval::figure(run, &picks, &mut a[0], &mut b[0])?;
+                rally::report::write_png(&fig, &img)?;
+                println!(
+                    "wrote {} (run {}, frames {:?})",
+                    fig.display(),
+                    run.name,
+                    picks
+                );
+            }
             Ok(ExitCode::SUCCESS)
         }
         Some(Command::Suite {
@@ -533,15 +650,10 @@ fn run_scenario(
     if scenario.file.seeds.unwrap_or(1) > 1 {
         return run_repeated(&scenario, out, quiet);
     }
-    let bar = if quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new((scenario.duration_s * 10.0) as u64)
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {elapsed_precise}")
-            .expect("valid template")
-            .progress_chars("=> "),
+    let bar = progress_bar(
+        (scenario.duration_s * 10.0) as u64,
+        quiet,
+        "{spinner} {msg} [{bar:40}] {elapsed_precise}",
     );
     let laps = scenario.file.laps;
     let dir = out
@@ -554,8 +666,9 @@ fn run_scenario(
             scenario.file.output.frames_every,
         )?));
         let w = writer.clone();
-        closed_loop =
-            closed_loop.with_frame_sink(Box::new(move |f, _| w.lock().expect("frame writer").push(f)));
+        closed_loop = closed_loop.with_frame_sink(Box::new(move |f, _| {
+            w.lock().expect("frame writer").push(f)
+        }));
         Some(writer)
     } else {
         None
@@ -604,16 +717,7 @@ fn suite_cli(
             .map(|n| n.get())
             .unwrap_or(1)
     });
-    let bar = if quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(0)
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} suite {msg} [{bar:40}] {pos}/{len} runs, {elapsed_precise} elapsed, about {eta} left")
-            .expect("valid template")
-            .progress_chars("=> "),
-    );
+    let bar = progress_bar(0, quiet, "{spinner} suite {msg} [{bar:40}] {pos}/{len} runs, {elapsed_precise} elapsed, about {eta} left");
     bar.set_message(name.clone());
     let report = rally::suite::run_suite(dir, &out, jobs, &|n| bar.set_length(n as u64), &|| {
         bar.inc(1)
@@ -658,15 +762,10 @@ fn run_sweep_command(
         .iter()
         .filter(|p| shard.contains(p.index))
         .count();
-    let bar = if quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(mine as u64)
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {pos}/{len} runs, {elapsed_precise} elapsed, about {eta} left")
-            .expect("valid template")
-            .progress_chars("=> "),
+    let bar = progress_bar(
+        mine as u64,
+        quiet,
+        "{spinner} {msg} [{bar:40}] {pos}/{len} runs, {elapsed_precise} elapsed, about {eta} left",
     );
     bar.set_message(format!(
         "sweep {} (shard {}/{})",
@@ -730,17 +829,10 @@ fn run_repeated(
         .unwrap_or_else(|| scenario.file.output.dir.clone())
         .join(&scenario.name);
     let n = scenario.file.seeds.unwrap_or(1) as u64;
-    let bar = if quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(n)
-    };
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{spinner} {msg} [{bar:40}] {pos}/{len} seeds, about {eta} left",
-        )
-        .expect("valid template")
-        .progress_chars("=> "),
+    let bar = progress_bar(
+        n,
+        quiet,
+        "{spinner} {msg} [{bar:40}] {pos}/{len} seeds, about {eta} left",
     );
     bar.set_message(scenario.name.clone());
     let t0 = std::time::Instant::now();
@@ -790,6 +882,21 @@ fn run_repeated(
 
 fn fmt_opt(v: Option<f64>) -> String {
     v.map(|x| format!("{x:.2}")).unwrap_or_else(|| "-".into())
+}
+
+/// A progress bar of `len` steps in `template` (hidden when `quiet`).
+fn progress_bar(len: u64, quiet: bool, template: &str) -> ProgressBar {
+    let bar = if quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(len)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(template)
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar
 }
 
 fn print_summary(s: &Summary, dir: &Path) {

@@ -2,7 +2,7 @@ use super::fault_state::Instant as FaultInstant;
 use super::{
     DelayLine, FaultState, FilterEstimator, GroundTruthEstimator, Rate, Stage, StageTimer,
 };
-use crate::perception::OraclePerception;
+use crate::perception::{OraclePerception, PerceptionSource};
 use crate::scenario::{CrashPolicy, EstimationMode, Scenario};
 use crate::scoring::{LapScorer, Scores};
 use crate::scoring_errors::{ErrorTracker, OutcomeRules};
@@ -12,6 +12,7 @@ use serde::Serialize;
 use sim::camera::{Camera, ChassisPose};
 use sim::{Simulator, TrueState};
 use stack::cost::MapView;
+use stack::perception::OnnxPerception;
 use stack::pf::{MapPatch, ParticleFilter};
 use stack::{GaussianSampler, ModelState, Mppi, MppiStats, PaperCost, SingleTrack};
 use std::collections::VecDeque;
@@ -235,12 +236,22 @@ impl ClosedLoop {
                     [start.x, start.y, start.yaw, f.start.speed_mps],
                     derive_seed(f.seed, "estimator.particle_filter"),
                 );
-                let perception = OraclePerception::new(
-                    global_map.clone(),
-                    spec,
-                    e.perception.oracle.clone(),
-                    f.seed,
-                );
+                let perception = match &scenario.perception_model {
+                    Some(model) => PerceptionSource::Network(Box::new(
+                        OnnxPerception::load(model, spec.rows, spec.cols).map_err(|error| {
+                            RallyError::Perception {
+                                path: scenario.path.clone(),
+                                error,
+                            }
+                        })?,
+                    )),
+                    None => PerceptionSource::Oracle(OraclePerception::new(
+                        global_map.clone(),
+                        spec,
+                        e.perception.oracle.clone(),
+                        f.seed,
+                    )),
+                };
                 Estimation::Filter(Box::new(FilterEstimator {
                     filter,
                     perception,
@@ -257,7 +268,9 @@ impl ClosedLoop {
             lost_m: e.lost_m,
             lost_after_s: e.lost_after_s,
         });
-        let camera = if f.output.save_frames {
+        let needs_camera =
+            matches!(&estimator, Estimation::Filter(fe) if fe.perception.needs_camera());
+        let camera = if f.output.save_frames || needs_camera {
             let c = &f.camera;
             Some(
                 Camera::new(
@@ -356,9 +369,11 @@ impl ClosedLoop {
         let mut map_stamp: Option<SimTime> = None;
         let sign = self.scenario.track.progress_sign(self.scenario.direction);
         let mut tap = SensorTap::default();
+        let mut latest_frame: Option<CameraFrame> = None;
         let dither_std = f.controller.steering_dither;
         let mut dither = 0.0;
-        let mut dither_rng = msgs::SplitMix64::new(derive_seed(f.seed, "controller.steering_dither"));
+        let mut dither_rng =
+            msgs::SplitMix64::new(derive_seed(f.seed, "controller.steering_dither"));
         let mut estimate: Option<VehicleState> = None;
         let mut applied = Control::default();
         let mut stats = MppiStats::default();
@@ -422,7 +437,7 @@ impl ClosedLoop {
             }
             // camera: a frame at the camera rate from the pose of this tick.
             if self.camera.is_some() && camera_rate.fire(now) {
-                let _frame = self.take_frame(now, &poses, &truth, &mut frames, &mut timer)?;
+                latest_frame = self.take_frame(now, &poses, &truth, &mut frames, &mut timer)?;
             }
             // sense: sensors at their rates.
             let injector = &mut self.faults.sensors;
@@ -445,18 +460,28 @@ impl ClosedLoop {
             }
             // perceive: a camera frame becomes a local cost map.
             let frame = measure_rate.fire(now);
+            let mut network = false;
             let perceived = match &mut self.estimator {
                 Estimation::Filter(fe) if frame => {
-                    timer.time(Stage::Perceive, || fe.perceive(&truth))
+                    network = fe.perception.needs_camera();
+                    // A network sees each camera frame once.
+                    let image = if network { latest_frame.take() } else { None };
+                    timer
+                        .time(Stage::Perceive, || fe.perceive(&truth, image.as_ref()))
+                        .map_err(|error| RallyError::Perception {
+                            path: self.scenario.path.clone(),
+                            error,
+                        })?
                 }
                 _ => None,
             };
             // Camera faults as oracle perception sees them: a blacked-out camera gives no map,
-            // a frozen one the last map again; then corruption and the perception latency.
+            // a frozen one the last map again (a network sees the faulty frames themselves);
+            // then corruption and the perception latency.
             if frame {
-                let delivered = if self.faults.blackout() {
+                let delivered = if !network && self.faults.blackout() {
                     None
-                } else if self.faults.frozen() && last_map.is_some() {
+                } else if !network && self.faults.frozen() && last_map.is_some() {
                     last_map.clone()
                 } else {
                     perceived.map(|mut m| {

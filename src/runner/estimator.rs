@@ -45,7 +45,7 @@ pub struct FilterEstimator {
     /// The filter.
     pub filter: stack::pf::ParticleFilter,
     /// Where its local maps come from.
-    pub perception: crate::perception::OraclePerception,
+    pub perception: crate::perception::PerceptionSource,
     /// Latest wheel speeds (the filter uses the latest at each measurement).
     pub wheels: Option<msgs::WheelSpeeds>,
     /// Time of the previous IMU sample.
@@ -66,9 +66,12 @@ impl FilterEstimator {
     }
 
     /// A camera frame at the true pose through the perception source (None: dropped).
-    pub fn perceive(&mut self, truth: &TrueState) -> Option<Vec<f32>> {
-        let p = truth.state.pose;
-        self.perception.perceive([p.x, p.y, p.yaw])
+    pub fn perceive(
+        &mut self,
+        truth: &TrueState,
+        frame: Option<&msgs::CameraFrame>,
+    ) -> Result<Option<Vec<f32>>, stack::perception::PerceptionError> {
+        self.perception.perceive(truth, frame)
     }
 
     /// A measurement update: the perceived local map and the latest wheel speeds.

@@ -6,7 +6,11 @@ use serde_yaml::{Mapping, Value};
 use std::path::{Path, PathBuf};
 
 /// Fields that hold file paths, resolved relative to the file that sets them.
-const PATH_FIELDS: [&[&str]; 2] = [&["track"], &["controller", "model"]];
+const PATH_FIELDS: [&[&str]; 3] = [
+    &["track"],
+    &["controller", "model"],
+    &["estimation", "perception", "onnx", "model"],
+];
 
 /// How deep bases may nest.
 const MAX_DEPTH: usize = 8;

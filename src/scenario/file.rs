@@ -225,6 +225,16 @@ pub enum PerceptionMode {
     /// The true local map from the true pose, degraded as `oracle` says.
     #[default]
     Oracle,
+    /// A cost-map network (`onnx.model`) run on the camera's frames.
+    Onnx,
+}
+
+/// The network of `onnx` perception.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OnnxFile {
+    /// The ONNX model, relative to the scenario file.
+    pub model: Option<PathBuf>,
 }
 
 /// The perception source.
@@ -235,6 +245,8 @@ pub struct PerceptionFile {
     pub mode: PerceptionMode,
     /// Degradations of the oracle.
     pub oracle: crate::perception::OracleFile,
+    /// The network, for `mode: onnx`.
+    pub onnx: OnnxFile,
 }
 
 /// Settings of the estimator.

@@ -31,6 +31,8 @@ pub struct Scenario {
     pub objective: SpeedObjective,
     /// The faults, resolved and checked.
     pub faults: Vec<crate::faults::Fault>,
+    /// The perception network's file, for `onnx` perception.
+    pub perception_model: Option<PathBuf>,
 }
 
 impl Scenario {
@@ -100,7 +102,10 @@ impl Scenario {
         };
         positive("controller.rate_hz", file.controller.rate_hz)?;
         not_negative("controller.latency_ms", file.controller.latency_ms)?;
-        not_negative("controller.steering_dither", file.controller.steering_dither)?;
+        not_negative(
+            "controller.steering_dither",
+            file.controller.steering_dither,
+        )?;
         positive("estimation.rate_hz", file.estimation.rate_hz)?;
         not_negative("estimation.latency_ms", file.estimation.latency_ms)?;
         not_negative(
@@ -268,6 +273,34 @@ impl Scenario {
                 format!("`{name}` cannot name a results directory"),
             ));
         }
+        let perception_model = match (
+            &file.estimation.perception.mode,
+            &file.estimation.perception.onnx.model,
+        ) {
+            (super::file::PerceptionMode::Onnx, Some(m)) => {
+                let mp = base.join(m);
+                if !mp.exists() {
+                    return Err(invalid(
+                        "estimation.perception.onnx.model",
+                        format!("the model file {} does not exist", mp.display()),
+                    ));
+                }
+                if file.estimation.mode != super::EstimationMode::ParticleFilter {
+                    return Err(invalid(
+                        "estimation.perception.mode",
+                        "network perception feeds the particle filter: set estimation.mode: particle_filter".into(),
+                    ));
+                }
+                Some(mp)
+            }
+            (super::file::PerceptionMode::Onnx, None) => {
+                return Err(invalid(
+                    "estimation.perception.onnx.model",
+                    "`onnx` perception needs `onnx: { model: FILE }`".into(),
+                ))
+            }
+            _ => None,
+        };
         if file.seeds == Some(0) {
             return Err(invalid("seeds", "must be at least 1".into()));
         }
@@ -283,6 +316,7 @@ impl Scenario {
             );
         }
         Ok(Scenario {
+            perception_model,
             faults,
             file,
             path: path.to_owned(),

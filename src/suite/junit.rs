@@ -39,14 +39,7 @@ pub fn junit_xml(r: &SuiteReport) -> String {
             }
         }
         for a in sc.assertions.iter().filter(|a| !a.passed) {
-            lines.push(format!(
-                "over seeds: {}: measured {} (bound {})",
-                a.name,
-                a.measured
-                    .map(|m| format!("{m:.3}"))
-                    .unwrap_or_else(|| "nothing".into()),
-                a.bound
-            ));
+            lines.push(format!("over seeds: {}", a.describe()));
         }
         let first = lines.first().cloned().unwrap_or_default();
         x.push_str(&format!(

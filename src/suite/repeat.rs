@@ -113,16 +113,7 @@ impl ScenarioReport {
                     .assertions
                     .iter()
                     .filter(|a| !a.passed)
-                    .map(|a| {
-                        format!(
-                            "{}: measured {} (bound {})",
-                            a.name,
-                            a.measured
-                                .map(|m| format!("{m:.3}"))
-                                .unwrap_or_else(|| "nothing".into()),
-                            a.bound
-                        )
-                    })
+                    .map(|a| a.describe())
                     .collect(),
             })
             .collect();

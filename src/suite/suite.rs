@@ -141,12 +141,10 @@ pub fn failure_lines(r: &SuiteReport) -> Vec<String> {
         }
         for a in sc.assertions.iter().filter(|a| !a.passed) {
             out.push(format!(
-                "{} (over {} seeds): {}: measured {} (bound {})",
+                "{} (over {} seeds): {}",
                 sc.scenario,
                 sc.runs.len(),
-                a.name,
-                opt(a.measured, 3),
-                a.bound
+                a.describe()
             ));
         }
     }

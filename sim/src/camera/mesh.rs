@@ -83,23 +83,10 @@ impl Mesh {
     }
 
     /// Adds an upright box: centre of its base `base`, half extents along its own x and y, height
-    /// `h`, rotated by `yaw` about z. No bottom face.
-    pub fn upright_box(
-        &mut self,
-        base: [f64; 3],
-        half: [f64; 2],
-        h: f64,
-        yaw: f64,
-        material: Material,
-        albedo: [f32; 3],
-    ) {
-        self.upright_box_faces(base, half, h, yaw, material, albedo, true)
-    }
-
-    /// As [`Mesh::upright_box`]; without the two end faces (across its x axis) when `ends` is
-    /// false, for pieces of a continuous wall whose ends are never seen.
+    /// `h`, rotated by `yaw` about z. No bottom face, and no end faces (across its x axis) when
+    /// `ends` is false, for pieces of a continuous wall whose ends are never seen.
     #[allow(clippy::too_many_arguments)]
-    pub fn upright_box_faces(
+    pub fn upright_box(
         &mut self,
         base: [f64; 3],
         half: [f64; 2],
@@ -109,14 +96,7 @@ impl Mesh {
         albedo: [f32; 3],
         ends: bool,
     ) {
-        let (s, c) = yaw.sin_cos();
-        let at = |u: f64, v: f64, z: f64| {
-            [
-                base[0] + c * u - s * v,
-                base[1] + s * u + c * v,
-                base[2] + z,
-            ]
-        };
+        let at = placer(base, yaw);
         let (a, b) = (half[0], half[1]);
         let ring = [(-a, -b), (a, -b), (a, b), (-a, b)];
         for k in 0..4 {
@@ -186,14 +166,7 @@ impl Mesh {
         yaw: f64,
         albedo: [f32; 3],
     ) {
-        let (s, c) = yaw.sin_cos();
-        let at = |u: f64, v: f64, z: f64| {
-            [
-                base[0] + c * u - s * v,
-                base[1] + s * u + c * v,
-                base[2] + z,
-            ]
-        };
+        let at = placer(base, yaw);
         let (a, b, h0, h1) = (half[0], half[1], wall_h, wall_h + roof_h);
         let m = Material::Plain;
         self.quad(
@@ -224,6 +197,18 @@ impl Mesh {
             let i2 = self.vertex(p2, n, m, albedo, [0.0; 4]);
             self.triangle(i0, i1, i2);
         }
+    }
+}
+
+/// Maps (u, v, z) in a frame at `base` turned by `yaw` about z to the world.
+fn placer(base: [f64; 3], yaw: f64) -> impl Fn(f64, f64, f64) -> [f64; 3] {
+    let (s, c) = yaw.sin_cos();
+    move |u, v, z| {
+        [
+            base[0] + c * u - s * v,
+            base[1] + s * u + c * v,
+            base[2] + z,
+        ]
     }
 }
 

@@ -190,7 +190,7 @@ fn barrier(track: &Track, side: f64, mesh: &mut Mesh) {
         }
         let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
         let ground = track.terrain().height(mid[0], mid[1]) - 0.05;
-        mesh.upright_box_faces(
+        mesh.upright_box(
             [mid[0], mid[1], ground],
             [len / 2.0 + spec.thickness / 2.0, spec.thickness / 2.0],
             spec.height + 0.05,
@@ -236,6 +236,7 @@ fn landmarks(track: &Track, params: &SceneParams, mesh: &mut Mesh) {
             0.0,
             Material::Plain,
             [0.12, 0.07, 0.03],
+            true,
         );
         mesh.cone(
             [p[0], p[1], ground(p) + trunk],
@@ -262,6 +263,7 @@ fn landmarks(track: &Track, params: &SceneParams, mesh: &mut Mesh) {
             0.0,
             Material::Plain,
             colour,
+            true,
         );
     }
     // A building: pale walls and a dark red roof.
@@ -269,7 +271,15 @@ fn landmarks(track: &Track, params: &SceneParams, mesh: &mut Mesh) {
         let yaw = rng.next_f64() * std::f64::consts::PI;
         let half = [3.0 + 2.0 * rng.next_f64(), 2.0 + rng.next_f64()];
         let base = [p[0], p[1], ground(p)];
-        mesh.upright_box(base, half, 2.8, yaw, Material::Plain, [0.55, 0.5, 0.42]);
+        mesh.upright_box(
+            base,
+            half,
+            2.8,
+            yaw,
+            Material::Plain,
+            [0.55, 0.5, 0.42],
+            true,
+        );
         mesh.gable_roof(base, half, 2.8, 1.4, yaw, [0.25, 0.05, 0.03]);
     }
     // Fences: posts and two rails along a straight run parallel to the nearest track tangent.
@@ -292,6 +302,7 @@ fn landmarks(track: &Track, params: &SceneParams, mesh: &mut Mesh) {
                 yaw,
                 Material::Plain,
                 [0.3, 0.2, 0.1],
+                true,
             );
         }
         for z in [0.45, 0.95] {
@@ -302,6 +313,7 @@ fn landmarks(track: &Track, params: &SceneParams, mesh: &mut Mesh) {
                 yaw,
                 Material::Plain,
                 [0.35, 0.24, 0.12],
+                true,
             );
         }
     }

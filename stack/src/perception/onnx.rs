@@ -55,7 +55,10 @@ fn environment() -> Result<&'static ort::environment::Environment, PerceptionErr
     ENV.get_or_init(|| {
         #[cfg(not(feature = "onnxruntime"))]
         ort::set_api(ort_tract::api());
-        ort::init().with_name("rally").build().map_err(|e| e.to_string())
+        ort::init()
+            .with_name("rally")
+            .build()
+            .map_err(|e| e.to_string())
     })
     .as_ref()
     .map_err(|e| PerceptionError::Runtime(e.clone()))
@@ -95,7 +98,10 @@ impl OnnxPerception {
     /// Loads `path` and checks that it maps a 160x128 frame to a `rows` x `cols` cost map.
     pub fn load(path: &Path, rows: usize, cols: usize) -> Result<Self, PerceptionError> {
         let env = environment()?;
-        let load = |e: &dyn std::fmt::Display| PerceptionError::Load { path: path.to_owned(), message: e.to_string() };
+        let load = |e: &dyn std::fmt::Display| PerceptionError::Load {
+            path: path.to_owned(),
+            message: e.to_string(),
+        };
         let bytes = std::fs::read(path).map_err(|e| load(&e))?;
         let session = Session::builder(env)
             .map_err(|e| load(&e))?
@@ -105,17 +111,38 @@ impl OnnxPerception {
             .map_err(|e| load(&e))?
             .commit_from_memory(&bytes)
             .map_err(|e| load(&e))?;
-        let interface = |message: String| PerceptionError::Interface { path: path.to_owned(), message };
-        let find = |outlets: &[ort::value::Outlet], name: &str| {
-            outlets.iter().find(|o| o.name() == name).map(|o| dims(o.dtype()))
+        let interface = |message: String| PerceptionError::Interface {
+            path: path.to_owned(),
+            message,
         };
-        let names = |outlets: &[ort::value::Outlet]| outlets.iter().map(|o| o.name().to_owned()).collect::<Vec<_>>().join(", ");
+        let find = |outlets: &[ort::value::Outlet], name: &str| {
+            outlets
+                .iter()
+                .find(|o| o.name() == name)
+                .map(|o| dims(o.dtype()))
+        };
+        let names = |outlets: &[ort::value::Outlet]| {
+            outlets
+                .iter()
+                .map(|o| o.name().to_owned())
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         let (inputs, outputs) = (session.inputs(), session.outputs());
         let want_image = [1, 3, FRAME_HEIGHT as i64, FRAME_WIDTH as i64];
         match find(inputs, "image") {
             Some(Some(d)) if fits(&d, &want_image) => {}
-            Some(d) => return Err(interface(format!("input `image` is {d:?}, expected a float tensor {want_image:?}"))),
-            None => return Err(interface(format!("no input `image` (inputs: {})", names(inputs)))),
+            Some(d) => {
+                return Err(interface(format!(
+                    "input `image` is {d:?}, expected a float tensor {want_image:?}"
+                )))
+            }
+            None => {
+                return Err(interface(format!(
+                    "no input `image` (inputs: {})",
+                    names(inputs)
+                )))
+            }
         }
         let want_cost = [1, rows as i64, cols as i64];
         match find(outputs, "cost") {
@@ -126,7 +153,12 @@ impl OnnxPerception {
         let recurrent = find(inputs, "h_in").is_some();
         let mut hidden = 0;
         if recurrent {
-            for (set, name) in [(inputs, "h_in"), (inputs, "c_in"), (outputs, "h_out"), (outputs, "c_out")] {
+            for (set, name) in [
+                (inputs, "h_in"),
+                (inputs, "c_in"),
+                (outputs, "h_out"),
+                (outputs, "c_out"),
+            ] {
                 match find(set, name) {
                     Some(Some(d)) if d.len() == 2 && d[1] > 0 => hidden = d[1] as usize,
                     Some(d) => return Err(interface(format!("recurrent state `{name}` is {d:?}, expected [1, hidden]"))),
@@ -164,7 +196,10 @@ impl OnnxPerception {
     /// The cost map of `frame`, rows * cols values, row-major; advances the recurrent state.
     pub fn infer(&mut self, frame: &CameraFrame) -> Result<Vec<f32>, PerceptionError> {
         if frame.width as usize != FRAME_WIDTH || frame.height as usize != FRAME_HEIGHT {
-            return Err(PerceptionError::FrameSize { width: frame.width, height: frame.height });
+            return Err(PerceptionError::FrameSize {
+                width: frame.width,
+                height: frame.height,
+            });
         }
         // Interleaved sRGB bytes to planar 0..1 floats.
         let plane = FRAME_WIDTH * FRAME_HEIGHT;
@@ -173,30 +208,52 @@ impl OnnxPerception {
                 self.input[k * plane + i] = px[k] as f32 * (1.0 / 255.0);
             }
         }
-        let run = |e: &dyn std::fmt::Display| PerceptionError::Run { path: self.path.clone(), message: e.to_string() };
-        let image = Tensor::from_array(([1usize, 3, FRAME_HEIGHT, FRAME_WIDTH], self.input.clone())).map_err(|e| run(&e))?;
+        let run = |e: &dyn std::fmt::Display| PerceptionError::Run {
+            path: self.path.clone(),
+            message: e.to_string(),
+        };
+        let image =
+            Tensor::from_array(([1usize, 3, FRAME_HEIGHT, FRAME_WIDTH], self.input.clone()))
+                .map_err(|e| run(&e))?;
         let cost = if self.recurrent {
-            let h = Tensor::from_array(([1usize, self.hidden], self.h.clone())).map_err(|e| run(&e))?;
-            let c = Tensor::from_array(([1usize, self.hidden], self.c.clone())).map_err(|e| run(&e))?;
+            let h =
+                Tensor::from_array(([1usize, self.hidden], self.h.clone())).map_err(|e| run(&e))?;
+            let c =
+                Tensor::from_array(([1usize, self.hidden], self.c.clone())).map_err(|e| run(&e))?;
             let out = self
                 .session
                 .run(ort::inputs!["image" => image, "h_in" => h, "c_in" => c])
                 .map_err(|e| run(&e))?;
-            let (_, hv) = out["h_out"].try_extract_tensor::<f32>().map_err(|e| run(&e))?;
-            let (_, cv) = out["c_out"].try_extract_tensor::<f32>().map_err(|e| run(&e))?;
+            let (_, hv) = out["h_out"]
+                .try_extract_tensor::<f32>()
+                .map_err(|e| run(&e))?;
+            let (_, cv) = out["c_out"]
+                .try_extract_tensor::<f32>()
+                .map_err(|e| run(&e))?;
             let (h, c) = (hv.to_vec(), cv.to_vec());
-            let (_, m) = out["cost"].try_extract_tensor::<f32>().map_err(|e| run(&e))?;
+            let (_, m) = out["cost"]
+                .try_extract_tensor::<f32>()
+                .map_err(|e| run(&e))?;
             let m = m.to_vec();
             self.h = h;
             self.c = c;
             m
         } else {
-            let out = self.session.run(ort::inputs!["image" => image]).map_err(|e| run(&e))?;
-            let (_, m) = out["cost"].try_extract_tensor::<f32>().map_err(|e| run(&e))?;
+            let out = self
+                .session
+                .run(ort::inputs!["image" => image])
+                .map_err(|e| run(&e))?;
+            let (_, m) = out["cost"]
+                .try_extract_tensor::<f32>()
+                .map_err(|e| run(&e))?;
             m.to_vec()
         };
         if cost.len() != self.rows * self.cols {
-            return Err(run(&format!("`cost` has {} values, expected {}", cost.len(), self.rows * self.cols)));
+            return Err(run(&format!(
+                "`cost` has {} values, expected {}",
+                cost.len(),
+                self.rows * self.cols
+            )));
         }
         Ok(cost)
     }

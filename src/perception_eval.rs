@@ -1,0 +1,175 @@
+//! `rally eval-perception`: the paper's accuracy A_t of networks on a dataset's splits (a table
+//! like its Table I), and a picture like its Fig. 3 (input, single-frame output, recurrent
+//! output, truth).
+
+use crate::RallyError;
+use image::{Rgb, RgbImage};
+use msgs::{CameraFrame, SimTime};
+use stack::perception::OnnxPerception;
+use std::path::{Path, PathBuf};
+
+/// One run of a dataset, read whole.
+pub struct DatasetRun {
+    /// Its name.
+    pub name: String,
+    /// Its split (`train`, `val`, `test`).
+    pub split: String,
+    /// Frames.
+    pub frames: Vec<CameraFrame>,
+    /// True small cost maps, 0..1.
+    pub maps: Vec<Vec<f32>>,
+}
+
+/// The small map's shape (rows, cols) of the datasets `rally dataset` writes.
+pub const MAP_SHAPE: (usize, usize) = (56, 40);
+
+/// Reads the runs of a dataset directory.
+pub fn read_dataset(dir: &Path) -> Result<Vec<DatasetRun>, RallyError> {
+    let index_path = dir.join("index.json");
+    let text = std::fs::read(&index_path).map_err(|e| RallyError::io(&index_path, e))?;
+    let index: serde_json::Value =
+        serde_json::from_slice(&text).map_err(|e| RallyError::Output {
+            path: index_path.clone(),
+            message: format!("not a dataset index: {e}"),
+        })?;
+    let runs = index["runs"].as_array().cloned().unwrap_or_default();
+    let (h, w) = (128usize, 160usize);
+    let (mr, mc) = MAP_SHAPE;
+    let mut out = Vec::new();
+    for r in runs {
+        let name = r["name"].as_str().unwrap_or_default().to_owned();
+        let n = r["frames"].as_u64().unwrap_or(0) as usize;
+        let d = dir.join(&name);
+        let read = |f: &str, size: usize| -> Result<Vec<u8>, RallyError> {
+            let p = d.join(f);
+            let b = std::fs::read(&p).map_err(|e| RallyError::io(&p, e))?;
+            if b.len() != n * size {
+                return Err(RallyError::Output {
+                    path: p,
+                    message: format!("{} bytes, expected {}", b.len(), n * size),
+                });
+            }
+            Ok(b)
+        };
+        let fb = read("frames.u8", h * w * 3)?;
+        let mb = read("cost_small.u8", mr * mc)?;
+        out.push(DatasetRun {
+            name,
+            split: r["split"].as_str().unwrap_or_default().to_owned(),
+            frames: fb
+                .chunks_exact(h * w * 3)
+                .enumerate()
+                .map(|(k, c)| CameraFrame {
+                    stamp: SimTime(k as u64),
+                    width: w as u32,
+                    height: h as u32,
+                    rgb: c.to_vec(),
+                })
+                .collect(),
+            maps: mb
+                .chunks_exact(mr * mc)
+                .map(|c| c.iter().map(|&v| v as f32 / 255.0).collect())
+                .collect(),
+        });
+    }
+    Ok(out)
+}
+
+/// Mean over frames of 100 x (1 - mean absolute error) of `model` on `runs`, its state reset at
+/// the start of each run and carried through it.
+pub fn accuracy(
+    model: &mut OnnxPerception,
+    runs: &[&DatasetRun],
+) -> Result<Option<f64>, RallyError> {
+    let mut scores = Vec::new();
+    for r in runs {
+        model.reset();
+        for (f, truth) in r.frames.iter().zip(&r.maps) {
+            let y = model.infer(f).map_err(|error| RallyError::Perception {
+                path: PathBuf::from(&r.name),
+                error,
+            })?;
+            let mae = y.iter().zip(truth).map(|(a, b)| (a - b).abs()).sum::<f32>() / y.len() as f32;
+            scores.push(100.0 * (1.0 - mae as f64));
+        }
+    }
+    Ok((!scores.is_empty()).then(|| scores.iter().sum::<f64>() / scores.len() as f64))
+}
+
+/// Fig. 3: for each of `frames` of `run`, a row of input frame, the single-frame network's map,
+/// the recurrent network's map (state carried from the run's start) and the true map; maps drawn
+/// at the frame's height, dark for low cost, bright for high.
+pub fn figure(
+    run: &DatasetRun,
+    frames: &[usize],
+    single: &mut OnnxPerception,
+    recurrent: &mut OnnxPerception,
+) -> Result<RgbImage, RallyError> {
+    let (mr, mc) = MAP_SHAPE;
+    let scale = 128 / mr as u32 + 1; // map pixels drawn as squares of this side
+    let (mw, mh) = (mc as u32 * scale, mr as u32 * scale);
+    let cell_w = [160, mw, mw, mw];
+    let width: u32 = cell_w.iter().sum::<u32>() + 5 * 4;
+    let row_h = mh.max(128) + 4;
+    let mut img =
+        RgbImage::from_pixel(width, row_h * frames.len() as u32 + 4, Rgb([255, 255, 255]));
+    recurrent.reset();
+    let last = frames
+        .iter()
+        .copied()
+        .max()
+        .unwrap_or(0)
+        .min(run.frames.len().saturating_sub(1));
+    let mut rec_out = std::collections::BTreeMap::new();
+    for k in 0..=last {
+        let y = recurrent
+            .infer(&run.frames[k])
+            .map_err(|error| RallyError::Perception {
+                path: PathBuf::from(&run.name),
+                error,
+            })?;
+        if frames.contains(&k) {
+            rec_out.insert(k, y);
+        }
+    }
+    for (row, &k) in frames.iter().enumerate() {
+        let k = k.min(last);
+        let y0 = 4 + row as u32 * row_h;
+        let f = &run.frames[k];
+        for y in 0..128 {
+            for x in 0..160 {
+                img.put_pixel(4 + x, y0 + y, Rgb(f.pixel(x, y)));
+            }
+        }
+        single.reset();
+        let s = single.infer(f).map_err(|error| RallyError::Perception {
+            path: PathBuf::from(&run.name),
+            error,
+        })?;
+        let maps = [
+            s,
+            rec_out.get(&k).cloned().unwrap_or_default(),
+            run.maps[k].clone(),
+        ];
+        let mut x0 = 4 + 160 + 4;
+        for m in maps {
+            for r in 0..mr {
+                for c in 0..mc {
+                    let v =
+                        (m.get(r * mc + c).copied().unwrap_or(0.0).clamp(0.0, 1.0) * 255.0) as u8;
+                    for dy in 0..scale {
+                        for dx in 0..scale {
+                            img.put_pixel(
+                                x0 + c as u32 * scale + dx,
+                                y0 + r as u32 * scale + dy,
+                                Rgb([v, v, v]),
+                            );
+                        }
+                    }
+                }
+            }
+            x0 += mw + 4;
+        }
+    }
+    Ok(img)
+}
