@@ -104,7 +104,7 @@ fn run_scenario(
 ) -> Result<(Scenario, RunInfo), RallyError> {
     let seed = plan.seed + k as u64;
     let mut rng = SplitMix64::new(derive_seed(seed, "dataset.variant"));
-    let direction = if k % 2 == 0 {
+    let direction = if k.is_multiple_of(2) {
         track.spec().nominal_direction
     } else {
         track.spec().nominal_direction.reversed()
@@ -214,7 +214,7 @@ pub fn collect(
                     .with_frame_sink(Box::new(move |frame, truth| {
                         let mut w = w.lock().expect("writer");
                         w.seen += 1;
-                        if (w.seen - 1) % w.every != 0 {
+                        if !(w.seen - 1).is_multiple_of(w.every) {
                             return Ok(());
                         }
                         let p = truth.state.pose;
@@ -256,7 +256,7 @@ pub fn collect(
                     f.flush().map_err(io(&tmp))?;
                 }
                 std::fs::write(tmp.join("poses.csv"), &w.poses).map_err(io(&tmp))?;
-                std::fs::write(&tmp.join("count.txt"), w.count.to_string()).map_err(io(&tmp))?;
+                std::fs::write(tmp.join("count.txt"), w.count.to_string()).map_err(io(&tmp))?;
                 info.frames = w.count;
                 let _ = std::fs::remove_dir_all(&dir);
                 std::fs::rename(&tmp, &dir).map_err(io(&dir))?;

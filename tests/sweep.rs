@@ -114,7 +114,7 @@ fn merged_shards_equal_the_unsharded_sweep_and_resume_skips_finished_runs() {
     // A record of a different scenario (the sweep file changed) is run again.
     let (path2, _) = sweep_file(
         "merge-changed",
-        &format!("grid:\n  estimation.particle_filter.particles: [200, 800]\nseeds: 2\noverrides:\n  laps: null\n  duration_s: 1.0\n"),
+        "grid:\n  estimation.particle_filter.particles: [200, 800]\nseeds: 2\noverrides:\n  laps: null\n  duration_s: 1.0\n",
     );
     let mut changed = Sweep::load(&path2).unwrap();
     changed.name = sweep.name.clone();

@@ -166,14 +166,12 @@ impl FaultTimeline {
                     started.push(i);
                     changed = true;
                 }
-                State::Active { since } => {
-                    if f.duration_s.is_some_and(|d| t >= since + d) {
-                        self.states[i] = State::Done;
-                        if let Some(e) = self.events.iter_mut().rev().find(|e| e.index == i) {
-                            e.end_s = Some(t);
-                        }
-                        changed = true;
+                State::Active { since } if f.duration_s.is_some_and(|d| t >= since + d) => {
+                    self.states[i] = State::Done;
+                    if let Some(e) = self.events.iter_mut().rev().find(|e| e.index == i) {
+                        e.end_s = Some(t);
                     }
+                    changed = true;
                 }
                 _ => {}
             }

@@ -1,7 +1,7 @@
 //! Baselines: a suite's figures recorded to a committed file, and the check that fails when lap
 //! times or crash rates regress beyond what the seeds' spread explains.
 
-use super::suite::SuiteReport;
+use super::run_suite::SuiteReport;
 use crate::sweep::wilson;
 use crate::RallyError;
 use serde::{Deserialize, Serialize};

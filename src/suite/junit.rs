@@ -1,6 +1,6 @@
 //! JUnit XML, the test-report format CI systems read: one test case per scenario.
 
-use super::suite::SuiteReport;
+use super::run_suite::SuiteReport;
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")

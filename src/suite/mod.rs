@@ -3,9 +3,9 @@
 mod baseline;
 mod junit;
 mod repeat;
-mod suite;
+mod run_suite;
 
 pub use baseline::{check_against, Baseline, BaselineEntry, CheckRow, Verdict};
 pub use junit::junit_xml;
 pub use repeat::{run_seeds, RunBrief, ScenarioReport, SeedRun};
-pub use suite::{find_scenarios, report_markdown, run_suite, SuiteReport};
+pub use run_suite::{find_scenarios, report_markdown, run_suite, SuiteReport};

@@ -204,8 +204,8 @@ impl OnnxPerception {
         // Interleaved sRGB bytes to planar 0..1 floats.
         let plane = FRAME_WIDTH * FRAME_HEIGHT;
         for (i, px) in frame.rgb.chunks_exact(3).enumerate() {
-            for k in 0..3 {
-                self.input[k * plane + i] = px[k] as f32 * (1.0 / 255.0);
+            for (k, &v) in px.iter().enumerate() {
+                self.input[k * plane + i] = v as f32 * (1.0 / 255.0);
             }
         }
         let run = |e: &dyn std::fmt::Display| PerceptionError::Run {
