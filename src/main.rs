@@ -120,12 +120,8 @@ enum Command {
         /// Output directory (default results/suite-<dir name>).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Runs at a time (default: the number of cores).
-        #[arg(long)]
-        jobs: Option<usize>,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
+        #[command(flatten)]
+        parallel: Parallel,
     },
     /// Runs a suite and records its figures (lap times, crash rates, errors) to a baseline file
     /// to commit.
@@ -135,12 +131,8 @@ enum Command {
         /// The baseline file to write.
         #[arg(long)]
         out: PathBuf,
-        /// Runs at a time (default: the number of cores).
-        #[arg(long)]
-        jobs: Option<usize>,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
+        #[command(flatten)]
+        parallel: Parallel,
     },
     /// Runs a suite and compares it with a baseline: exit code 1 when a lap time or crash rate
     /// regressed beyond the seeds' spread, or a scenario failed.
@@ -153,12 +145,8 @@ enum Command {
         /// Output directory (default results/suite-<dir name>).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Runs at a time (default: the number of cores).
-        #[arg(long)]
-        jobs: Option<usize>,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
+        #[command(flatten)]
+        parallel: Parallel,
     },
     /// Drives runs under MPPI with the true state (both directions, speeds 4-8 m/s, steering
     /// dither for off-centre views, random lighting and scenes) and writes camera frames with
@@ -224,6 +212,17 @@ enum Command {
         #[arg(long, default_value = "vehicles/autorally-single-track.yaml")]
         out: PathBuf,
     },
+}
+
+/// How many runs go at once, and whether a progress bar shows.
+#[derive(clap::Args, Clone, Copy)]
+struct Parallel {
+    /// Runs at a time (default: the number of cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
 }
 
 /// Which ways round the lap `rally render` looks.
@@ -401,26 +400,16 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             }
             Ok(ExitCode::SUCCESS)
         }
-        Some(Command::Suite {
-            dir,
-            out,
-            jobs,
-            quiet,
-        }) => {
-            let report = suite_cli(&dir, out, jobs, quiet)?;
+        Some(Command::Suite { dir, out, parallel }) => {
+            let report = suite_cli(&dir, out, parallel)?;
             Ok(if report.passed {
                 ExitCode::SUCCESS
             } else {
                 ExitCode::from(1)
             })
         }
-        Some(Command::Baseline {
-            dir,
-            out,
-            jobs,
-            quiet,
-        }) => {
-            let report = suite_cli(&dir, None, jobs, quiet)?;
+        Some(Command::Baseline { dir, out, parallel }) => {
+            let report = suite_cli(&dir, None, parallel)?;
             let b = rally::suite::Baseline::of(
                 &report,
                 &format!("rally baseline {} --out {}", dir.display(), out.display()),
@@ -442,11 +431,10 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             dir,
             baseline,
             out,
-            jobs,
-            quiet,
+            parallel,
         }) => {
             let b = rally::suite::Baseline::load(&baseline)?;
-            let report = suite_cli(&dir, out, jobs, quiet)?;
+            let report = suite_cli(&dir, out, parallel)?;
             let rows = rally::suite::check_against(&report, &b);
             println!("\ncompared with {}:", baseline.display());
             let mut regressed = false;
@@ -704,14 +692,14 @@ fn run_scenario(
 fn suite_cli(
     dir: &Path,
     out: Option<PathBuf>,
-    jobs: Option<usize>,
-    quiet: bool,
+    parallel: Parallel,
 ) -> anyhow::Result<rally::suite::SuiteReport> {
     let name = dir
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "suite".into());
     let out = out.unwrap_or_else(|| PathBuf::from("results").join(format!("suite-{name}")));
+    let Parallel { jobs, quiet } = parallel;
     let jobs = jobs.unwrap_or_else(|| {
         std::thread::available_parallelism()
             .map(|n| n.get())
