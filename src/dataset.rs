@@ -123,12 +123,11 @@ fn run_scenario(
     let offset = (k as f64 * 37.3) % track.centreline().length();
     let track_path = std::fs::canonicalize(&plan.track).unwrap_or_else(|_| plan.track.clone());
     let text = format!(
-        "track: {}\nseed: {seed}\ndirection: {}\nduration_s: {}\nstart: {{ offset_m: {offset:.2} }}\nobjective: {{ target_speed_mps: {speed} }}\ncrash_policy: count\ncontroller: {{ steering_dither: {dither} }}\ncamera:\n  lighting: {}\noutput: {{ trace: false, plot: false, save_frames: true, frames_every: {} }}\n",
+        "track: {}\nseed: {seed}\ndirection: {}\nduration_s: {}\nstart: {{ offset_m: {offset:.2} }}\nobjective: {{ target_speed_mps: {speed} }}\ncrash_policy: count\ncontroller: {{ steering_dither: {dither} }}\ncamera:\n  lighting: {}\noutput: {{ trace: false, plot: false, save_frames: true }}\n",
         track_path.display(),
         serde_yaml::to_string(&direction).unwrap_or_default().trim(),
         plan.seconds,
         serde_json::to_string(&lighting).unwrap_or_default(),
-        plan.frames_every,
     );
     let name = format!("run{k:03}");
     let scenario = Scenario::from_yaml_str(&text, Path::new(&format!("{name}.yaml")))?;
@@ -201,16 +200,13 @@ pub fn collect(
                     poses: String::from("index,t,x,y,yaw,vx,vy,yaw_rate,s,lateral\n"),
                     count: 0,
                     seen: 0,
-                    every: 1,
+                    every: plan.frames_every.max(1) as u64,
                     map: map.clone(),
                 }));
                 let w = writer.clone();
                 let tmp_path = tmp.clone();
-                // The sink sees every frame; keep every n-th here.
-                writer.lock().expect("writer").every = plan.frames_every.max(1) as u64;
-                let mut scenario = scenario;
-                scenario.file.output.frames_every = 1;
-                let result = ClosedLoop::new(&scenario)?
+                // The sink sees every frame; it keeps every n-th.
+                ClosedLoop::new(&scenario)?
                     .with_frame_sink(Box::new(move |frame, truth| {
                         let mut w = w.lock().expect("writer");
                         w.seen += 1;
@@ -249,7 +245,6 @@ pub fn collect(
                         Ok(())
                     }))
                     .run(|_, _| {})?;
-                let _ = result;
                 let mut guard = writer.lock().expect("writer");
                 let w = &mut *guard;
                 for f in [&mut w.frames, &mut w.small, &mut w.large] {

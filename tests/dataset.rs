@@ -1,0 +1,58 @@
+//! `rally dataset`: frames with their true local cost maps and poses, in the documented layout,
+//! the maps matching the poses, runs split whole.
+use rally::dataset::{collect, DatasetPlan};
+use std::path::Path;
+use tracks::{GlobalCostMap, LocalMapSpec, Track};
+
+#[test]
+fn a_dataset_pairs_each_frame_with_the_true_map_of_its_pose() {
+    let out = std::env::temp_dir().join(format!("rally-dataset-test-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let track_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tracks/oval.yaml");
+    let plan = DatasetPlan {
+        track: track_path.clone(),
+        runs: 2,
+        seconds: 2.0,
+        seed: 5,
+        frames_every: 2,
+    };
+    let index = collect(&plan, &out, &|_| {}).unwrap();
+    assert_eq!(index.runs.len(), 2);
+    assert_ne!(
+        index.runs[0].direction, index.runs[1].direction,
+        "runs alternate direction"
+    );
+    let track = Track::load(&track_path).unwrap();
+    let map = GlobalCostMap::from_track(&track);
+    for run in &index.runs {
+        // 20 Hz camera, every second frame, over 2 s.
+        assert!((20..=21).contains(&run.frames), "{} frames", run.frames);
+        let d = out.join(&run.name);
+        let n = run.frames;
+        assert_eq!(
+            std::fs::metadata(d.join("frames.u8")).unwrap().len() as usize,
+            n * 128 * 160 * 3
+        );
+        assert_eq!(
+            std::fs::metadata(d.join("cost_large.u8")).unwrap().len() as usize,
+            n * 128 * 160
+        );
+        let small = std::fs::read(d.join("cost_small.u8")).unwrap();
+        assert_eq!(small.len(), n * 56 * 40);
+        let poses = std::fs::read_to_string(d.join("poses.csv")).unwrap();
+        let last = poses.lines().nth(n).unwrap();
+        let f: Vec<f64> = last.split(',').map(|v| v.parse().unwrap()).collect();
+        let expect = map.local_slice(&LocalMapSpec::SMALL, [f[2], f[3], f[4]]);
+        let got = &small[(n - 1) * 56 * 40..];
+        let worst = expect
+            .iter()
+            .zip(got)
+            .map(|(e, &g)| (e.clamp(0.0, 1.0) * 255.0 - g as f32).abs())
+            .fold(0.0, f32::max);
+        assert!(worst <= 0.51, "map and pose disagree by {worst} levels");
+    }
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("index.json")).unwrap()).unwrap();
+    assert_eq!(json["frame_shape"], serde_json::json!([128, 160, 3]));
+    assert_eq!(json["cost_small_shape"], serde_json::json!([56, 40]));
+}
