@@ -53,3 +53,22 @@ fn a_blind_filter_is_scored_as_failing_to_initialise() {
     let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
     assert_eq!(r.errors.outcome(), EstimatorOutcome::FailedToInitialise);
 }
+
+#[test]
+fn the_direct_mode_drives_on_the_egocentric_perception_output() {
+    let s = common::scenario_on(
+        "oval",
+        3,
+        "duration_s: 8.0\ncontroller: { planning_map: direct }\nestimation: { mode: particle_filter, particle_filter: { particles: 800 } }\n",
+    );
+    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
+    assert!(r.scores.crashes.is_empty(), "{:?}", r.scores.crashes);
+    assert!(
+        r.scores.progress_m > 20.0,
+        "drove {:.1} m",
+        r.scores.progress_m
+    );
+    // The controller plans from the true motion in the map frame: the estimate is only scored.
+    let rows = &r.trace;
+    assert!(rows.iter().any(|row| row.speed > 3.0));
+}

@@ -363,7 +363,9 @@ impl ClosedLoop {
         let mut progress_rate = Rate::new(10.0);
         let mut estimates: DelayLine<VehicleState> = DelayLine::new(f.estimation.latency_ms);
         let mut commands: DelayLine<(SimTime, Control)> = DelayLine::new(f.controller.latency_ms);
-        let mut maps: DelayLine<(SimTime, Vec<f32>)> = DelayLine::new(0.0);
+        let mut maps: DelayLine<(SimTime, Pose2, Vec<f32>)> = DelayLine::new(0.0);
+        let direct = f.controller.planning_map == crate::scenario::PlanningMap::Direct;
+        let mut direct_origin: Option<Pose2> = None;
         let mut last_map: Option<Vec<f32>> = None;
         let mut command_stamp = SimTime(0);
         let mut map_stamp: Option<SimTime> = None;
@@ -492,10 +494,16 @@ impl ClosedLoop {
                 };
                 if let Some(m) = delivered {
                     last_map = Some(m.clone());
-                    maps.push(now, (now, m));
+                    maps.push(now, (now, truth.state.pose, m));
                 }
             }
-            let map = maps.pop_latest(now).map(|(stamp, m)| {
+            let map = maps.pop_latest(now).map(|(stamp, origin, m)| {
+                if direct {
+                    // Direct mode: plan on this map, in the car's frame at the frame's time.
+                    let local = super::egocentric_map(&m, &tracks::LocalMapSpec::SMALL);
+                    self.mppi.cost_mut().set_map(MapView::new(&local));
+                    direct_origin = Some(origin);
+                }
                 map_stamp = Some(stamp);
                 tap.map_mean = Some(m.iter().sum::<f32>() as f64 / m.len().max(1) as f64);
                 m
@@ -538,7 +546,17 @@ impl ClosedLoop {
             });
             // plan
             if plan_rate.fire(now) {
-                if let Some(e) = estimate {
+                // Direct mode plans from the true velocities and the true motion since the
+                // frame (as the paper did); otherwise from the estimate on the schematic map.
+                let from = if direct {
+                    direct_origin.map(|o| VehicleState {
+                        pose: super::relative_pose(o, truth.state.pose),
+                        ..truth.state
+                    })
+                } else {
+                    estimate
+                };
+                if let Some(e) = from {
                     let (u, s) =
                         timer.time(Stage::Plan, || self.mppi.compute(&ModelState::from(&e)));
                     stats = s;

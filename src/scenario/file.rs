@@ -181,6 +181,20 @@ pub struct ControllerFile {
     /// Standard deviation of a slowly wandering offset added to the steering command (1 s time
     /// constant), for off-centre views in data collection; 0 for none.
     pub steering_dither: f64,
+    /// What MPPI plans on: `global` (the schematic map at the estimated pose) or `direct` (the
+    /// perception output in the car's frame, with the true velocities, as the paper compared).
+    pub planning_map: PlanningMap,
+}
+
+/// What MPPI plans on.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanningMap {
+    /// The schematic map at the estimated pose.
+    #[default]
+    Global,
+    /// The perception output, egocentric.
+    Direct,
 }
 
 impl Default for ControllerFile {
@@ -192,6 +206,7 @@ impl Default for ControllerFile {
             costs: CostWeights::default(),
             model: None,
             steering_dither: 0.0,
+            planning_map: PlanningMap::Global,
         }
     }
 }

@@ -301,6 +301,14 @@ impl Scenario {
             }
             _ => None,
         };
+        if file.controller.planning_map == super::PlanningMap::Direct
+            && file.estimation.mode != super::EstimationMode::ParticleFilter
+        {
+            return Err(invalid(
+                "controller.planning_map",
+                "`direct` plans on the perception output: set estimation.mode: particle_filter (the filter then runs alongside for scoring)".into(),
+            ));
+        }
         if file.seeds == Some(0) {
             return Err(invalid("seeds", "must be at least 1".into()));
         }

@@ -7,6 +7,6 @@ mod load;
 
 pub use file::{
     CameraFile, ControllerFile, CrashPolicy, EstimationFile, EstimationMode, ObjectiveFile,
-    OutputFile, ScenarioFile, StartFile,
+    OutputFile, PerceptionMode, PlanningMap, ScenarioFile, StartFile,
 };
 pub use load::Scenario;

@@ -162,6 +162,11 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
         })
     }
 
+    /// The cost, to change between iterations (a new planning map).
+    pub fn cost_mut(&mut self) -> &mut C {
+        &mut self.cost
+    }
+
     /// The settings.
     pub fn config(&self) -> &MppiConfig {
         &self.config

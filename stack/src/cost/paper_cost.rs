@@ -76,6 +76,11 @@ impl PaperCost {
         }
     }
 
+    /// Plans on `map` from now on (the `direct` mode replaces it with each new egocentric map).
+    pub fn set_map(&mut self, map: MapView) {
+        self.map = map;
+    }
+
     /// The track cost at a state: the mean of the map ahead of and behind the centre of mass.
     #[inline(always)]
     pub fn track_cost(&self, s: &ModelState) -> f32 {
