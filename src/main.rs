@@ -852,7 +852,16 @@ fn run_repeated(
         fmt_opt(st.lap_time_p50_s),
         fmt_opt(st.lap_time_p90_s)
     );
-    for a in &report.assertions {
+    print_assertions(&report.assertions);
+    Ok(if report.passed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn print_assertions(assertions: &[rally::assertions::AssertionResult]) {
+    for a in assertions {
         println!(
             "  assert {} {}: measured {} -> {}",
             a.name,
@@ -861,11 +870,6 @@ fn run_repeated(
             if a.passed { "ok" } else { "FAILED" }
         );
     }
-    Ok(if report.passed {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
 }
 
 fn fmt_opt(v: Option<f64>) -> String {
@@ -936,15 +940,7 @@ fn print_summary(s: &Summary, dir: &Path) {
         s.compute.real_time_factor,
         stages.join(", ")
     );
-    for a in &s.assertions {
-        println!(
-            "  assert {} {}: measured {} -> {}",
-            a.name,
-            a.bound,
-            fmt_opt(a.measured),
-            if a.passed { "ok" } else { "FAILED" }
-        );
-    }
+    print_assertions(&s.assertions);
     for f in &s.faults {
         println!(
             "  fault {} from {:.2} s to {} s, estimate back within bounds after {} s",
