@@ -328,47 +328,19 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             figure_run,
         }) => {
             let runs = rally::perception_eval::read_dataset(&data)?;
-            let (rows, cols) = rally::perception_eval::MAP_SHAPE;
-            let mut md = String::from("| split |");
-            for m in &models {
-                md.push_str(&format!(
-                    " {} |",
+            let mut loaded = models
+                .iter()
+                .map(|m| rally::perception_eval::load_model(m))
+                .collect::<Result<Vec<_>, _>>()?;
+            let names: Vec<String> = models
+                .iter()
+                .map(|m| {
                     m.file_stem()
                         .map(|s| s.to_string_lossy().into_owned())
                         .unwrap_or_default()
-                ));
-            }
-            md.push_str("\n| --- |");
-            md.push_str(&" ---: |".repeat(models.len()));
-            md.push('\n');
-            let mut loaded = Vec::new();
-            for m in &models {
-                loaded.push(
-                    stack::perception::OnnxPerception::load(m, rows, cols).map_err(|error| {
-                        rally::RallyError::Perception {
-                            path: m.clone(),
-                            error,
-                        }
-                    })?,
-                );
-            }
-            for split in ["train", "test", "val"] {
-                let subset: Vec<&rally::perception_eval::DatasetRun> =
-                    runs.iter().filter(|r| r.split == split).collect();
-                md.push_str(&format!(
-                    "| {split} ({} runs, {} frames) |",
-                    subset.len(),
-                    subset.iter().map(|r| r.frames.len()).sum::<usize>()
-                ));
-                for model in loaded.iter_mut() {
-                    let a = rally::perception_eval::accuracy(model, &subset)?;
-                    md.push_str(
-                        &a.map(|v| format!(" {v:.2} |"))
-                            .unwrap_or_else(|| " - |".into()),
-                    );
-                }
-                md.push('\n');
-            }
+                })
+                .collect();
+            let md = rally::perception_eval::accuracy_table(&runs, &names, &mut loaded)?;
             print!("{md}");
             if let Some(t) = table {
                 write_atomic(&t, md.as_bytes())?;

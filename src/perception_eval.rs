@@ -75,6 +75,48 @@ pub fn read_dataset(dir: &Path) -> Result<Vec<DatasetRun>, RallyError> {
     Ok(out)
 }
 
+/// Loads a network for the small map of the datasets.
+pub fn load_model(path: &Path) -> Result<OnnxPerception, RallyError> {
+    let (rows, cols) = MAP_SHAPE;
+    OnnxPerception::load(path, rows, cols).map_err(|error| RallyError::Perception {
+        path: path.to_owned(),
+        error,
+    })
+}
+
+/// The markdown table of each model's accuracy (columns, headed by `names`) on the train, test
+/// and validation runs (rows), like the paper's Table I.
+pub fn accuracy_table(
+    runs: &[DatasetRun],
+    names: &[String],
+    models: &mut [OnnxPerception],
+) -> Result<String, RallyError> {
+    let mut md = String::from("| split |");
+    for n in names {
+        md.push_str(&format!(" {n} |"));
+    }
+    md.push_str("\n| --- |");
+    md.push_str(&" ---: |".repeat(names.len()));
+    md.push('\n');
+    for split in ["train", "test", "val"] {
+        let subset: Vec<&DatasetRun> = runs.iter().filter(|r| r.split == split).collect();
+        let frames: usize = subset.iter().map(|r| r.frames.len()).sum();
+        md.push_str(&format!(
+            "| {split} ({} runs, {frames} frames) |",
+            subset.len()
+        ));
+        for model in models.iter_mut() {
+            let a = accuracy(model, &subset)?;
+            md.push_str(
+                &a.map(|v| format!(" {v:.2} |"))
+                    .unwrap_or_else(|| " - |".into()),
+            );
+        }
+        md.push('\n');
+    }
+    Ok(md)
+}
+
 /// Mean over frames of 100 x (1 - mean absolute error) of `model` on `runs`, its state reset at
 /// the start of each run and carried through it.
 pub fn accuracy(

@@ -103,6 +103,17 @@ pub struct MudPatch {
     pub friction: f64,
 }
 
+/// The friction at map point (x, y): the latest mud patch covering its track position, else the
+/// track's own friction there.
+fn surface_friction(track: &Track, mud: &[MudPatch], x: f64, y: f64) -> f64 {
+    let s = track.centreline().project([x, y]).s;
+    let length = track.centreline().length();
+    match mud.iter().rev().find(|m| m.covers(s, length)) {
+        Some(m) => m.friction,
+        None => track.friction_at(s),
+    }
+}
+
 impl MudPatch {
     fn covers(&self, s: f64, length: f64) -> bool {
         let (a, b) = (self.from_s.rem_euclid(length), self.to_s.rem_euclid(length));
@@ -193,14 +204,7 @@ impl Simulator {
         self.last_control = control;
         let track = self.track.clone();
         let mud = &self.mud;
-        let length = track.centreline().length();
-        let mu_at = |x: f32, y: f32| {
-            let proj = track.centreline().project([x as f64, y as f64]);
-            match mud.iter().rev().find(|m| m.covers(proj.s, length)) {
-                Some(m) => m.friction as f32,
-                None => track.friction_at(proj.s) as f32,
-            }
-        };
+        let mu_at = |x: f32, y: f32| surface_friction(&track, mud, x as f64, y as f64) as f32;
         self.vehicle
             .apply_forces(&mut self.world.physics, control, self.dt as f32, mu_at);
         self.world.physics.step();
@@ -374,12 +378,7 @@ impl Simulator {
         let p = self.world.physics.bodies[self.vehicle.body]
             .position()
             .translation;
-        let proj = self.track.centreline().project([p.x as f64, p.y as f64]);
-        let length = self.track.centreline().length();
-        match self.mud.iter().rev().find(|m| m.covers(proj.s, length)) {
-            Some(m) => m.friction,
-            None => self.track.friction_at(proj.s),
-        }
+        surface_friction(&self.track, &self.mud, p.x as f64, p.y as f64)
     }
 
     /// Replaces the run-time friction patches (mud faults); the latest patch wins where they

@@ -461,10 +461,10 @@ impl ClosedLoop {
                 tap.wheel = Some(w.front_mean());
             }
             // perceive: a camera frame becomes a local cost map.
-            let frame = measure_rate.fire(now);
+            let measure_due = measure_rate.fire(now);
             let mut network = false;
             let perceived = match &mut self.estimator {
-                Estimation::Filter(fe) if frame => {
+                Estimation::Filter(fe) if measure_due => {
                     network = fe.perception.needs_camera();
                     // A network sees each camera frame once.
                     let image = if network { latest_frame.take() } else { None };
@@ -480,7 +480,7 @@ impl ClosedLoop {
             // Camera faults as oracle perception sees them: a blacked-out camera gives no map,
             // a frozen one the last map again (a network sees the faulty frames themselves);
             // then corruption and the perception latency.
-            if frame {
+            if measure_due {
                 let delivered = if !network && self.faults.blackout() {
                     None
                 } else if !network && self.faults.frozen() && last_map.is_some() {

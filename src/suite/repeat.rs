@@ -92,10 +92,7 @@ impl ScenarioReport {
     pub fn of(scenario: &Scenario, runs: &[SeedRun], wall_s: f64) -> ScenarioReport {
         let figures: Vec<RunFigures> = runs
             .iter()
-            .map(|r| {
-                let faults = r.summary.faults.clone();
-                run_figures(&r.scenario, &r.result, &faults)
-            })
+            .map(|r| run_figures(&r.scenario, &r.result, &r.summary.faults))
             .collect();
         let stats = SeedStats::of(&figures);
         let assertions = check_seeds(scenario.file.assert.as_ref(), &figures);
