@@ -1,5 +1,6 @@
 //! The particle filter at the paper's size (6400 particles): measurement update (each particle
-//! compares its 40 x 56 slice of the schematic map with the perceived map) and propagation.
+//! compares its slice of the schematic map with the perceived map: the default 35 x 25 window,
+//! and all 40 x 56 pixels) and propagation.
 use criterion::{criterion_group, criterion_main, Criterion};
 use msgs::{ImuSample, SimTime, WheelSpeeds};
 use stack::pf::{MapPatch, ParticleFilter, ParticleFilterConfig};
@@ -13,8 +14,17 @@ fn bench(c: &mut Criterion) {
     let p = track.centreline().point_at(20.0);
     let yaw = track.centreline().heading_at(20.0);
     let observed = map.local_slice(&spec, [p[0], p[1], yaw]);
+    let config = ParticleFilterConfig::default();
+    let window = config.window.resolve(spec).unwrap();
     let mut pf = ParticleFilter::new(
-        ParticleFilterConfig::default(),
+        config.clone(),
+        MapPatch::new(&map, spec).with_window(window),
+        &track,
+        [p[0], p[1], yaw, 6.0],
+        1,
+    );
+    let mut full = ParticleFilter::new(
+        config,
         MapPatch::new(&map, spec),
         &track,
         [p[0], p[1], yaw, 6.0],
@@ -35,6 +45,12 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             pf.update_image(black_box(&observed));
             pf.update_wheels(&wheels);
+        })
+    });
+    g.bench_function("measurement_update_all_pixels", |b| {
+        b.iter(|| {
+            full.update_image(black_box(&observed));
+            full.update_wheels(&wheels);
         })
     });
     g.bench_function("propagation", |b| {

@@ -73,6 +73,13 @@ impl ModelFile {
     }
 }
 
+/// Reads a vehicle-parameter file (the `vehicle:` section of a scenario on its own); fields
+/// left out keep the default car's values.
+pub fn load_vehicle(path: &Path) -> Result<VehicleParams, RallyError> {
+    let text = std::fs::read_to_string(path).map_err(|e| RallyError::io(path, e))?;
+    serde_yaml::from_str(&text).map_err(|e| RallyError::yaml(path, &e))
+}
+
 /// Settings of a data collection.
 #[derive(Debug, Clone)]
 pub struct CollectionPlan {

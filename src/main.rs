@@ -211,6 +211,10 @@ enum Command {
         /// Where to write the model file.
         #[arg(long, default_value = "vehicles/autorally-single-track.yaml")]
         out: PathBuf,
+        /// A YAML file of vehicle parameters (the `vehicle:` section of a scenario) to
+        /// identify instead of the default car.
+        #[arg(long)]
+        vehicle: Option<PathBuf>,
     },
 }
 
@@ -560,12 +564,17 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             seed,
             evals,
             out,
+            vehicle,
         }) => {
             let limits = stack::MppiConfig::default().throttle_limits;
+            let car = match &vehicle {
+                Some(path) => rally::identify::load_vehicle(path)?,
+                None => sim::VehicleParams::default(),
+            };
             let plan = CollectionPlan {
                 seconds,
                 seed,
-                vehicle: sim::VehicleParams::default(),
+                vehicle: car,
                 throttle_limits: [limits[0] as f64, limits[1] as f64],
             };
             eprintln!("collecting {seconds} s of driving on the skid pad and fitting the single-track model...");
@@ -574,7 +583,11 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 params: found.params,
                 identification: Some(IdentificationRecord {
                     command: format!(
-                        "rally identify --seconds {seconds} --seed {seed} --evals {evals}"
+                        "rally identify --seconds {seconds} --seed {seed} --evals {evals}{}",
+                        vehicle
+                            .as_ref()
+                            .map(|p| format!(" --vehicle {}", p.display()))
+                            .unwrap_or_default()
                     ),
                     samples: found.samples,
                     rms_before: found.rms_before,

@@ -114,3 +114,20 @@ fn an_extending_scenario_reports_errors_in_its_own_file() {
         "{err}"
     );
 }
+
+#[test]
+fn a_comparison_window_larger_than_the_local_map() {
+    let (code, err) = run_text(
+        "window",
+        &format!(
+            "{BASE}estimation:\n  mode: particle_filter\n  particle_filter:\n    window: {{ rows: 60, cols: 25 }}\n"
+        ),
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("estimation.particle_filter.window")
+            && err.contains("rows must be in 1..=56")
+            && err.contains(":7:"),
+        "{err}"
+    );
+}

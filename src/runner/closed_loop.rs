@@ -228,7 +228,13 @@ impl ClosedLoop {
             )),
             EstimationMode::ParticleFilter => {
                 let spec = LocalMapSpec::SMALL;
-                let patch = MapPatch::new(&global_map, spec);
+                // The window was checked against this layout when the scenario loaded.
+                let window = e
+                    .particle_filter
+                    .window
+                    .resolve(spec)
+                    .expect("window checked at load");
+                let patch = MapPatch::new(&global_map, spec).with_window(window);
                 let filter = ParticleFilter::new(
                     e.particle_filter.clone(),
                     patch,

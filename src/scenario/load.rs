@@ -147,6 +147,9 @@ impl Scenario {
             pf.wheel_sigma as f64,
         )?;
         positive("estimation.particle_filter.lambda", pf.lambda as f64)?;
+        if let Err(message) = pf.window.resolve(tracks::LocalMapSpec::SMALL) {
+            return Err(invalid("estimation.particle_filter.window", message));
+        }
         let o = &e.perception.oracle;
         not_negative(
             "estimation.perception.oracle.pixel_noise",

@@ -1,4 +1,5 @@
 use serde::{Deserialize, Serialize};
+use tracks::LocalMapSpec;
 
 /// Where the particles start.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -35,6 +36,71 @@ impl Default for InitSpec {
     }
 }
 
+/// The part of the local map the image likelihood compares: the rows nearest the car and the
+/// columns about its centre line. The paper's GPU code compares a 35 x 25 crop of the 40 x 56
+/// network output; the far rows and the outer columns are where a network is least sure of
+/// itself, and a bias there shifts the whole estimate along the track (all 56 x 40 pixels
+/// against the 35 x 25 crop: 0.78 against 0.42 m of mean position error with ED-R-S on gtarf).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ImageWindow {
+    /// Rows compared, counted from the row nearest the car (56 for every row).
+    pub rows: usize,
+    /// Columns compared, centred across the map (40 for every column).
+    pub cols: usize,
+}
+
+impl Default for ImageWindow {
+    fn default() -> Self {
+        ImageWindow { rows: 35, cols: 25 }
+    }
+}
+
+/// The pixels of a local map that [`ImageWindow`] selects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct WindowBounds {
+    /// First row compared (row 0 is the farthest from the car).
+    pub row0: usize,
+    /// Rows compared.
+    pub rows: usize,
+    /// First column compared.
+    pub col0: usize,
+    /// Columns compared.
+    pub cols: usize,
+}
+
+impl WindowBounds {
+    /// Pixels compared.
+    pub fn pixels(&self) -> usize {
+        self.rows * self.cols
+    }
+}
+
+impl ImageWindow {
+    /// The pixels selected on `spec`'s layout; an error says which count does not fit.
+    pub fn resolve(&self, spec: LocalMapSpec) -> Result<WindowBounds, String> {
+        let (rows, cols) = (self.rows, self.cols);
+        if rows == 0 || rows > spec.rows {
+            return Err(format!(
+                "rows must be in 1..={} (the local map's rows), got {rows}",
+                spec.rows
+            ));
+        }
+        if cols == 0 || cols > spec.cols {
+            return Err(format!(
+                "cols must be in 1..={} (the local map's columns), got {cols}",
+                spec.cols
+            ));
+        }
+        Ok(WindowBounds {
+            row0: spec.rows - rows,
+            rows,
+            col0: (spec.cols - cols) / 2,
+            cols,
+        })
+    }
+}
+
 /// Settings of the particle filter (the paper's values by default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -51,6 +117,8 @@ pub struct ParticleFilterConfig {
     pub lambda: f32,
     /// Start.
     pub init: InitSpec,
+    /// The part of the local map the image likelihood compares.
+    pub window: ImageWindow,
 }
 
 impl Default for ParticleFilterConfig {
@@ -62,6 +130,7 @@ impl Default for ParticleFilterConfig {
             wheel_sigma: 2.5,
             lambda: 30.0,
             init: InitSpec::default(),
+            window: ImageWindow::default(),
         }
     }
 }

@@ -195,7 +195,7 @@ impl ParticleFilter {
     }
 
     /// Weights the particles by the local cost map `observed` (row-major, the patch's layout):
-    /// log p = ln(lambda) - (lambda / N) sum |M_local - I|.
+    /// log p = ln(lambda) - (lambda / N) sum |M_local - I| over the N pixels of the window.
     pub fn update_image(&mut self, observed: &[f32]) {
         let spec = self.patch.spec();
         assert_eq!(
@@ -203,7 +203,8 @@ impl ParticleFilter {
             spec.rows * spec.cols,
             "the observed map has the patch's layout"
         );
-        let n = observed.len() as f32;
+        // N of the likelihood is the pixels compared, so lambda keeps its meaning for any window.
+        let n = self.patch.window().pixels() as f32;
         let lambda = self.config.lambda;
         let scale = lambda / n;
         let patch = &self.patch;

@@ -1,6 +1,7 @@
 //! The hot loop of the filter: each particle cuts its local slice of the global schematic map
 //! and compares it with the perceived local cost map, pixel by pixel.
 
+use super::WindowBounds;
 use crate::padded_map::PaddedMap;
 use tracks::{GlobalCostMap, LocalMapSpec};
 
@@ -14,6 +15,7 @@ pub const MAX_COLS: usize = 256;
 pub struct MapPatch {
     map: PaddedMap,
     spec: LocalMapSpec,
+    window: WindowBounds,
 }
 
 impl MapPatch {
@@ -32,7 +34,28 @@ impl MapPatch {
             map.width * map.height < i32::MAX as usize,
             "the padded map must index with 32 bits"
         );
-        MapPatch { map, spec }
+        let window = WindowBounds {
+            row0: 0,
+            rows: spec.rows,
+            col0: 0,
+            cols: spec.cols,
+        };
+        MapPatch { map, spec, window }
+    }
+
+    /// The same patch comparing only the pixels of `window` (from
+    /// [`super::ImageWindow::resolve`] on this patch's layout).
+    ///
+    /// # Panics
+    /// If `window` reaches outside the layout.
+    pub fn with_window(mut self, window: WindowBounds) -> Self {
+        assert!(
+            window.row0 + window.rows <= self.spec.rows
+                && window.col0 + window.cols <= self.spec.cols,
+            "the window lies inside the local map"
+        );
+        self.window = window;
+        self
     }
 
     /// The local map layout compared.
@@ -40,7 +63,12 @@ impl MapPatch {
         self.spec
     }
 
-    /// Sum over pixels of |map slice at pose - observed|, nearest pixel.
+    /// The pixels compared.
+    pub fn window(&self) -> WindowBounds {
+        self.window
+    }
+
+    /// Sum over the window's pixels of |map slice at pose - observed|, nearest pixel.
     #[inline(always)]
     pub fn abs_difference(&self, x: f32, y: f32, yaw: f32, observed: &[f32]) -> f32 {
         let m = &self.map;
@@ -58,15 +86,17 @@ impl MapPatch {
         // not (float addition is not associative); the columns are added in a fixed order at
         // the end, so the result is the same on every CPU path.
         let cols = spec.cols;
+        let win = self.window;
         let mut colsum = [0.0f32; MAX_COLS];
         let (dx, dy) = (sin * inv * k, -cos * inv * k); // one column right is one pixel less left
-        for r in 0..spec.rows {
+        for r in win.row0..win.row0 + win.rows {
             let fwd = (rows - r as f32 - 0.5) * inv;
-            let left0 = (half - 0.5) * inv;
+            let left0 = (half - 0.5 - win.col0 as f32) * inv;
             let x0 = (x + fwd * cos - left0 * sin - m.origin_x) * k + 0.5;
             let y0 = (y + fwd * sin + left0 * cos - m.origin_y) * k + 0.5;
-            let row_obs = &observed[r * cols..(r + 1) * cols];
-            for (c, (acc, &o)) in colsum[..cols].iter_mut().zip(row_obs).enumerate() {
+            let start = r * cols + win.col0;
+            let row_obs = &observed[start..start + win.cols];
+            for (c, (acc, &o)) in colsum[..win.cols].iter_mut().zip(row_obs).enumerate() {
                 let cf = c as f32;
                 let fx = (x0 + dx * cf).clamp(0.0, max_c);
                 let fy = (y0 + dy * cf).clamp(0.0, max_r);
@@ -82,7 +112,7 @@ impl MapPatch {
             }
         }
         let mut total = 0.0f32;
-        for v in &colsum[..cols] {
+        for v in &colsum[..win.cols] {
             total += v;
         }
         total
@@ -119,17 +149,19 @@ impl MapPatch {
             dx[l] = sin[l] * inv * k;
             dy[l] = -cos[l] * inv * k;
         }
+        let win = self.window;
         let mut colsum = [[0.0f32; PARTICLE_LANES]; MAX_COLS];
-        for r in 0..spec.rows {
+        for r in win.row0..win.row0 + win.rows {
             let fwd = (rows - r as f32 - 0.5) * inv;
-            let left0 = (half - 0.5) * inv;
+            let left0 = (half - 0.5 - win.col0 as f32) * inv;
             let (mut x0, mut y0) = ([0.0f32; PARTICLE_LANES], [0.0f32; PARTICLE_LANES]);
             for l in 0..PARTICLE_LANES {
                 x0[l] = (x[l] + fwd * cos[l] - left0 * sin[l] - m.origin_x) * k + 0.5;
                 y0[l] = (y[l] + fwd * sin[l] + left0 * cos[l] - m.origin_y) * k + 0.5;
             }
-            let row_obs = &observed[r * cols..(r + 1) * cols];
-            for (c, (acc, &o)) in colsum[..cols].iter_mut().zip(row_obs).enumerate() {
+            let start = r * cols + win.col0;
+            let row_obs = &observed[start..start + win.cols];
+            for (c, (acc, &o)) in colsum[..win.cols].iter_mut().zip(row_obs).enumerate() {
                 let cf = c as f32;
                 for l in 0..PARTICLE_LANES {
                     let fx = (x0[l] + dx[l] * cf).clamp(0.0, max_c);
@@ -145,7 +177,7 @@ impl MapPatch {
             }
         }
         let mut total = [0.0f32; PARTICLE_LANES];
-        for col in &colsum[..cols] {
+        for col in &colsum[..win.cols] {
             for l in 0..PARTICLE_LANES {
                 total[l] += col[l];
             }
@@ -215,5 +247,59 @@ mod tests {
             let one = patch.abs_difference(xs[l], ys[l], yaws[l], &observed);
             assert_eq!(lanes[l].to_bits(), one.to_bits(), "lane {l}");
         }
+    }
+
+    #[test]
+    fn a_window_compares_only_its_own_pixels() {
+        let track =
+            Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../tracks/gtarf.yaml")).unwrap();
+        let map = GlobalCostMap::from_track(&track);
+        let spec = LocalMapSpec::SMALL;
+        let window = crate::pf::ImageWindow { rows: 35, cols: 25 }
+            .resolve(spec)
+            .unwrap();
+        assert_eq!((window.row0, window.col0), (21, 7));
+        let full = MapPatch::new(&map, spec);
+        let patch = MapPatch::new(&map, spec).with_window(window);
+        let p = track.centreline().point_at(120.0);
+        let yaw = track.centreline().heading_at(120.0) as f32;
+        let truth = map.local_slice(&spec, [p[0], p[1], yaw as f64]);
+        // Garbage outside the window changes the full comparison, not the windowed one.
+        let mut observed = truth.clone();
+        for r in 0..spec.rows {
+            for c in 0..spec.cols {
+                let inside = (window.row0..window.row0 + window.rows).contains(&r)
+                    && (window.col0..window.col0 + window.cols).contains(&c);
+                if !inside {
+                    observed[r * spec.cols + c] = 7.0;
+                }
+            }
+        }
+        let (x, y) = (p[0] as f32 + 0.3, p[1] as f32 - 0.2);
+        let clean = patch.abs_difference(x, y, yaw, &truth);
+        assert_eq!(patch.abs_difference(x, y, yaw, &observed), clean);
+        assert!(full.abs_difference(x, y, yaw, &observed) > clean + 100.0);
+        // Lanes agree with the one-particle form under a window too.
+        let xs = std::array::from_fn(|l| x + 0.1 * l as f32);
+        let ys = [y; PARTICLE_LANES];
+        let yaws = [yaw; PARTICLE_LANES];
+        let lanes = patch.abs_difference_lanes(&xs, &ys, &yaws, &observed);
+        for l in 0..PARTICLE_LANES {
+            let one = patch.abs_difference(xs[l], ys[l], yaws[l], &observed);
+            assert_eq!(lanes[l].to_bits(), one.to_bits(), "lane {l}");
+        }
+    }
+
+    #[test]
+    fn windows_outside_the_map_are_refused() {
+        let spec = LocalMapSpec::SMALL;
+        use crate::pf::ImageWindow;
+        assert!(ImageWindow { rows: 56, cols: 40 }.resolve(spec).is_ok());
+        assert!(ImageWindow { rows: 0, cols: 25 }.resolve(spec).is_err());
+        assert!(ImageWindow { rows: 57, cols: 25 }.resolve(spec).is_err());
+        assert!(ImageWindow { rows: 35, cols: 41 }
+            .resolve(spec)
+            .unwrap_err()
+            .contains("cols"));
     }
 }
