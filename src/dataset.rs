@@ -6,9 +6,13 @@
 //! - `frames.u8`: N x 128 x 160 x 3 bytes, sRGB, rows top to bottom;
 //! - `cost_small.u8`: N x 56 x 40 bytes, the 8 px/m local cost map times 255;
 //! - `cost_large.u8`: N x 128 x 160 bytes, the paper's 15 px/m map times 255;
-//! - `poses.csv`: per frame: index, time, x, y, yaw, vx, vy, yaw rate, track progress, lateral.
+//! - `poses.csv`: per frame: index, time, x, y, yaw, vx, vy, yaw rate, track progress, lateral;
+//! - `scenario.yaml`: the scenario the run was driven from.
 //!
-//! A run's directory is written under a temporary name and renamed when complete.
+//! A run ends at its first crash, and its frames end when the car comes to rest after driving
+//! (frames of a car pinned against a barrier are not driving data). A run's directory is written under a temporary name and renamed when complete; a
+//! later collection into the same directory keeps the complete runs whose scenario is unchanged,
+//! so `--runs` can grow a dataset.
 
 use crate::report::write_atomic;
 use crate::runner::ClosedLoop;
@@ -101,7 +105,7 @@ fn run_scenario(
     plan: &DatasetPlan,
     track: &Track,
     k: usize,
-) -> Result<(Scenario, RunInfo), RallyError> {
+) -> Result<(Scenario, String, RunInfo), RallyError> {
     let seed = plan.seed + k as u64;
     let mut rng = SplitMix64::new(derive_seed(seed, "dataset.variant"));
     let direction = if k.is_multiple_of(2) {
@@ -110,7 +114,9 @@ fn run_scenario(
         track.spec().nominal_direction.reversed()
     };
     let speed = [4.0, 5.0, 6.0, 7.0, 8.0][(k / 2) % 5];
-    let dither = [0.05, 0.15, 0.25][k % 3];
+    // The dither is a wandering steering offset MPPI does not know about: larger offsets than
+    // these put the car into the barriers within seconds.
+    let dither = [0.03, 0.06, 0.09][k % 3];
     let lighting = sim::camera::Lighting {
         sun_azimuth_deg: rng.next_f64() * 360.0,
         sun_elevation_deg: 20.0 + 50.0 * rng.next_f64(),
@@ -123,7 +129,7 @@ fn run_scenario(
     let offset = (k as f64 * 37.3) % track.centreline().length();
     let track_path = std::fs::canonicalize(&plan.track).unwrap_or_else(|_| plan.track.clone());
     let text = format!(
-        "track: {}\nseed: {seed}\ndirection: {}\nduration_s: {}\nstart: {{ offset_m: {offset:.2} }}\nobjective: {{ target_speed_mps: {speed} }}\ncrash_policy: count\ncontroller: {{ steering_dither: {dither} }}\ncamera:\n  lighting: {}\noutput: {{ trace: false, plot: false, save_frames: true }}\n",
+        "track: {}\nseed: {seed}\ndirection: {}\nduration_s: {}\nstart: {{ offset_m: {offset:.2} }}\nobjective: {{ target_speed_mps: {speed} }}\ncrash_policy: end\ncontroller: {{ steering_dither: {dither} }}\ncamera:\n  lighting: {}\noutput: {{ trace: false, plot: false, save_frames: true }}\n",
         track_path.display(),
         serde_yaml::to_string(&direction).unwrap_or_default().trim(),
         plan.seconds,
@@ -131,7 +137,24 @@ fn run_scenario(
     );
     let name = format!("run{k:03}");
     let scenario = Scenario::from_yaml_str(&text, Path::new(&format!("{name}.yaml")))?;
-    let info = RunInfo {
+    Ok((
+        scenario,
+        text,
+        info_of(name, direction, speed, dither, seed, lighting, k),
+    ))
+}
+
+/// The index entry of run `k` (its frame count is filled in once it is written).
+fn info_of(
+    name: String,
+    direction: tracks::Direction,
+    speed: f64,
+    dither: f64,
+    seed: u64,
+    lighting: sim::camera::Lighting,
+    k: usize,
+) -> RunInfo {
+    RunInfo {
         name,
         frames: 0,
         direction,
@@ -140,8 +163,7 @@ fn run_scenario(
         seed,
         lighting,
         split: split_of(k).to_owned(),
-    };
-    Ok((scenario, info))
+    }
 }
 
 struct RunWriter {
@@ -153,6 +175,35 @@ struct RunWriter {
     seen: u64,
     every: u64,
     map: GlobalCostMap,
+    stall: StallWatch,
+}
+
+/// Notices a car that has come to rest after driving (against a barrier, or braked to a stop):
+/// frames from then on show the same view again and are not driving data.
+#[derive(Default)]
+struct StallWatch {
+    moved: bool,
+    still_frames: u32,
+    stalled: bool,
+}
+
+impl StallWatch {
+    /// Camera frames (20 Hz) at rest after which the car counts as stalled.
+    const STILL_FRAMES: u32 = 10;
+
+    /// Feeds the speed at a camera frame; true once the car has stalled.
+    fn update(&mut self, speed: f64) -> bool {
+        if speed > 1.0 {
+            self.moved = true;
+        }
+        if self.moved && speed < 0.3 {
+            self.still_frames += 1;
+        } else {
+            self.still_frames = 0;
+        }
+        self.stalled |= self.still_frames >= Self::STILL_FRAMES;
+        self.stalled
+    }
 }
 
 fn io(path: &Path) -> impl Fn(std::io::Error) -> RallyError + '_ {
@@ -176,11 +227,17 @@ pub fn collect(
             .into_par_iter()
             .with_max_len(1)
             .map(|k| {
-                let (scenario, mut info) = run_scenario(plan, &track, k)?;
+                let (scenario, text, mut info) = run_scenario(plan, &track, k)?;
                 let dir = out.join(&info.name);
-                let count_file = dir.join("count.txt");
-                if let Ok(n) = std::fs::read_to_string(&count_file) {
-                    info.frames = n.trim().parse().unwrap_or(0);
+                // A run is kept only when it is complete and was driven from this very
+                // scenario; anything else (other seconds, seed, settings) is driven again.
+                let kept = std::fs::read_to_string(dir.join("scenario.yaml"))
+                    .ok()
+                    .filter(|old| *old == text)
+                    .and_then(|_| std::fs::read_to_string(dir.join("count.txt")).ok())
+                    .and_then(|n| n.trim().parse::<usize>().ok());
+                if let Some(n) = kept {
+                    info.frames = n;
                     done(k);
                     return Ok(info);
                 }
@@ -202,6 +259,7 @@ pub fn collect(
                     seen: 0,
                     every: plan.frames_every.max(1) as u64,
                     map: map.clone(),
+                    stall: StallWatch::default(),
                 }));
                 let w = writer.clone();
                 let tmp_path = tmp.clone();
@@ -209,6 +267,9 @@ pub fn collect(
                 ClosedLoop::new(&scenario)?
                     .with_frame_sink(Box::new(move |frame, truth| {
                         let mut w = w.lock().expect("writer");
+                        if w.stall.update(truth.state.speed()) {
+                            return Ok(());
+                        }
                         w.seen += 1;
                         if !(w.seen - 1).is_multiple_of(w.every) {
                             return Ok(());
@@ -251,6 +312,7 @@ pub fn collect(
                     f.flush().map_err(io(&tmp))?;
                 }
                 std::fs::write(tmp.join("poses.csv"), &w.poses).map_err(io(&tmp))?;
+                std::fs::write(tmp.join("scenario.yaml"), &text).map_err(io(&tmp))?;
                 std::fs::write(tmp.join("count.txt"), w.count.to_string()).map_err(io(&tmp))?;
                 info.frames = w.count;
                 let _ = std::fs::remove_dir_all(&dir);

@@ -56,3 +56,40 @@ fn a_dataset_pairs_each_frame_with_the_true_map_of_its_pose() {
     assert_eq!(json["frame_shape"], serde_json::json!([128, 160, 3]));
     assert_eq!(json["cost_small_shape"], serde_json::json!([56, 40]));
 }
+
+#[test]
+fn a_dataset_grows_by_its_run_count_and_redrives_changed_runs() {
+    let out = std::env::temp_dir().join(format!("rally-dataset-grow-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let mut plan = DatasetPlan {
+        track: Path::new(env!("CARGO_MANIFEST_DIR")).join("tracks/oval.yaml"),
+        runs: 1,
+        seconds: 1.0,
+        seed: 5,
+        frames_every: 2,
+    };
+    let stamp = |dir: &Path| {
+        std::fs::metadata(dir.join("frames.u8"))
+            .unwrap()
+            .modified()
+            .unwrap()
+    };
+    collect(&plan, &out, &|_| {}).unwrap();
+    let first = stamp(&out.join("run000"));
+    // Two runs: run000 is complete and unchanged, so only run001 is driven.
+    plan.runs = 2;
+    let index = collect(&plan, &out, &|_| {}).unwrap();
+    assert_eq!(index.runs.len(), 2);
+    assert_eq!(stamp(&out.join("run000")), first, "run000 was kept");
+    assert!(out.join("run001/scenario.yaml").exists());
+    // Longer runs: the kept runs no longer match their scenario and are driven again.
+    plan.seconds = 1.5;
+    let index = collect(&plan, &out, &|_| {}).unwrap();
+    assert!(
+        index.runs.iter().all(|r| r.frames >= 15),
+        "{:?}",
+        index.runs
+    );
+    assert_ne!(stamp(&out.join("run000")), first, "run000 was driven again");
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -107,11 +107,13 @@ fn imu_bias_and_noise_change_the_delivered_samples() {
             .sum::<f64>()
             / (rows.len() - 1) as f64
     };
+    // White noise of std 3 makes successive samples differ by 3 sqrt(2) sqrt(2 / pi) = 3.39
+    // on average; the car's own motion changes its acceleration far less from sample to sample.
+    let expected = 3.0 * 2f64.sqrt() * (2.0 / std::f64::consts::PI).sqrt();
+    let (jin, jout) = (jitter(&inside), jitter(&outside));
     assert!(
-        jitter(&inside) > 5.0 * jitter(&outside),
-        "{} vs {}",
-        jitter(&inside),
-        jitter(&outside)
+        jin > 0.7 * expected && jout < 0.5 * expected,
+        "sample-to-sample change {jin:.2} inside, {jout:.2} outside, noise alone {expected:.2}"
     );
 }
 
