@@ -1,6 +1,6 @@
 //! The particle filter at the paper's size (6400 particles): measurement update (each particle
-//! compares its slice of the schematic map with the perceived map: the default 35 x 25 window,
-//! and all 40 x 56 pixels) and propagation.
+//! compares its slice of the schematic map with the perceived map: all 40 x 56 pixels, the
+//! default, and the paper's 35 x 25 crop) and propagation.
 use criterion::{criterion_group, criterion_main, Criterion};
 use msgs::{ImuSample, SimTime, WheelSpeeds};
 use stack::pf::{MapPatch, ParticleFilter, ParticleFilterConfig};
@@ -15,15 +15,17 @@ fn bench(c: &mut Criterion) {
     let yaw = track.centreline().heading_at(20.0);
     let observed = map.local_slice(&spec, [p[0], p[1], yaw]);
     let config = ParticleFilterConfig::default();
-    let window = config.window.resolve(spec).unwrap();
-    let mut pf = ParticleFilter::new(
+    let window = stack::pf::ImageWindow { rows: 35, cols: 25 }
+        .resolve(spec)
+        .unwrap();
+    let mut crop = ParticleFilter::new(
         config.clone(),
         MapPatch::new(&map, spec).with_window(window),
         &track,
         [p[0], p[1], yaw, 6.0],
         1,
     );
-    let mut full = ParticleFilter::new(
+    let mut pf = ParticleFilter::new(
         config,
         MapPatch::new(&map, spec),
         &track,
@@ -47,10 +49,10 @@ fn bench(c: &mut Criterion) {
             pf.update_wheels(&wheels);
         })
     });
-    g.bench_function("measurement_update_all_pixels", |b| {
+    g.bench_function("measurement_update_35x25_crop", |b| {
         b.iter(|| {
-            full.update_image(black_box(&observed));
-            full.update_wheels(&wheels);
+            crop.update_image(black_box(&observed));
+            crop.update_wheels(&wheels);
         })
     });
     g.bench_function("propagation", |b| {

@@ -5,11 +5,11 @@ scenarios:
   gtarf-6ms-pf-oracle:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.22625
-    lap_time_sd_s: 0.3729988270759062
+    lap_time_mean_s: 31.41375
+    lap_time_sd_s: 0.09015611460128571
     crashed_runs: 0
     crash_rate: 0.0
-    position_error_mean_m: 0.11454595153208182
+    position_error_mean_m: 0.09980143529099975
   gtarf-6ms-truth:
     runs: 2
     laps: 2
@@ -21,11 +21,11 @@ scenarios:
   gtarf-blackout:
     runs: 1
     laps: 1
-    lap_time_mean_s: 31.214999999999996
+    lap_time_mean_s: 31.557499999999997
     lap_time_sd_s: 0.0
     crashed_runs: 0
     crash_rate: 0.0
-    position_error_mean_m: 0.13106040378391226
+    position_error_mean_m: 0.10833229078683781
   gtarf-cw-6ms-truth:
     runs: 1
     laps: 1
@@ -37,11 +37,11 @@ scenarios:
   gtarf-kidnap-estimate:
     runs: 1
     laps: 1
-    lap_time_mean_s: 31.07
+    lap_time_mean_s: 31.464999999999996
     lap_time_sd_s: 0.0
     crashed_runs: 0
     crash_rate: 0.0
-    position_error_mean_m: 0.1223297340525942
+    position_error_mean_m: 0.16483308015776535
   oval-6ms-truth:
     runs: 3
     laps: 6

@@ -7,7 +7,3 @@ grid:
 seeds: 5
 overrides:
   laps: 1
-  # The filter compares the whole 40 x 56 map here (the figures in docs/sweeps/particles were
-  # measured so); the default is the paper's 35 x 25 crop nearest the car.
-  estimation.particle_filter.window.rows: 56
-  estimation.particle_filter.window.cols: 40

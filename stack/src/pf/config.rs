@@ -37,22 +37,25 @@ impl Default for InitSpec {
 }
 
 /// The part of the local map the image likelihood compares: the rows nearest the car and the
-/// columns about its centre line. The paper's GPU code compares a 35 x 25 crop of the 40 x 56
-/// network output; the far rows and the outer columns are where a network is least sure of
-/// itself, and a bias there shifts the whole estimate along the track (all 56 x 40 pixels
-/// against the 35 x 25 crop: 0.78 against 0.42 m of mean position error with ED-R-S on gtarf).
+/// columns about its centre line. By default every pixel; the paper's GPU code compared a
+/// 35 x 25 crop of the 40 x 56 output, which helps a network that errs in the far rows and the
+/// outer columns (a bias there shifts the estimate along the track) and costs look-ahead at
+/// speed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ImageWindow {
-    /// Rows compared, counted from the row nearest the car (56 for every row).
+    /// Rows compared, counted from the row nearest the car (56, every row, by default).
     pub rows: usize,
-    /// Columns compared, centred across the map (40 for every column).
+    /// Columns compared, centred across the map (40, every column, by default).
     pub cols: usize,
 }
 
 impl Default for ImageWindow {
     fn default() -> Self {
-        ImageWindow { rows: 35, cols: 25 }
+        ImageWindow {
+            rows: LocalMapSpec::SMALL.rows,
+            cols: LocalMapSpec::SMALL.cols,
+        }
     }
 }
 
