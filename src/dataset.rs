@@ -10,9 +10,10 @@
 //! - `scenario.yaml`: the scenario the run was driven from.
 //!
 //! A run ends at its first crash, and its frames end when the car comes to rest after driving
-//! (frames of a car pinned against a barrier are not driving data). A run's directory is written under a temporary name and renamed when complete; a
-//! later collection into the same directory keeps the complete runs whose scenario is unchanged,
-//! so `--runs` can grow a dataset.
+//! (frames of a car pinned against a barrier are not driving data). A run's directory is
+//! written under a temporary name and renamed when complete; a later collection into the same
+//! directory keeps the complete runs whose scenario is unchanged, so `--runs` can grow a
+//! dataset.
 
 use crate::report::write_atomic;
 use crate::runner::ClosedLoop;
@@ -100,7 +101,7 @@ fn split_of(k: usize) -> &'static str {
     }
 }
 
-/// Builds the scenario of run `k`.
+/// Builds the scenario of run `k`: the scenario, its text and the run's index entry.
 fn run_scenario(
     plan: &DatasetPlan,
     track: &Track,
@@ -137,24 +138,7 @@ fn run_scenario(
     );
     let name = format!("run{k:03}");
     let scenario = Scenario::from_yaml_str(&text, Path::new(&format!("{name}.yaml")))?;
-    Ok((
-        scenario,
-        text,
-        info_of(name, direction, speed, dither, seed, lighting, k),
-    ))
-}
-
-/// The index entry of run `k` (its frame count is filled in once it is written).
-fn info_of(
-    name: String,
-    direction: tracks::Direction,
-    speed: f64,
-    dither: f64,
-    seed: u64,
-    lighting: sim::camera::Lighting,
-    k: usize,
-) -> RunInfo {
-    RunInfo {
+    let info = RunInfo {
         name,
         frames: 0,
         direction,
@@ -163,7 +147,8 @@ fn info_of(
         seed,
         lighting,
         split: split_of(k).to_owned(),
-    }
+    };
+    Ok((scenario, text, info))
 }
 
 struct RunWriter {
