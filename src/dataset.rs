@@ -20,7 +20,8 @@ use crate::runner::ClosedLoop;
 use crate::scenario::Scenario;
 use crate::RallyError;
 use msgs::{derive_seed, SplitMix64};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+use stack::perception::{FRAME_HEIGHT, FRAME_WIDTH};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
@@ -42,7 +43,8 @@ pub struct DatasetPlan {
 }
 
 /// One run of the dataset.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RunInfo {
     /// Directory name.
     pub name: String,
@@ -63,7 +65,8 @@ pub struct RunInfo {
 }
 
 /// The dataset's index.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DatasetIndex {
     /// Format version.
     pub format: u32,
@@ -84,7 +87,8 @@ pub struct DatasetIndex {
 }
 
 /// A split by direction.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LeaveOut {
     /// Runs to train on.
     pub train: Vec<String>,
@@ -320,7 +324,7 @@ pub fn collect(
     let index = DatasetIndex {
         format: 1,
         track: track.name().to_owned(),
-        frame_shape: [128, 160, 3],
+        frame_shape: [FRAME_HEIGHT, FRAME_WIDTH, 3],
         cost_small_shape: [small.rows, small.cols],
         cost_large_shape: [large.rows, large.cols],
         frame_hz: 20.0 / plan.frames_every.max(1) as f64,

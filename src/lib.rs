@@ -9,6 +9,7 @@ pub mod dataset;
 pub mod error;
 pub mod faults;
 pub mod identify;
+pub mod jobs;
 pub mod perception;
 pub mod perception_eval;
 pub mod render;

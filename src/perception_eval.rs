@@ -2,11 +2,14 @@
 //! like its Table I), and a picture like its Fig. 3 (input, single-frame output, recurrent
 //! output, truth).
 
+use crate::dataset::DatasetIndex;
 use crate::RallyError;
 use image::{Rgb, RgbImage};
 use msgs::{CameraFrame, SimTime};
-use stack::perception::OnnxPerception;
+use stack::perception::{OnnxPerception, FRAME_HEIGHT, FRAME_WIDTH};
+use stack::pf::mean_abs_difference;
 use std::path::{Path, PathBuf};
+use tracks::LocalMapSpec;
 
 /// One run of a dataset, read whole.
 pub struct DatasetRun {
@@ -20,26 +23,32 @@ pub struct DatasetRun {
     pub maps: Vec<Vec<f32>>,
 }
 
-/// The small map's shape (rows, cols) of the datasets `rally dataset` writes.
-pub const MAP_SHAPE: (usize, usize) = (56, 40);
-
-/// Reads the runs of a dataset directory.
+/// Reads the runs of a dataset directory (its `index.json`, as `rally dataset` writes it).
 pub fn read_dataset(dir: &Path) -> Result<Vec<DatasetRun>, RallyError> {
     let index_path = dir.join("index.json");
     let text = std::fs::read(&index_path).map_err(|e| RallyError::io(&index_path, e))?;
-    let index: serde_json::Value =
-        serde_json::from_slice(&text).map_err(|e| RallyError::Output {
-            path: index_path.clone(),
-            message: format!("not a dataset index: {e}"),
-        })?;
-    let runs = index["runs"].as_array().cloned().unwrap_or_default();
-    let (h, w) = (128usize, 160usize);
-    let (mr, mc) = MAP_SHAPE;
+    let index: DatasetIndex = serde_json::from_slice(&text).map_err(|e| RallyError::Output {
+        path: index_path.clone(),
+        message: format!("not a dataset index: {e}"),
+    })?;
+    let small = LocalMapSpec::SMALL;
+    let [h, w, channels] = index.frame_shape;
+    if [h, w, channels] != [FRAME_HEIGHT, FRAME_WIDTH, 3]
+        || index.cost_small_shape != [small.rows, small.cols]
+    {
+        return Err(RallyError::Output {
+            path: index_path,
+            message: format!(
+                "frames {:?} and small maps {:?}; the networks take [{FRAME_HEIGHT}, {FRAME_WIDTH}, 3] and give [{}, {}]",
+                index.frame_shape, index.cost_small_shape, small.rows, small.cols
+            ),
+        });
+    }
+    let map_len = small.rows * small.cols;
     let mut out = Vec::new();
-    for r in runs {
-        let name = r["name"].as_str().unwrap_or_default().to_owned();
-        let n = r["frames"].as_u64().unwrap_or(0) as usize;
-        let d = dir.join(&name);
+    for r in index.runs {
+        let n = r.frames;
+        let d = dir.join(&r.name);
         let read = |f: &str, size: usize| -> Result<Vec<u8>, RallyError> {
             let p = d.join(f);
             let b = std::fs::read(&p).map_err(|e| RallyError::io(&p, e))?;
@@ -52,10 +61,10 @@ pub fn read_dataset(dir: &Path) -> Result<Vec<DatasetRun>, RallyError> {
             Ok(b)
         };
         let fb = read("frames.u8", h * w * 3)?;
-        let mb = read("cost_small.u8", mr * mc)?;
+        let mb = read("cost_small.u8", map_len)?;
         out.push(DatasetRun {
-            name,
-            split: r["split"].as_str().unwrap_or_default().to_owned(),
+            name: r.name,
+            split: r.split,
             frames: fb
                 .chunks_exact(h * w * 3)
                 .enumerate()
@@ -67,7 +76,7 @@ pub fn read_dataset(dir: &Path) -> Result<Vec<DatasetRun>, RallyError> {
                 })
                 .collect(),
             maps: mb
-                .chunks_exact(mr * mc)
+                .chunks_exact(map_len)
                 .map(|c| c.iter().map(|&v| v as f32 / 255.0).collect())
                 .collect(),
         });
@@ -77,8 +86,8 @@ pub fn read_dataset(dir: &Path) -> Result<Vec<DatasetRun>, RallyError> {
 
 /// Loads a network for the small map of the datasets.
 pub fn load_model(path: &Path) -> Result<OnnxPerception, RallyError> {
-    let (rows, cols) = MAP_SHAPE;
-    OnnxPerception::load(path, rows, cols).map_err(|error| RallyError::Perception {
+    let small = LocalMapSpec::SMALL;
+    OnnxPerception::load(path, small.rows, small.cols).map_err(|error| RallyError::Perception {
         path: path.to_owned(),
         error,
     })
@@ -131,8 +140,7 @@ pub fn accuracy(
                 path: PathBuf::from(&r.name),
                 error,
             })?;
-            let mae = y.iter().zip(truth).map(|(a, b)| (a - b).abs()).sum::<f32>() / y.len() as f32;
-            scores.push(100.0 * (1.0 - mae as f64));
+            scores.push(100.0 * (1.0 - mean_abs_difference(&y, truth) as f64));
         }
     }
     Ok((!scores.is_empty()).then(|| scores.iter().sum::<f64>() / scores.len() as f64))
@@ -147,7 +155,7 @@ pub fn figure(
     single: &mut OnnxPerception,
     recurrent: &mut OnnxPerception,
 ) -> Result<RgbImage, RallyError> {
-    let (mr, mc) = MAP_SHAPE;
+    let (mr, mc) = (LocalMapSpec::SMALL.rows, LocalMapSpec::SMALL.cols);
     let scale = 128 / mr as u32 + 1; // map pixels drawn as squares of this side
     let (mw, mh) = (mc as u32 * scale, mr as u32 * scale);
     let cell_w = [160, mw, mw, mw];

@@ -228,13 +228,7 @@ impl ClosedLoop {
             )),
             EstimationMode::ParticleFilter => {
                 let spec = LocalMapSpec::SMALL;
-                // The window was checked against this layout when the scenario loaded.
-                let window = e
-                    .particle_filter
-                    .window
-                    .resolve(spec)
-                    .expect("window checked at load");
-                let patch = MapPatch::new(&global_map, spec).with_window(window);
+                let patch = MapPatch::new(&global_map, spec).with_window(scenario.pf_window);
                 let filter = ParticleFilter::new(
                     e.particle_filter.clone(),
                     patch,
@@ -475,7 +469,9 @@ impl ClosedLoop {
                     // A network sees each camera frame once.
                     let image = if network { latest_frame.take() } else { None };
                     timer
-                        .time(Stage::Perceive, || fe.perceive(&truth, image.as_ref()))
+                        .time(Stage::Perceive, || {
+                            fe.perception.perceive(&truth, image.as_ref())
+                        })
                         .map_err(|error| RallyError::Perception {
                             path: self.scenario.path.clone(),
                             error,

@@ -65,15 +65,6 @@ impl FilterEstimator {
         }
     }
 
-    /// A camera frame at the true pose through the perception source (None: dropped).
-    pub fn perceive(
-        &mut self,
-        truth: &TrueState,
-        frame: Option<&msgs::CameraFrame>,
-    ) -> Result<Option<Vec<f32>>, stack::perception::PerceptionError> {
-        self.perception.perceive(truth, frame)
-    }
-
     /// A measurement update: the perceived local map and the latest wheel speeds.
     pub fn on_map(&mut self, map: &[f32]) {
         self.filter.update_image(map);

@@ -33,6 +33,8 @@ pub struct Scenario {
     pub faults: Vec<crate::faults::Fault>,
     /// The perception network's file, for `onnx` perception.
     pub perception_model: Option<PathBuf>,
+    /// The pixels of the local map the particle filter compares, resolved from its `window`.
+    pub pf_window: stack::pf::WindowBounds,
 }
 
 impl Scenario {
@@ -147,9 +149,10 @@ impl Scenario {
             pf.wheel_sigma as f64,
         )?;
         positive("estimation.particle_filter.lambda", pf.lambda as f64)?;
-        if let Err(message) = pf.window.resolve(tracks::LocalMapSpec::SMALL) {
-            return Err(invalid("estimation.particle_filter.window", message));
-        }
+        let pf_window = pf
+            .window
+            .resolve(tracks::LocalMapSpec::SMALL)
+            .map_err(|message| invalid("estimation.particle_filter.window", message))?;
         let o = &e.perception.oracle;
         not_negative(
             "estimation.perception.oracle.pixel_noise",
@@ -328,6 +331,7 @@ impl Scenario {
         }
         Ok(Scenario {
             perception_model,
+            pf_window,
             faults,
             file,
             path: path.to_owned(),

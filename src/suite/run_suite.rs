@@ -54,13 +54,7 @@ pub fn run_suite(
             .map(|s| s.file.seeds.unwrap_or(1) as usize)
             .sum(),
     );
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| RallyError::Output {
-            path: out.to_owned(),
-            message: e.to_string(),
-        })?;
+    let pool = crate::jobs::pool(jobs, out)?;
     let reports: Vec<ScenarioReport> = pool.install(|| {
         scenarios
             .par_iter()

@@ -59,13 +59,7 @@ pub fn run_sweep(
         skipped: mine.len() - todo.len(),
         ran: todo.len(),
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| RallyError::Output {
-            path: dir.to_owned(),
-            message: e.to_string(),
-        })?;
+    let pool = crate::jobs::pool(jobs, dir)?;
     pool.install(|| {
         todo.par_iter().with_max_len(1).try_for_each(|point| {
             let record = run_one(sweep, point)?;
