@@ -43,12 +43,22 @@ fn bench(c: &mut Criterion) {
     let sampler = GaussianSampler {
         steering_std: cfg.steering_std,
         throttle_std: cfg.throttle_std,
+        correlation: 0.0,
     };
     let mut mppi = Mppi::new(cfg.clone(), model(), cost.clone(), sampler.clone(), 1).unwrap();
     let mut g = c.benchmark_group("mppi");
     g.sample_size(20);
     g.bench_function("iteration_1920x100", |b| {
         b.iter(|| black_box(mppi.compute(&x0)))
+    });
+    // The race scenarios' smooth exploration (0.1 s correlation time).
+    let smooth = GaussianSampler {
+        correlation: (-cfg.dt / 0.1f32).exp(),
+        ..sampler.clone()
+    };
+    let mut smooth_mppi = Mppi::new(cfg.clone(), model(), cost.clone(), smooth, 1).unwrap();
+    g.bench_function("iteration_1920x100_correlated_noise", |b| {
+        b.iter(|| black_box(smooth_mppi.compute(&x0)))
     });
     g.bench_function("noise_1920x100", |b| {
         let mut buf = vec![0.0f32; 200];

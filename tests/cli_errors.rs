@@ -131,3 +131,18 @@ fn a_comparison_window_larger_than_the_local_map() {
         "{err}"
     );
 }
+
+#[test]
+fn a_negative_noise_correlation_time() {
+    let (code, err) = run_text(
+        "correlation",
+        &format!("{BASE}controller:\n  mppi:\n    noise_correlation_s: -0.1\n"),
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("controller.mppi.noise_correlation_s")
+            && err.contains("must not be negative")
+            && err.contains(":6:"),
+        "{err}"
+    );
+}

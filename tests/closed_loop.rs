@@ -56,8 +56,8 @@ fn a_run_that_cannot_finish_times_out_and_fails() {
 
 /// Everything of a run that must not depend on the machine: the summary without `compute`,
 /// and the trace.
-fn deterministic_bytes(threads: usize) -> (String, Vec<u8>) {
-    let s = scenario("duration_s: 6\n");
+fn deterministic_bytes(threads: usize, extra: &str) -> (String, Vec<u8>) {
+    let s = scenario(&format!("duration_s: 6\n{extra}"));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -74,9 +74,23 @@ fn deterministic_bytes(threads: usize) -> (String, Vec<u8>) {
 
 #[test]
 fn results_are_byte_identical_for_one_and_two_threads() {
-    let (a_json, a_trace) = deterministic_bytes(1);
-    let (b_json, b_trace) = deterministic_bytes(2);
+    let (a_json, a_trace) = deterministic_bytes(1, "");
+    let (b_json, b_trace) = deterministic_bytes(2, "");
     assert!(a_trace.len() > 1000);
     assert_eq!(a_json, b_json);
     assert!(a_trace == b_trace, "traces differ between 1 and 2 threads");
+}
+
+#[test]
+fn correlated_exploration_is_byte_identical_for_one_and_two_threads_and_takes_effect() {
+    let smooth = "controller: { mppi: { noise_correlation_s: 0.1 } }\n";
+    let (a_json, a_trace) = deterministic_bytes(1, smooth);
+    let (b_json, b_trace) = deterministic_bytes(2, smooth);
+    assert_eq!(a_json, b_json);
+    assert!(a_trace == b_trace, "traces differ between 1 and 2 threads");
+    let (_, white_trace) = deterministic_bytes(2, "");
+    assert!(
+        a_trace != white_trace,
+        "correlated noise drove exactly as white noise"
+    );
 }

@@ -53,8 +53,8 @@ scenarios:
   oval-race-truth:
     runs: 2
     laps: 4
-    lap_time_mean_s: 10.796875
-    lap_time_sd_s: 0.3779295293658142
+    lap_time_mean_s: 11.08
+    lap_time_sd_s: 0.17158574144335575
     crashed_runs: 0
     crash_rate: 0.0
     position_error_mean_m: 0.0

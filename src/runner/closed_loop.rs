@@ -206,6 +206,11 @@ impl ClosedLoop {
         let sampler = GaussianSampler {
             steering_std: cfg.steering_std,
             throttle_std: cfg.throttle_std,
+            correlation: if cfg.noise_correlation_s > 0.0 {
+                (-cfg.dt / cfg.noise_correlation_s).exp()
+            } else {
+                0.0
+            },
         };
         let mppi = Mppi::new(
             cfg,

@@ -108,6 +108,10 @@ impl Scenario {
             "controller.steering_dither",
             file.controller.steering_dither,
         )?;
+        not_negative(
+            "controller.mppi.noise_correlation_s",
+            file.controller.mppi.noise_correlation_s as f64,
+        )?;
         positive("estimation.rate_hz", file.estimation.rate_hz)?;
         not_negative("estimation.latency_ms", file.estimation.latency_ms)?;
         not_negative(

@@ -40,6 +40,10 @@ pub struct MppiConfig {
     /// (0 keeps gamma fixed, exactly as the paper). Without it one sample's noise becomes the
     /// command whenever the costs spread widely, as they do in race mode.
     pub min_effective_fraction: f32,
+    /// Time constant of the exploration noise, s: each rollout's noise is a first-order
+    /// (Ornstein-Uhlenbeck) process with this correlation time and the stds above, so samples
+    /// are smooth alternatives rather than step-to-step jitter (0: white noise, as the paper).
+    pub noise_correlation_s: f32,
 }
 
 impl Default for MppiConfig {
@@ -55,6 +59,7 @@ impl Default for MppiConfig {
             throttle_limits: [-0.99, 0.65],
             iterations: 1,
             min_effective_fraction: 0.01,
+            noise_correlation_s: 0.0,
         }
     }
 }
@@ -136,6 +141,15 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
             if !(l[0] < l[1] && l[0] >= -1.0 && l[1] <= 1.0) {
                 return bad(field, format!("need -1 <= min < max <= 1, got {l:?}"));
             }
+        }
+        if !(config.noise_correlation_s >= 0.0 && config.noise_correlation_s.is_finite()) {
+            return bad(
+                "noise_correlation_s",
+                format!(
+                    "must be 0 or more seconds, got {}",
+                    config.noise_correlation_s
+                ),
+            );
         }
         if !(0.0..=0.5).contains(&config.min_effective_fraction) {
             return bad(

@@ -7,13 +7,18 @@ pub trait Sampler: Sync {
     fn fill(&self, seed: u64, iteration: u64, rollout: usize, out: &mut [f32]);
 }
 
-/// Independent Gaussian noise per step and channel.
+/// Gaussian exploration noise per channel: independent per step (white, as AutoRally) or a
+/// stationary first-order process whose step-to-step correlation is `correlation`, so that a
+/// rollout explores a held manoeuvre (a committed turn-in, a throttle held open) rather than
+/// jitter the car's servo and tyres filter away.
 #[derive(Debug, Clone)]
 pub struct GaussianSampler {
     /// Standard deviation of the steering noise.
     pub steering_std: f32,
     /// Standard deviation of the throttle noise.
     pub throttle_std: f32,
+    /// Step-to-step correlation of the noise, exp(-dt / tau) (0: white).
+    pub correlation: f32,
 }
 
 impl Sampler for GaussianSampler {
@@ -25,9 +30,26 @@ impl Sampler for GaussianSampler {
                     .wrapping_add(7),
             );
         let mut g = SplitMix64::new(key);
+        if self.correlation == 0.0 {
+            for pair in out.chunks_exact_mut(2) {
+                pair[0] = irwin_hall_normal(g.next_u64()) * self.steering_std;
+                pair[1] = irwin_hall_normal(g.next_u64()) * self.throttle_std;
+            }
+            return;
+        }
+        // A stationary first-order process: each step keeps `a` of the last and adds fresh noise
+        // scaled so the spread stays the requested one.
+        let a = self.correlation;
+        let b = (1.0 - a * a).sqrt();
+        let (mut s, mut t) = (
+            irwin_hall_normal(g.next_u64()),
+            irwin_hall_normal(g.next_u64()),
+        );
         for pair in out.chunks_exact_mut(2) {
-            pair[0] = irwin_hall_normal(g.next_u64()) * self.steering_std;
-            pair[1] = irwin_hall_normal(g.next_u64()) * self.throttle_std;
+            pair[0] = s * self.steering_std;
+            pair[1] = t * self.throttle_std;
+            s = a * s + b * irwin_hall_normal(g.next_u64());
+            t = a * t + b * irwin_hall_normal(g.next_u64());
         }
     }
 }
@@ -52,6 +74,7 @@ mod tests {
         let s = GaussianSampler {
             steering_std: 0.3,
             throttle_std: 0.5,
+            correlation: 0.0,
         };
         let mut a = vec![0.0f32; 20000];
         s.fill(3, 4, 5, &mut a);
@@ -65,5 +88,54 @@ mod tests {
         assert!((var(thr).sqrt() - 0.5).abs() < 0.015);
         s.fill(3, 4, 6, &mut b);
         assert_ne!(a, b, "another rollout draws other numbers");
+    }
+
+    #[test]
+    fn correlated_noise_keeps_the_spread_and_has_the_asked_correlation() {
+        let s = GaussianSampler {
+            steering_std: 0.3,
+            throttle_std: 0.5,
+            correlation: 0.8,
+        };
+        // Many short rollouts, as MPPI draws them: the first step must already have the spread.
+        let (mut first, mut all, mut lag) = (Vec::new(), Vec::new(), Vec::new());
+        for rollout in 0..400 {
+            let mut a = vec![0.0f32; 200];
+            s.fill(3, 4, rollout, &mut a);
+            let steer: Vec<f64> = a.iter().step_by(2).map(|&x| x as f64 / 0.3).collect();
+            first.push(steer[0]);
+            lag.extend(steer.windows(2).map(|w| w[0] * w[1]));
+            all.extend(steer);
+        }
+        let mean_sq = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64;
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        assert!(
+            (mean_sq(&all).sqrt() - 1.0).abs() < 0.05,
+            "{}",
+            mean_sq(&all)
+        );
+        assert!(
+            (mean_sq(&first).sqrt() - 1.0).abs() < 0.1,
+            "{}",
+            mean_sq(&first)
+        );
+        assert!(
+            (mean(&lag) - 0.8).abs() < 0.05,
+            "lag-1 correlation {}",
+            mean(&lag)
+        );
+        let white = GaussianSampler {
+            correlation: 0.0,
+            ..s.clone()
+        };
+        let mut w = vec![0.0f32; 20000];
+        white.fill(3, 4, 5, &mut w);
+        let ws: Vec<f64> = w.iter().step_by(2).map(|&x| x as f64 / 0.3).collect();
+        let wl: Vec<f64> = ws.windows(2).map(|p| p[0] * p[1]).collect();
+        assert!(
+            mean(&wl).abs() < 0.05,
+            "white noise correlated {}",
+            mean(&wl)
+        );
     }
 }
