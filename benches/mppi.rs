@@ -40,11 +40,7 @@ fn bench(c: &mut Criterion) {
         SpeedObjective::Target(6.0),
         cfg.horizon,
     );
-    let sampler = GaussianSampler {
-        steering_std: cfg.steering_std,
-        throttle_std: cfg.throttle_std,
-        correlation: 0.0,
-    };
+    let sampler = GaussianSampler::for_config(&cfg);
     let mut mppi = Mppi::new(cfg.clone(), model(), cost.clone(), sampler.clone(), 1).unwrap();
     let mut g = c.benchmark_group("mppi");
     g.sample_size(20);
@@ -52,11 +48,12 @@ fn bench(c: &mut Criterion) {
         b.iter(|| black_box(mppi.compute(&x0)))
     });
     // The race scenarios' smooth exploration (0.1 s correlation time).
-    let smooth = GaussianSampler {
-        correlation: (-cfg.dt / 0.1f32).exp(),
-        ..sampler.clone()
+    let smooth_cfg = MppiConfig {
+        noise_correlation_s: 0.1,
+        ..cfg.clone()
     };
-    let mut smooth_mppi = Mppi::new(cfg.clone(), model(), cost.clone(), smooth, 1).unwrap();
+    let smooth = GaussianSampler::for_config(&smooth_cfg);
+    let mut smooth_mppi = Mppi::new(smooth_cfg, model(), cost.clone(), smooth, 1).unwrap();
     g.bench_function("iteration_1920x100_correlated_noise", |b| {
         b.iter(|| black_box(smooth_mppi.compute(&x0)))
     });

@@ -203,15 +203,7 @@ impl ClosedLoop {
             scenario.objective,
             cfg.horizon,
         );
-        let sampler = GaussianSampler {
-            steering_std: cfg.steering_std,
-            throttle_std: cfg.throttle_std,
-            correlation: if cfg.noise_correlation_s > 0.0 {
-                (-cfg.dt / cfg.noise_correlation_s).exp()
-            } else {
-                0.0
-            },
-        };
+        let sampler = GaussianSampler::for_config(&cfg);
         let mppi = Mppi::new(
             cfg,
             SingleTrack::new(scenario.model.clone()),

@@ -21,6 +21,22 @@ pub struct GaussianSampler {
     pub correlation: f32,
 }
 
+impl GaussianSampler {
+    /// The sampler a controller's settings ask for: their stds, and the step-to-step
+    /// correlation exp(-dt / tau) of their noise correlation time tau (white when tau is 0).
+    pub fn for_config(config: &crate::MppiConfig) -> Self {
+        GaussianSampler {
+            steering_std: config.steering_std,
+            throttle_std: config.throttle_std,
+            correlation: if config.noise_correlation_s > 0.0 {
+                (-config.dt / config.noise_correlation_s).exp()
+            } else {
+                0.0
+            },
+        }
+    }
+}
+
 impl Sampler for GaussianSampler {
     fn fill(&self, seed: u64, iteration: u64, rollout: usize, out: &mut [f32]) {
         let key = SplitMix64::mix(seed ^ SplitMix64::mix(iteration.wrapping_add(1)))
