@@ -5,6 +5,9 @@ use crate::RallyError;
 use msgs::{derive_seed, Control, Pose2, SplitMix64};
 use serde::{Deserialize, Serialize};
 use sim::{SimConfig, Simulator, VehicleParams};
+use stack::cornering_limit::{
+    model_cornering_limit, ramp_command, LimitTracker, TEST_DT, TEST_RADIUS_M, TEST_SECONDS,
+};
 use stack::identify::{identify, Identified, Sample};
 use stack::SingleTrackParams;
 use std::path::Path;
@@ -37,6 +40,23 @@ pub struct IdentificationRecord {
     pub rms_before: f32,
     /// The same for the identified parameters.
     pub rms_after: f32,
+    /// The steady-state cornering test on the car and on the identified model (absent in files
+    /// written before it was recorded).
+    #[serde(default)]
+    pub cornering_limit: Option<CorneringLimitRecord>,
+}
+
+/// The largest lateral acceleration held on the steady-state cornering test
+/// ([`stack::cornering_limit`]), by the simulated car and by the identified model.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CorneringLimitRecord {
+    /// Radius of the test circle, m.
+    pub radius_m: f32,
+    /// The simulated car, g.
+    pub car_g: f32,
+    /// The identified model, g.
+    pub model_g: f32,
 }
 
 impl ModelFile {
@@ -236,4 +256,71 @@ pub fn run_identification(
         IDENTIFICATION_HORIZON,
         max_evals,
     ))
+}
+
+/// Runs the steady-state cornering test on the simulated `vehicle` (a flat circle of
+/// [`TEST_RADIUS_M`]) and on the identified model `params`.
+pub fn cornering_limits(
+    vehicle: &VehicleParams,
+    params: &SingleTrackParams,
+    seed: u64,
+) -> Result<CorneringLimitRecord, RallyError> {
+    let radius = TEST_RADIUS_M as f64;
+    let pad = CircleSpec {
+        radius,
+        width: 14.0,
+        points: 40,
+        barrier_offset: 0.5,
+    };
+    let file = TrackFile::circle("cornering-pad", "flat circle for the cornering test", pad);
+    let track = Arc::new(
+        Track::from_file(file, Path::new("cornering pad (built in)"), "")
+            .expect("the built-in cornering pad is valid"),
+    );
+    let start = Pose2 {
+        x: radius,
+        y: 0.0,
+        yaw: std::f64::consts::FRAC_PI_2,
+    };
+    let mut sim = Simulator::new(track, vehicle.clone(), SimConfig::default(), start, seed)
+        .map_err(|error| RallyError::Sim {
+            path: "identify".into(),
+            error,
+        })?;
+    let per_step = (sim.dt().recip() * TEST_DT as f64).round() as usize;
+    let wheelbase = vehicle.chassis.wheelbase as f32;
+    let max_steer = (vehicle.steering.max_angle_deg as f32).to_radians();
+    let mut tracker = LimitTracker::default();
+    for k in 0..(TEST_SECONDS / TEST_DT) as usize {
+        let s = sim.true_state().state;
+        let pose = [s.pose.x as f32, s.pose.y as f32, s.pose.yaw as f32];
+        if !tracker.update(
+            pose[0].hypot(pose[1]),
+            TEST_RADIUS_M,
+            s.vx as f32,
+            s.yaw_rate as f32,
+        ) {
+            break;
+        }
+        let u = ramp_command(
+            k as f32 * TEST_DT,
+            pose,
+            s.vx as f32,
+            TEST_RADIUS_M,
+            wheelbase,
+            max_steer,
+        );
+        let control = Control {
+            steering: u.steering as f64,
+            throttle: u.throttle as f64,
+        };
+        for _ in 0..per_step {
+            sim.step(control);
+        }
+    }
+    Ok(CorneringLimitRecord {
+        radius_m: TEST_RADIUS_M,
+        car_g: tracker.best_g(),
+        model_g: model_cornering_limit(params, TEST_RADIUS_M),
+    })
 }

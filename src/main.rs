@@ -579,6 +579,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             };
             eprintln!("collecting {seconds} s of driving on the skid pad and fitting the single-track model...");
             let found = run_identification(&plan, evals)?;
+            let cornering = rally::identify::cornering_limits(&plan.vehicle, &found.params, seed)?;
             let file = ModelFile {
                 params: found.params,
                 identification: Some(IdentificationRecord {
@@ -592,6 +593,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                     samples: found.samples,
                     rms_before: found.rms_before,
                     rms_after: found.rms_after,
+                    cornering_limit: Some(cornering),
                 }),
             };
             let text = format!("# Planning model identified from simulator data; regenerate with the command below.\n{}", serde_yaml::to_string(&file)?);
@@ -606,6 +608,10 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 found.rms_after,
                 found.samples,
                 out.display()
+            );
+            println!(
+                "steady-state cornering limit on a {} m circle: car {:.3} g, model {:.3} g",
+                cornering.radius_m, cornering.car_g, cornering.model_g
             );
             Ok(ExitCode::SUCCESS)
         }

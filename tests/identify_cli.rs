@@ -22,7 +22,7 @@ fn a_vehicle_file_changes_the_identified_model() {
     let heavy = dir.join("heavy.yaml");
     std::fs::write(&heavy, "chassis: { mass: 30.0 }\n").unwrap();
     let (out_default, out_heavy) = (dir.join("default.yaml"), dir.join("heavy-model.yaml"));
-    let (code, _, err) = identify(&[
+    let (code, out, err) = identify(&[
         "--seconds",
         "20",
         "--evals",
@@ -31,6 +31,15 @@ fn a_vehicle_file_changes_the_identified_model() {
         out_default.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
+    // The steady-state cornering test runs on the car and on the model, and is recorded.
+    assert!(out.contains("steady-state cornering limit"), "{out}");
+    let record: serde_yaml::Value =
+        serde_yaml::from_str(&std::fs::read_to_string(&out_default).unwrap()).unwrap();
+    let limit = &record["identification"]["cornering_limit"];
+    let car = limit["car_g"].as_f64().unwrap();
+    let model = limit["model_g"].as_f64().unwrap();
+    assert!((0.5..0.9).contains(&car), "car {car} g");
+    assert!((0.3..1.0).contains(&model), "model {model} g");
     let (code, _, err) = identify(&[
         "--seconds",
         "20",

@@ -23,3 +23,7 @@ identification:
   samples: 12000
   rms_before: 0.52049536
   rms_after: 0.27625865
+  cornering_limit:
+    radius_m: 10.0
+    car_g: 0.8239418
+    model_g: 0.67512983

@@ -7,6 +7,7 @@
 //! never on the simulator.
 #![deny(missing_docs)]
 
+pub mod cornering_limit;
 pub mod cost;
 pub mod dynamics;
 mod fastmath;

@@ -1,0 +1,137 @@
+//! The steady-state cornering test (the constant-radius method of SAE J266): drive a circle with
+//! a speed target that rises past what the car can hold, and record the largest lateral
+//! acceleration it held on the circle. Run on the simulated car and on a planning model, it tells
+//! how far the model's grip limit is from the car's, which the fit's short-horizon prediction
+//! error alone does not show.
+
+use crate::{Dynamics, ModelControl, ModelState, SingleTrack, SingleTrackParams};
+
+/// Radius of the test circle, m (tight enough to reach the limit at moderate speed).
+pub const TEST_RADIUS_M: f32 = 10.0;
+/// Distance from the circle within which the car still counts as holding it, m.
+pub const HOLD_M: f32 = 1.0;
+/// Distance from the circle at which the test ends, m.
+pub const GIVE_UP_M: f32 = 5.0;
+/// Length of the test, s (the target reaches 15 m/s).
+pub const TEST_SECONDS: f32 = 120.0;
+/// Step of the test, s.
+pub const TEST_DT: f32 = 0.02;
+const G: f32 = 9.81;
+
+/// The command of the test at time `t` (s) for a car at (`x`, `y`, `yaw`) with forward speed
+/// `vx`: pure pursuit on a counter-clockwise circle of `radius` about the origin, and a speed
+/// loop on a target rising 0.1 m/s per second from 3 m/s. `wheelbase` (m) and `max_steer` (the
+/// steering angle at a command of 1, rad) are the car's.
+pub fn ramp_command(
+    t: f32,
+    pose: [f32; 3],
+    vx: f32,
+    radius: f32,
+    wheelbase: f32,
+    max_steer: f32,
+) -> ModelControl {
+    let [x, y, yaw] = pose;
+    let target = 3.0 + 0.1 * t;
+    // Aim at the point on the circle 2 m (plus 0.2 s of travel) ahead of the car's own angle.
+    let ang = y.atan2(x) + (2.0 + vx.max(0.0) * 0.2) / radius;
+    let (dx, dy) = (radius * ang.cos() - x, radius * ang.sin() - y);
+    let local_y = -yaw.sin() * dx + yaw.cos() * dy;
+    let curvature = 2.0 * local_y / (dx * dx + dy * dy).max(1.0);
+    ModelControl {
+        steering: ((curvature * wheelbase).atan() / max_steer).clamp(-1.0, 1.0),
+        throttle: (0.3 * (target - vx) + 0.15).clamp(-0.6, 0.65),
+    }
+}
+
+/// Tracks the test: the largest lateral acceleration (g) seen while within [`HOLD_M`] of the
+/// circle, and whether the car has left it for good.
+#[derive(Debug, Clone, Default)]
+pub struct LimitTracker {
+    best_g: f32,
+    gone: bool,
+}
+
+impl LimitTracker {
+    /// Feeds one sample: the distance of the car from the circle's centre, its forward speed and
+    /// yaw rate. Returns false once the car has left the circle (the test is over).
+    pub fn update(
+        &mut self,
+        distance_from_centre: f32,
+        radius: f32,
+        vx: f32,
+        yaw_rate: f32,
+    ) -> bool {
+        let off = (radius - distance_from_centre).abs();
+        // A non-finite distance or speed (a model that diverged) also ends the test.
+        if off.is_nan() || off >= GIVE_UP_M || !vx.is_finite() {
+            self.gone = true;
+        } else if off < HOLD_M {
+            self.best_g = self.best_g.max(vx * yaw_rate / G);
+        }
+        !self.gone
+    }
+
+    /// The largest lateral acceleration held, g.
+    pub fn best_g(&self) -> f32 {
+        self.best_g
+    }
+}
+
+/// The planning model's result on the test: the largest lateral acceleration (g) it holds on a
+/// circle of `radius`.
+pub fn model_cornering_limit(params: &SingleTrackParams, radius: f32) -> f32 {
+    let model = SingleTrack::new(params.clone());
+    let mut s = ModelState {
+        x: radius,
+        yaw: std::f32::consts::FRAC_PI_2,
+        vx: 3.0,
+        ..Default::default()
+    };
+    let mut tracker = LimitTracker::default();
+    for k in 0..(TEST_SECONDS / TEST_DT) as usize {
+        let u = ramp_command(
+            k as f32 * TEST_DT,
+            [s.x, s.y, s.yaw],
+            s.vx,
+            radius,
+            params.lf + params.lr,
+            params.max_steer,
+        );
+        model.step(&mut s, u, TEST_DT);
+        if !tracker.update(s.x.hypot(s.y), radius, s.vx, s.yaw_rate) {
+            break;
+        }
+    }
+    tracker.best_g()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_model_limit_follows_its_friction_and_stays_below_it() {
+        let at = |mu: f32| {
+            let mut p = SingleTrackParams::nominal();
+            p.mu = mu;
+            model_cornering_limit(&p, TEST_RADIUS_M)
+        };
+        let (low, high) = (at(0.6), at(0.9));
+        // A car cannot corner harder than its friction; part of it goes to the drive force.
+        assert!(low > 0.45 && low < 0.6, "mu 0.6: {low} g");
+        assert!(high > 0.7 && high < 0.9, "mu 0.9: {high} g");
+        assert!(high > low * 1.3, "{low} -> {high}");
+    }
+
+    #[test]
+    fn leaving_the_circle_ends_the_test_and_keeps_the_best_held_value() {
+        let mut t = LimitTracker::default();
+        assert!(t.update(10.2, 10.0, 8.0, 0.8));
+        assert!(
+            t.update(11.5, 10.0, 9.0, 1.0),
+            "1.5 m wide: not held, not gone"
+        );
+        assert!(!t.update(16.0, 10.0, 9.0, 0.5));
+        assert!((t.best_g() - 6.4 / 9.81).abs() < 1e-6, "{}", t.best_g());
+    }
+}
