@@ -4,7 +4,9 @@
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use rally::identify::{run_identification, CollectionPlan, IdentificationRecord, ModelFile};
+use rally::identify::{
+    cornering_limits, run_identification, CollectionPlan, IdentificationRecord, ModelFile,
+};
 use rally::report::{draw_track, write_atomic, write_run, FrameWriter, Summary};
 use rally::runner::ClosedLoop;
 use rally::scenario::Scenario;
@@ -579,7 +581,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             };
             eprintln!("collecting {seconds} s of driving on the skid pad and fitting the single-track model...");
             let found = run_identification(&plan, evals)?;
-            let cornering = rally::identify::cornering_limits(&plan.vehicle, &found.params, seed)?;
+            let cornering = cornering_limits(&plan.vehicle, &found.params, seed)?;
             let file = ModelFile {
                 params: found.params,
                 identification: Some(IdentificationRecord {

@@ -25,5 +25,5 @@ identification:
   rms_after: 0.27625865
   cornering_limit:
     radius_m: 10.0
-    car_g: 0.8239418
-    model_g: 0.67512983
+    car_g: 0.822613
+    model_g: 0.6749849

@@ -12,15 +12,22 @@ pub const TEST_RADIUS_M: f32 = 10.0;
 pub const HOLD_M: f32 = 1.0;
 /// Distance from the circle at which the test ends, m.
 pub const GIVE_UP_M: f32 = 5.0;
+/// Speed target at the start of the test, m/s.
+pub const START_SPEED_MPS: f32 = 3.0;
+/// Rise of the speed target, m/s per second.
+pub const SPEED_RAMP_MPS2: f32 = 0.1;
 /// Length of the test, s (the target reaches 15 m/s).
 pub const TEST_SECONDS: f32 = 120.0;
+/// Span over which the lateral acceleration must be held, in steps of [`TEST_DT`] (1 s): the
+/// result is the best mean over this span, so a spike as the car lets go does not count.
+pub const HOLD_STEPS: usize = 50;
 /// Step of the test, s.
 pub const TEST_DT: f32 = 0.02;
 const G: f32 = 9.81;
 
 /// The command of the test at time `t` (s) for a car at (`x`, `y`, `yaw`) with forward speed
 /// `vx`: pure pursuit on a counter-clockwise circle of `radius` about the origin, and a speed
-/// loop on a target rising 0.1 m/s per second from 3 m/s. `wheelbase` (m) and `max_steer` (the
+/// loop on a target rising [`SPEED_RAMP_MPS2`] from [`START_SPEED_MPS`]. `wheelbase` (m) and `max_steer` (the
 /// steering angle at a command of 1, rad) are the car's.
 pub fn ramp_command(
     t: f32,
@@ -31,7 +38,7 @@ pub fn ramp_command(
     max_steer: f32,
 ) -> ModelControl {
     let [x, y, yaw] = pose;
-    let target = 3.0 + 0.1 * t;
+    let target = START_SPEED_MPS + SPEED_RAMP_MPS2 * t;
     // Aim at the point on the circle 2 m (plus 0.2 s of travel) ahead of the car's own angle.
     let ang = y.atan2(x) + (2.0 + vx.max(0.0) * 0.2) / radius;
     let (dx, dy) = (radius * ang.cos() - x, radius * ang.sin() - y);
@@ -43,10 +50,11 @@ pub fn ramp_command(
     }
 }
 
-/// Tracks the test: the largest lateral acceleration (g) seen while within [`HOLD_M`] of the
-/// circle, and whether the car has left it for good.
+/// Tracks the test: the best mean lateral acceleration (g) over [`HOLD_STEPS`] consecutive
+/// samples all within [`HOLD_M`] of the circle, and whether the car has left it for good.
 #[derive(Debug, Clone, Default)]
 pub struct LimitTracker {
+    recent: std::collections::VecDeque<f32>,
     best_g: f32,
     gone: bool,
 }
@@ -66,12 +74,22 @@ impl LimitTracker {
         if off.is_nan() || off >= GIVE_UP_M || !vx.is_finite() {
             self.gone = true;
         } else if off < HOLD_M {
-            self.best_g = self.best_g.max(vx * yaw_rate / G);
+            self.recent.push_back(vx * yaw_rate / G);
+            if self.recent.len() > HOLD_STEPS {
+                self.recent.pop_front();
+            }
+            if self.recent.len() == HOLD_STEPS {
+                let mean = self.recent.iter().sum::<f32>() / HOLD_STEPS as f32;
+                self.best_g = self.best_g.max(mean);
+            }
+        } else {
+            // Off the circle: the span must start again.
+            self.recent.clear();
         }
         !self.gone
     }
 
-    /// The largest lateral acceleration held, g.
+    /// The best lateral acceleration held over [`HOLD_STEPS`], g.
     pub fn best_g(&self) -> f32 {
         self.best_g
     }
@@ -89,6 +107,9 @@ pub fn model_cornering_limit(params: &SingleTrackParams, radius: f32) -> f32 {
     };
     let mut tracker = LimitTracker::default();
     for k in 0..(TEST_SECONDS / TEST_DT) as usize {
+        if !tracker.update(s.x.hypot(s.y), radius, s.vx, s.yaw_rate) {
+            break;
+        }
         let u = ramp_command(
             k as f32 * TEST_DT,
             [s.x, s.y, s.yaw],
@@ -98,9 +119,6 @@ pub fn model_cornering_limit(params: &SingleTrackParams, radius: f32) -> f32 {
             params.max_steer,
         );
         model.step(&mut s, u, TEST_DT);
-        if !tracker.update(s.x.hypot(s.y), radius, s.vx, s.yaw_rate) {
-            break;
-        }
     }
     tracker.best_g()
 }
@@ -124,14 +142,25 @@ mod tests {
     }
 
     #[test]
-    fn leaving_the_circle_ends_the_test_and_keeps_the_best_held_value() {
+    fn only_a_value_held_for_the_whole_span_counts_and_leaving_ends_the_test() {
         let mut t = LimitTracker::default();
-        assert!(t.update(10.2, 10.0, 8.0, 0.8));
-        assert!(
-            t.update(11.5, 10.0, 9.0, 1.0),
-            "1.5 m wide: not held, not gone"
-        );
+        for _ in 0..HOLD_STEPS {
+            assert!(t.update(10.2, 10.0, 8.0, 0.8));
+        }
+        // A spike shorter than the span, then a stretch off the line: neither counts alone.
+        for _ in 0..5 {
+            assert!(t.update(10.2, 10.0, 9.0, 1.5));
+        }
+        for _ in 0..HOLD_STEPS {
+            assert!(
+                t.update(11.5, 10.0, 9.0, 1.5),
+                "1.5 m off: not held, not gone"
+            );
+        }
         assert!(!t.update(16.0, 10.0, 9.0, 0.5));
-        assert!((t.best_g() - 6.4 / 9.81).abs() < 1e-6, "{}", t.best_g());
+        assert!(!t.update(10.0, 10.0, 9.0, 0.5), "the test stays over");
+        // The best 1 s mean: 45 samples at 6.4 m/s^2 and the 5 of the spike.
+        let best = (45.0 * 6.4 + 5.0 * 13.5) / 50.0 / 9.81;
+        assert!((t.best_g() - best).abs() < 1e-5, "{} vs {best}", t.best_g());
     }
 }

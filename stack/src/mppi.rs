@@ -43,6 +43,8 @@ pub struct MppiConfig {
     /// Time constant of the exploration noise, s: each rollout's noise is a first-order
     /// (Ornstein-Uhlenbeck) process with this correlation time and the stds above, so samples
     /// are smooth alternatives rather than step-to-step jitter (0: white noise, as the paper).
+    /// The controller itself does not read it: build its sampler with
+    /// [`crate::GaussianSampler::for_config`].
     pub noise_correlation_s: f32,
 }
 

@@ -17,7 +17,7 @@ pub struct GaussianSampler {
     pub steering_std: f32,
     /// Standard deviation of the throttle noise.
     pub throttle_std: f32,
-    /// Step-to-step correlation of the noise, exp(-dt / tau) (0: white).
+    /// Step-to-step correlation of the noise, exp(-dt / tau), in [0, 1) (0: white).
     pub correlation: f32,
 }
 
@@ -56,6 +56,7 @@ impl Sampler for GaussianSampler {
         // A stationary first-order process: each step keeps `a` of the last and adds fresh noise
         // scaled so the spread stays the requested one.
         let a = self.correlation;
+        debug_assert!((0.0..1.0).contains(&a), "correlation {a} outside [0, 1)");
         let b = (1.0 - a * a).sqrt();
         let (mut s, mut t) = (
             irwin_hall_normal(g.next_u64()),
@@ -115,13 +116,22 @@ mod tests {
         };
         // Many short rollouts, as MPPI draws them: the first step must already have the spread.
         let (mut first, mut all, mut lag) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut thr_all, mut thr_lag) = (Vec::new(), Vec::new());
         for rollout in 0..400 {
             let mut a = vec![0.0f32; 200];
             s.fill(3, 4, rollout, &mut a);
             let steer: Vec<f64> = a.iter().step_by(2).map(|&x| x as f64 / 0.3).collect();
+            let thr: Vec<f64> = a
+                .iter()
+                .skip(1)
+                .step_by(2)
+                .map(|&x| x as f64 / 0.5)
+                .collect();
             first.push(steer[0]);
             lag.extend(steer.windows(2).map(|w| w[0] * w[1]));
             all.extend(steer);
+            thr_lag.extend(thr.windows(2).map(|w| w[0] * w[1]));
+            thr_all.extend(thr);
         }
         let mean_sq = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64;
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
