@@ -115,16 +115,21 @@ pub struct CollectionPlan {
 
 /// A flat circular skid pad, wide enough to drive at the limit and slide.
 pub fn skid_pad() -> Arc<Track> {
+    flat_circle("skid-pad", 22.0)
+}
+
+/// A flat circular pad 14 m wide whose centreline has `radius`, with barriers 0.5 m beyond it.
+fn flat_circle(name: &str, radius: f64) -> Arc<Track> {
     let pad = CircleSpec {
-        radius: 22.0,
+        radius,
         width: 14.0,
         points: 40,
         barrier_offset: 0.5,
     };
-    let file = TrackFile::circle("skid-pad", "flat circular pad for identification", pad);
+    let file = TrackFile::circle(name, "flat circular pad (built in)", pad);
     Arc::new(
-        Track::from_file(file, Path::new("skid-pad (built in)"), "")
-            .expect("the built-in skid pad is valid"),
+        Track::from_file(file, Path::new(&format!("{name} (built in)")), "")
+            .expect("a built-in pad is valid"),
     )
 }
 
@@ -266,17 +271,7 @@ pub fn cornering_limits(
     seed: u64,
 ) -> Result<CorneringLimitRecord, RallyError> {
     let radius = TEST_RADIUS_M as f64;
-    let pad = CircleSpec {
-        radius,
-        width: 14.0,
-        points: 40,
-        barrier_offset: 0.5,
-    };
-    let file = TrackFile::circle("cornering-pad", "flat circle for the cornering test", pad);
-    let track = Arc::new(
-        Track::from_file(file, Path::new("cornering pad (built in)"), "")
-            .expect("the built-in cornering pad is valid"),
-    );
+    let track = flat_circle("cornering-pad", radius);
     let start = Pose2 {
         x: radius,
         y: 0.0,
