@@ -6,7 +6,7 @@ use msgs::{derive_seed, Control, Pose2, SplitMix64};
 use serde::{Deserialize, Serialize};
 use sim::{SimConfig, Simulator, VehicleParams};
 use stack::cornering_limit::{
-    model_cornering_limit, ramp_command, LimitTracker, TEST_DT, TEST_RADIUS_M, TEST_SECONDS,
+    model_cornering_limit, run_cornering_test, TestObservation, TEST_DT, TEST_RADIUS_M,
 };
 use stack::identify::{identify, Identified, Sample};
 use stack::SingleTrackParams;
@@ -283,39 +283,34 @@ pub fn cornering_limits(
             error,
         })?;
     let per_step = (sim.dt().recip() * TEST_DT as f64).round() as usize;
-    let wheelbase = vehicle.chassis.wheelbase as f32;
-    let max_steer = (vehicle.steering.max_angle_deg as f32).to_radians();
-    let mut tracker = LimitTracker::default();
-    for k in 0..(TEST_SECONDS / TEST_DT) as usize {
+    let observe = |sim: &Simulator| {
         let s = sim.true_state().state;
-        let pose = [s.pose.x as f32, s.pose.y as f32, s.pose.yaw as f32];
-        if !tracker.update(
-            pose[0].hypot(pose[1]),
-            TEST_RADIUS_M,
-            s.vx as f32,
-            s.yaw_rate as f32,
-        ) {
-            break;
+        TestObservation {
+            pose: [s.pose.x as f32, s.pose.y as f32, s.pose.yaw as f32],
+            vx: s.vx as f32,
+            yaw_rate: s.yaw_rate as f32,
         }
-        let u = ramp_command(
-            k as f32 * TEST_DT,
-            pose,
-            s.vx as f32,
-            TEST_RADIUS_M,
-            wheelbase,
-            max_steer,
-        );
-        let control = Control {
-            steering: u.steering as f64,
-            throttle: u.throttle as f64,
-        };
-        for _ in 0..per_step {
-            sim.step(control);
-        }
-    }
+    };
+    let start_seen = observe(&sim);
+    let car_g = run_cornering_test(
+        TEST_RADIUS_M,
+        vehicle.chassis.wheelbase as f32,
+        (vehicle.steering.max_angle_deg as f32).to_radians(),
+        start_seen,
+        |u| {
+            let control = Control {
+                steering: u.steering as f64,
+                throttle: u.throttle as f64,
+            };
+            for _ in 0..per_step {
+                sim.step(control);
+            }
+            observe(&sim)
+        },
+    );
     Ok(CorneringLimitRecord {
         radius_m: TEST_RADIUS_M,
-        car_g: tracker.best_g(),
+        car_g,
         model_g: model_cornering_limit(params, TEST_RADIUS_M),
     })
 }

@@ -108,10 +108,10 @@ impl Scenario {
             "controller.steering_dither",
             file.controller.steering_dither,
         )?;
-        not_negative(
-            "controller.mppi.noise_correlation_s",
-            file.controller.mppi.noise_correlation_s as f64,
-        )?;
+        // The controller's own range checks, reported where the file sets the field.
+        if let Err(stack::MppiError::Config { field, message }) = file.controller.mppi.validate() {
+            return Err(invalid(&format!("controller.mppi.{field}"), message));
+        }
         positive("estimation.rate_hz", file.estimation.rate_hz)?;
         not_negative("estimation.latency_ms", file.estimation.latency_ms)?;
         not_negative(

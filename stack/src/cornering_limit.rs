@@ -29,7 +29,7 @@ const G: f32 = 9.81;
 /// `vx`: pure pursuit on a counter-clockwise circle of `radius` about the origin, and a speed
 /// loop on a target rising [`SPEED_RAMP_MPS2`] from [`START_SPEED_MPS`]. `wheelbase` (m) and `max_steer` (the
 /// steering angle at a command of 1, rad) are the car's.
-pub fn ramp_command(
+fn ramp_command(
     t: f32,
     pose: [f32; 3],
     vx: f32,
@@ -53,7 +53,7 @@ pub fn ramp_command(
 /// Tracks the test: the best mean lateral acceleration (g) over [`HOLD_STEPS`] consecutive
 /// samples all within [`HOLD_M`] of the circle, and whether the car has left it for good.
 #[derive(Debug, Clone, Default)]
-pub struct LimitTracker {
+struct LimitTracker {
     recent: std::collections::VecDeque<f32>,
     best_g: f32,
     gone: bool,
@@ -62,7 +62,7 @@ pub struct LimitTracker {
 impl LimitTracker {
     /// Feeds one sample: the distance of the car from the circle's centre, its forward speed and
     /// yaw rate. Returns false once the car has left the circle (the test is over).
-    pub fn update(
+    fn update(
         &mut self,
         distance_from_centre: f32,
         radius: f32,
@@ -90,37 +90,79 @@ impl LimitTracker {
     }
 
     /// The best lateral acceleration held over [`HOLD_STEPS`], g.
-    pub fn best_g(&self) -> f32 {
+    fn best_g(&self) -> f32 {
         self.best_g
     }
 }
 
+/// What the test reads from the car after each step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TestObservation {
+    /// Map pose (x, y, yaw), m and rad; the circle is centred on the origin.
+    pub pose: [f32; 3],
+    /// Forward speed, m/s.
+    pub vx: f32,
+    /// Yaw rate, rad/s.
+    pub yaw_rate: f32,
+}
+
+/// Drives the test on any car: `start` is where it stands (on the circle of `radius`, facing
+/// counter-clockwise), `step` applies one command for [`TEST_DT`] and returns what follows.
+/// The car and the planning model go through this same loop, so their results compare.
+/// Returns the best lateral acceleration held, g.
+pub fn run_cornering_test(
+    radius: f32,
+    wheelbase: f32,
+    max_steer: f32,
+    start: TestObservation,
+    mut step: impl FnMut(ModelControl) -> TestObservation,
+) -> f32 {
+    let mut tracker = LimitTracker::default();
+    let mut now = start;
+    for k in 0..(TEST_SECONDS / TEST_DT) as usize {
+        let [x, y, _] = now.pose;
+        if !tracker.update(x.hypot(y), radius, now.vx, now.yaw_rate) {
+            break;
+        }
+        let u = ramp_command(
+            k as f32 * TEST_DT,
+            now.pose,
+            now.vx,
+            radius,
+            wheelbase,
+            max_steer,
+        );
+        now = step(u);
+    }
+    tracker.best_g()
+}
+
 /// The planning model's result on the test: the largest lateral acceleration (g) it holds on a
-/// circle of `radius`.
+/// circle of `radius`, starting at [`START_SPEED_MPS`].
 pub fn model_cornering_limit(params: &SingleTrackParams, radius: f32) -> f32 {
     let model = SingleTrack::new(params.clone());
     let mut s = ModelState {
         x: radius,
         yaw: std::f32::consts::FRAC_PI_2,
-        vx: 3.0,
+        vx: START_SPEED_MPS,
         ..Default::default()
     };
-    let mut tracker = LimitTracker::default();
-    for k in 0..(TEST_SECONDS / TEST_DT) as usize {
-        if !tracker.update(s.x.hypot(s.y), radius, s.vx, s.yaw_rate) {
-            break;
-        }
-        let u = ramp_command(
-            k as f32 * TEST_DT,
-            [s.x, s.y, s.yaw],
-            s.vx,
-            radius,
-            params.lf + params.lr,
-            params.max_steer,
-        );
-        model.step(&mut s, u, TEST_DT);
-    }
-    tracker.best_g()
+    let observe = |s: &ModelState| TestObservation {
+        pose: [s.x, s.y, s.yaw],
+        vx: s.vx,
+        yaw_rate: s.yaw_rate,
+    };
+    let start = observe(&s);
+    run_cornering_test(
+        radius,
+        params.lf + params.lr,
+        params.max_steer,
+        start,
+        |u| {
+            model.step(&mut s, u, TEST_DT);
+            observe(&s)
+        },
+    )
 }
 
 #[cfg(test)]

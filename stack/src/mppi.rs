@@ -66,6 +66,59 @@ impl Default for MppiConfig {
     }
 }
 
+impl MppiConfig {
+    /// Checks every setting's range; the error names the field. [`Mppi::new`] calls it, and a
+    /// scenario loader can call it first to report the field where the file sets it.
+    pub fn validate(&self) -> Result<(), MppiError> {
+        let bad = |field, message: String| Err(MppiError::Config { field, message });
+        if self.rollouts == 0 || self.rollouts > 1 << 20 {
+            return bad(
+                "rollouts",
+                format!("must be in 1..{}, got {}", 1 << 20, self.rollouts),
+            );
+        }
+        if self.horizon < 5 || self.horizon > 10_000 {
+            return bad(
+                "horizon",
+                format!("must be in 5..10000, got {}", self.horizon),
+            );
+        }
+        if !(self.dt > 0.0 && self.dt <= 0.2) {
+            return bad("dt", format!("must be in (0, 0.2] s, got {}", self.dt));
+        }
+        if !(self.gamma > 0.0 && self.gamma.is_finite()) {
+            return bad("gamma", format!("must be positive, got {}", self.gamma));
+        }
+        if !(self.steering_std >= 0.0 && self.throttle_std >= 0.0) {
+            return bad("steering_std", "noise must not be negative".into());
+        }
+        for (field, l) in [
+            ("steering_limits", self.steering_limits),
+            ("throttle_limits", self.throttle_limits),
+        ] {
+            if !(l[0] < l[1] && l[0] >= -1.0 && l[1] <= 1.0) {
+                return bad(field, format!("need -1 <= min < max <= 1, got {l:?}"));
+            }
+        }
+        if !(self.noise_correlation_s >= 0.0 && self.noise_correlation_s.is_finite()) {
+            return bad(
+                "noise_correlation_s",
+                format!("must not be negative, got {} s", self.noise_correlation_s),
+            );
+        }
+        if !(0.0..=0.5).contains(&self.min_effective_fraction) {
+            return bad(
+                "min_effective_fraction",
+                format!("must be in 0..0.5, got {}", self.min_effective_fraction),
+            );
+        }
+        if self.iterations == 0 {
+            return bad("iterations", "must be at least 1".into());
+        }
+        Ok(())
+    }
+}
+
 /// Why a controller could not be built.
 #[derive(Debug, thiserror::Error, PartialEq)]
 #[non_exhaustive]
@@ -114,54 +167,7 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
         sampler: S,
         seed: u64,
     ) -> Result<Self, MppiError> {
-        let bad = |field, message: String| Err(MppiError::Config { field, message });
-        if config.rollouts == 0 || config.rollouts > 1 << 20 {
-            return bad(
-                "rollouts",
-                format!("must be in 1..{}, got {}", 1 << 20, config.rollouts),
-            );
-        }
-        if config.horizon < 5 || config.horizon > 10_000 {
-            return bad(
-                "horizon",
-                format!("must be in 5..10000, got {}", config.horizon),
-            );
-        }
-        if !(config.dt > 0.0 && config.dt <= 0.2) {
-            return bad("dt", format!("must be in (0, 0.2] s, got {}", config.dt));
-        }
-        if !(config.gamma > 0.0 && config.gamma.is_finite()) {
-            return bad("gamma", format!("must be positive, got {}", config.gamma));
-        }
-        if !(config.steering_std >= 0.0 && config.throttle_std >= 0.0) {
-            return bad("steering_std", "noise must not be negative".into());
-        }
-        for (field, l) in [
-            ("steering_limits", config.steering_limits),
-            ("throttle_limits", config.throttle_limits),
-        ] {
-            if !(l[0] < l[1] && l[0] >= -1.0 && l[1] <= 1.0) {
-                return bad(field, format!("need -1 <= min < max <= 1, got {l:?}"));
-            }
-        }
-        if !(config.noise_correlation_s >= 0.0 && config.noise_correlation_s.is_finite()) {
-            return bad(
-                "noise_correlation_s",
-                format!(
-                    "must be 0 or more seconds, got {}",
-                    config.noise_correlation_s
-                ),
-            );
-        }
-        if !(0.0..=0.5).contains(&config.min_effective_fraction) {
-            return bad(
-                "min_effective_fraction",
-                format!("must be in 0..0.5, got {}", config.min_effective_fraction),
-            );
-        }
-        if config.iterations == 0 {
-            return bad("iterations", "must be at least 1".into());
-        }
+        config.validate()?;
         // Rollouts run in groups of LANES; the count is padded up and the padding ignored.
         let n = config.rollouts.div_ceil(LANES) * LANES;
         let h = config.horizon;
