@@ -71,15 +71,10 @@ fn out_of_range_values_name_their_field() {
 }
 
 #[test]
-fn a_bad_controller_setting_is_reported_when_the_loop_is_built() {
-    let s = Scenario::from_yaml_str(
-        &format!("{GOOD}controller:\n  mppi:\n    rollouts: 0\n"),
-        &path(),
-    )
-    .unwrap();
-    let e = rally::runner::ClosedLoop::new(&s)
-        .err()
-        .expect("zero rollouts must be refused")
-        .to_string();
-    assert!(e.contains("rollouts"), "{e}");
+fn a_bad_controller_setting_names_its_field_and_line_at_load() {
+    let e = error(&format!("{GOOD}controller:\n  mppi:\n    rollouts: 0\n"));
+    assert!(
+        e.contains("rollouts") && e.contains("controller.mppi.rollouts") && e.contains(":7:"),
+        "{e}"
+    );
 }

@@ -62,13 +62,7 @@ struct LimitTracker {
 impl LimitTracker {
     /// Feeds one sample: the distance of the car from the circle's centre, its forward speed and
     /// yaw rate. Returns false once the car has left the circle (the test is over).
-    fn update(
-        &mut self,
-        distance_from_centre: f32,
-        radius: f32,
-        vx: f32,
-        yaw_rate: f32,
-    ) -> bool {
+    fn update(&mut self, distance_from_centre: f32, radius: f32, vx: f32, yaw_rate: f32) -> bool {
         let off = (radius - distance_from_centre).abs();
         // A non-finite distance or speed (a model that diverged) also ends the test.
         if off.is_nan() || off >= GIVE_UP_M || !vx.is_finite() {

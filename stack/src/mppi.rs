@@ -420,3 +420,34 @@ fn effective_gamma(costs: &[f32], min_cost: f32, gamma: f32, min_ess: f32) -> f3
     }
     lo.exp()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn settings_out_of_range_are_refused_by_name() {
+        assert_eq!(MppiConfig::default().validate(), Ok(()));
+        let field = |c: MppiConfig| match c.validate() {
+            Err(MppiError::Config { field, .. }) => field,
+            Ok(()) => "accepted",
+        };
+        let d = MppiConfig::default;
+        assert_eq!(field(MppiConfig { rollouts: 0, ..d() }), "rollouts");
+        assert_eq!(field(MppiConfig { gamma: -1.0, ..d() }), "gamma");
+        assert_eq!(
+            field(MppiConfig {
+                noise_correlation_s: -0.1,
+                ..d()
+            }),
+            "noise_correlation_s"
+        );
+        assert_eq!(
+            field(MppiConfig {
+                noise_correlation_s: f32::INFINITY,
+                ..d()
+            }),
+            "noise_correlation_s"
+        );
+    }
+}
