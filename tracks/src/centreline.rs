@@ -2,8 +2,11 @@ use crate::spline::PeriodicSpline;
 
 /// Target spacing of the dense centreline samples, metres.
 const SAMPLE_SPACING_M: f64 = 0.05;
-/// Cell size of the projection grid, metres.
+/// Cell size of the projection grid, metres, on any track up to about a kilometre across.
 const GRID_CELL_M: f64 = 1.0;
+/// Most cells of the projection grid: beyond it (a track over a kilometre across) the cells grow
+/// instead, so that the grid's memory stays bounded (an empty cell costs 24 bytes).
+const MAX_GRID_CELLS: f64 = (1 << 20) as f64;
 
 /// The projection of a point onto the centreline.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -14,6 +17,26 @@ pub struct Projection {
     pub lateral: f64,
     /// Index of the dense segment the nearest point lies on.
     pub segment: usize,
+}
+
+/// Why a centreline was not sampled: it is longer than the limit it was given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct TooLong {
+    /// The length, metres; only a lower bound of it when `lower_bound` is set.
+    pub length: f64,
+    /// Whether `length` is the control polygon's perimeter, measured before the spline was.
+    pub lower_bound: bool,
+}
+
+/// A place where the centreline bends too tightly for the track around it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Bend {
+    /// Track progress of the tightest place, metres.
+    pub s: f64,
+    /// Radius of curvature of the centreline there, metres.
+    pub radius: f64,
+    /// The radius the track needs there, metres.
+    pub needed: f64,
 }
 
 /// The closed centreline as a dense polyline sampled from its C2 spline, with arc length,
@@ -31,24 +54,36 @@ pub struct Centreline {
 }
 
 impl Centreline {
-    /// Samples the spline through `points` (`[x, y, width]` each) densely.
-    pub(crate) fn from_control_points(points: &[Vec<f64>]) -> Self {
+    /// Samples the spline through `points` (`[x, y, width]` each) densely, or says it is longer
+    /// than `max_length` metres before anything in proportion to its length is allocated.
+    pub(crate) fn from_control_points(
+        points: &[Vec<f64>],
+        max_length: f64,
+    ) -> Result<Self, TooLong> {
         let spline = PeriodicSpline::fit(points, 3);
         let period = spline.period();
+        // The parameter is the chord length, so the period is the control polygon's perimeter;
+        // the curve passes through every point and so is at least that long. Checking it first
+        // bounds the oversampling below. NaN (from coordinates near the limit of f64) is
+        // refused too.
+        if period.is_nan() || period > max_length {
+            return Err(TooLong {
+                length: period,
+                lower_bound: true,
+            });
+        }
         // Oversample the parameter to measure arc length, then resample evenly in arc length.
         let fine = ((period / (SAMPLE_SPACING_M * 0.25)).ceil() as usize).max(64);
-        let mut fine_s = Vec::with_capacity(fine + 1);
-        let mut prev = (spline.eval(0, 0.0).0, spline.eval(1, 0.0).0);
-        let mut acc = 0.0;
-        fine_s.push(0.0);
-        for k in 1..=fine {
-            let t = period * k as f64 / fine as f64;
-            let p = (spline.eval(0, t).0, spline.eval(1, t).0);
-            acc += (p.0 - prev.0).hypot(p.1 - prev.1);
-            fine_s.push(acc);
-            prev = p;
+        let fine_s = fine_arc_lengths(&spline, fine);
+        let length = fine_s[fine];
+        // Between control points the spline may swing wider than the polygon: the measured
+        // length decides the samples, so it is checked again.
+        if length.is_nan() || length > max_length {
+            return Err(TooLong {
+                length,
+                lower_bound: false,
+            });
         }
-        let length = acc;
         let n = ((length / SAMPLE_SPACING_M).round() as usize).max(16);
         let (mut xs, mut ys, mut s, mut curvature, mut width) = (
             Vec::with_capacity(n),
@@ -77,7 +112,7 @@ impl Centreline {
         // The polyline's own length differs from the spline's by far less than a millimetre;
         // keep the sample arc lengths as the truth and close the loop at `length`.
         let grid = SegmentGrid::build(&xs, &ys);
-        Centreline {
+        Ok(Centreline {
             xs,
             ys,
             s,
@@ -85,7 +120,7 @@ impl Centreline {
             width,
             length,
             grid,
-        }
+        })
     }
 
     /// Total arc length, metres.
@@ -219,14 +254,39 @@ impl Centreline {
         None
     }
 
+    /// The place where the centreline's radius of curvature falls furthest below half the
+    /// width there plus `beyond_edge` (the barrier's offset and thickness), if it does anywhere.
+    /// On the inside of a bend that tight, the offset curves of the edge and of the barrier's
+    /// outer face turn back on themselves: the track folds over.
+    pub(crate) fn tightest_bend(&self, beyond_edge: f64) -> Option<Bend> {
+        let mut worst: Option<Bend> = None;
+        for i in 0..self.xs.len() {
+            let k = self.curvature[i];
+            // A cusp of the spline (no tangent, curvature not finite) is the tightest bend.
+            let radius = if k.is_finite() { 1.0 / k.abs() } else { 0.0 };
+            let needed = self.width[i] / 2.0 + beyond_edge;
+            let margin = radius - needed;
+            if margin < 0.0 && worst.is_none_or(|w| margin < w.radius - w.needed) {
+                worst = Some(Bend {
+                    s: self.s[i],
+                    radius,
+                    needed,
+                });
+            }
+        }
+        worst
+    }
+
     /// The first place where the track's two edges come closer than `clearance` to another part
     /// of the track (so that the road would overlap itself), as a progress value.
     pub(crate) fn edge_overlap(&self, clearance: f64) -> Option<f64> {
         let n = self.xs.len();
         let step = (0.25 / (self.length / n as f64)).max(1.0) as usize;
+        // Once, not per sample: it is a pass over all samples.
+        let max_width = self.max_width();
         for i in (0..n).step_by(step) {
             let p = [self.xs[i], self.ys[i]];
-            let reach = self.width[i] / 2.0 + self.max_width() / 2.0 + clearance;
+            let reach = self.width[i] / 2.0 + max_width / 2.0 + clearance;
             // Any sample within `reach` but far along the track belongs to another part of it.
             for j in self.grid.within(p, reach) {
                 let ds = (self.s[j] - self.s[i]).abs();
@@ -244,6 +304,24 @@ impl Centreline {
     }
 }
 
+/// Cumulative chord lengths of the spline sampled at `fine + 1` evenly spaced parameters over
+/// one period: `fine_s[0] = 0` and `fine_s[fine]` is the measured arc length.
+fn fine_arc_lengths(spline: &PeriodicSpline, fine: usize) -> Vec<f64> {
+    let period = spline.period();
+    let mut fine_s = Vec::with_capacity(fine + 1);
+    let mut prev = (spline.eval(0, 0.0).0, spline.eval(1, 0.0).0);
+    let mut acc = 0.0;
+    fine_s.push(0.0);
+    for k in 1..=fine {
+        let t = period * k as f64 / fine as f64;
+        let p = (spline.eval(0, t).0, spline.eval(1, t).0);
+        acc += (p.0 - prev.0).hypot(p.1 - prev.1);
+        fine_s.push(acc);
+        prev = p;
+    }
+    fine_s
+}
+
 fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
 }
@@ -259,6 +337,8 @@ fn segments_cross(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
 #[derive(Debug, Clone)]
 struct SegmentGrid {
     bounds: [f64; 4],
+    /// Side of a cell, metres.
+    cell: f64,
     nx: usize,
     ny: usize,
     cells: Vec<Vec<u32>>,
@@ -271,10 +351,13 @@ impl SegmentGrid {
         let max_x = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         let min_y = ys.iter().cloned().fold(f64::INFINITY, f64::min);
         let max_y = ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        let nx = (((max_x - min_x) / GRID_CELL_M).ceil() as usize).max(1);
-        let ny = (((max_y - min_y) / GRID_CELL_M).ceil() as usize).max(1);
+        let (w, h) = (max_x - min_x, max_y - min_y);
+        let cell = GRID_CELL_M.max((w * h / MAX_GRID_CELLS).sqrt());
+        let nx = ((w / cell).ceil() as usize).max(1);
+        let ny = ((h / cell).ceil() as usize).max(1);
         let mut grid = SegmentGrid {
             bounds: [min_x, min_y, max_x, max_y],
+            cell,
             nx,
             ny,
             cells: vec![Vec::new(); nx * ny],
@@ -293,10 +376,10 @@ impl SegmentGrid {
     }
 
     fn cell_of(&self, p: [f64; 2]) -> (usize, usize) {
-        let c = ((p[0] - self.bounds[0]) / GRID_CELL_M)
+        let c = ((p[0] - self.bounds[0]) / self.cell)
             .floor()
             .clamp(0.0, (self.nx - 1) as f64) as usize;
-        let r = ((p[1] - self.bounds[1]) / GRID_CELL_M)
+        let r = ((p[1] - self.bounds[1]) / self.cell)
             .floor()
             .clamp(0.0, (self.ny - 1) as f64) as usize;
         (c, r)
@@ -335,7 +418,7 @@ impl SegmentGrid {
             }
             // Any segment in a further ring is at least `ring * cell` away, and never closer
             // than the box itself when the point lies outside it.
-            let bound = base.max(ring as f64 * GRID_CELL_M);
+            let bound = base.max(ring as f64 * self.cell);
             if best.0.is_finite() && best.0.sqrt() <= bound {
                 break;
             }

@@ -1,4 +1,4 @@
-use crate::Track;
+use crate::{Centreline, Track, MAX_COSTMAP_CELLS};
 
 /// Margin of the global map beyond the centreline's bounding box, metres.
 const MAP_MARGIN_M: f64 = 6.0;
@@ -29,13 +29,22 @@ impl GlobalCostMap {
     }
 
     /// Rasterises the cost of `track` at `px_per_m`.
+    ///
+    /// # Panics
+    ///
+    /// When the raster would hold more than [`MAX_COSTMAP_CELLS`] cells. A loaded track's own
+    /// resolution never does (loading refuses it); a finer one chosen in code may.
     pub fn from_track_at(track: &Track, px_per_m: f64) -> Self {
+        let (width, height) = raster_size(track.centreline(), px_per_m);
+        assert!(
+            width * height <= MAX_COSTMAP_CELLS as f64,
+            "a cost map of {width} x {height} cells at {px_per_m} px/m is over MAX_COSTMAP_CELLS ({MAX_COSTMAP_CELLS})"
+        );
+        let (width, height) = (width as usize, height as usize);
         let b = track.centreline().bounds();
-        let pad = MAP_MARGIN_M + track.centreline().max_width() / 2.0;
+        let pad = map_pad(track.centreline());
         let origin_x = b[0] - pad;
         let origin_y = b[1] - pad;
-        let width = ((b[2] - b[0] + 2.0 * pad) * px_per_m).ceil() as usize + 1;
-        let height = ((b[3] - b[1] + 2.0 * pad) * px_per_m).ceil() as usize + 1;
         let mut data = vec![0f32; width * height];
         for r in 0..height {
             for c in 0..width {
@@ -98,6 +107,23 @@ impl GlobalCostMap {
         self.local_slice_into(spec, pose, &mut out);
         out
     }
+}
+
+/// Margin of the raster beyond the centreline's bounding box: the widest half-width plus
+/// [`MAP_MARGIN_M`], so that the whole track and some ground around it are on the map.
+fn map_pad(c: &Centreline) -> f64 {
+    MAP_MARGIN_M + c.max_width() / 2.0
+}
+
+/// Columns and rows of the global cost map of centreline `c` at `px_per_m`, as floats so that
+/// a size too large for memory can still be compared with [`MAX_COSTMAP_CELLS`] before anything
+/// is allocated.
+pub(crate) fn raster_size(c: &Centreline, px_per_m: f64) -> (f64, f64) {
+    let b = c.bounds();
+    let pad = map_pad(c);
+    let width = ((b[2] - b[0] + 2.0 * pad) * px_per_m).ceil() + 1.0;
+    let height = ((b[3] - b[1] + 2.0 * pad) * px_per_m).ceil() + 1.0;
+    (width, height)
 }
 
 /// The exact schematic cost at a map point: |lateral| / half-width, clipped to 1.

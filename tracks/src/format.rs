@@ -11,7 +11,9 @@ pub struct TrackFile {
     #[serde(default)]
     pub description: String,
     /// Control points of the closed centreline, in order of the track's forward direction:
-    /// `[x, y]` in metres, or `[x, y, width]` to set the width at that point.
+    /// `[x, y]` in metres, or `[x, y, width]` to set the width at that point. At most
+    /// [`crate::MAX_CONTROL_POINTS`] of them, spanning at most [`crate::MAX_EXTENT_M`], for a
+    /// centreline of at most [`crate::MAX_LENGTH_M`].
     pub centreline: Vec<Vec<f64>>,
     /// Track width in metres where a control point does not give its own.
     pub width: f64,
@@ -29,7 +31,8 @@ pub struct TrackFile {
     /// Gentle bumps of the ground.
     #[serde(default)]
     pub terrain: TerrainSpec,
-    /// Resolution of the global schematic cost map, pixels per metre.
+    /// Resolution of the global schematic cost map, pixels per metre: 1 to 100, and low enough
+    /// that the map holds at most [`crate::MAX_COSTMAP_CELLS`] cells.
     #[serde(default = "default_map_resolution")]
     pub map_px_per_m: f64,
 }

@@ -3,6 +3,8 @@
 //! A track is a closed centreline (control points smoothed into a C2 periodic cubic spline), a
 //! width along it, surface friction with optional patches, barriers, a start/finish line, its
 //! nominal driving direction and a gentle terrain. See `tracks/README.md` for the file format.
+//! Every size a file decides is bounded ([`MAX_CONTROL_POINTS`], [`MAX_EXTENT_M`],
+//! [`MAX_LENGTH_M`], [`MAX_COSTMAP_CELLS`]) and checked before it is allocated.
 //!
 //! ```no_run
 //! let track = tracks::Track::load("tracks/oval.yaml").unwrap();
@@ -16,6 +18,7 @@ mod centreline;
 mod costmap;
 mod error;
 mod format;
+mod limits;
 mod progress;
 mod spline;
 mod terrain;
@@ -26,6 +29,7 @@ pub use centreline::{Centreline, Projection};
 pub use costmap::{GlobalCostMap, LocalMapSpec};
 pub use error::{FileError, TrackError};
 pub use format::{BarrierSpec, CircleSpec, FrictionPatch, StartSpec, TerrainSpec, TrackFile};
+pub use limits::{MAX_CONTROL_POINTS, MAX_COSTMAP_CELLS, MAX_EXTENT_M, MAX_LENGTH_M};
 pub use progress::{Direction, ProgressTracker};
 pub use terrain::Terrain;
 pub use track::Track;

@@ -1,7 +1,11 @@
-use crate::centreline::Centreline;
+use crate::centreline::{Centreline, TooLong};
+use crate::costmap::raster_size;
 use crate::format::TrackFile;
 use crate::terrain::Terrain;
-use crate::{Direction, TrackError, CAR_WIDTH_M};
+use crate::{
+    Direction, TrackError, CAR_WIDTH_M, MAX_CONTROL_POINTS, MAX_COSTMAP_CELLS, MAX_EXTENT_M,
+    MAX_LENGTH_M,
+};
 use std::path::{Path, PathBuf};
 
 /// A validated track, ready for geometry queries, cost maps and the simulator.
@@ -32,6 +36,11 @@ impl Track {
 
     /// Validates a parsed track file. `text` is the YAML it came from (to locate errors; may be
     /// empty for a track built in code).
+    ///
+    /// Every size the file decides is checked against its limit ([`crate::MAX_CONTROL_POINTS`],
+    /// [`crate::MAX_EXTENT_M`], [`crate::MAX_LENGTH_M`], [`crate::MAX_COSTMAP_CELLS`]) before
+    /// anything of that size is allocated, so a file in the wrong unit is an error, not an
+    /// aborted process.
     pub fn from_file(file: TrackFile, path: &Path, text: &str) -> Result<Track, TrackError> {
         let invalid =
             |field: &str, message: String| TrackError::invalid(path, text, field, message);
@@ -40,6 +49,15 @@ impl Track {
                 "centreline",
                 format!(
                     "needs at least 4 control points, has {}",
+                    file.centreline.len()
+                ),
+            ));
+        }
+        if file.centreline.len() > MAX_CONTROL_POINTS {
+            return Err(invalid(
+                "centreline",
+                format!(
+                    "has {} control points, more than the limit of {MAX_CONTROL_POINTS}",
                     file.centreline.len()
                 ),
             ));
@@ -90,6 +108,17 @@ impl Track {
             }
             points.push(vec![p[0], p[1], w]);
         }
+        if let Some((i, extent)) = first_point_beyond_extent(&points, MAX_EXTENT_M) {
+            return Err(invalid(
+                &format!("centreline[{i}]"),
+                format!(
+                    "the control points up to this one span {} m (the longer side of their \
+                     bounding box), more than the limit of {MAX_EXTENT_M} m; are the coordinates \
+                     in metres?",
+                    metres(extent)
+                ),
+            ));
+        }
         if !(file.friction.is_finite() && file.friction > 0.0) {
             return Err(invalid(
                 "friction",
@@ -129,7 +158,20 @@ impl Track {
             ));
         }
 
-        let centreline = Centreline::from_control_points(&points);
+        let centreline = Centreline::from_control_points(&points, MAX_LENGTH_M)
+            .map_err(|e| invalid("centreline", too_long_message(e)))?;
+        let (columns, rows) = raster_size(&centreline, file.map_px_per_m);
+        let cells = columns * rows;
+        if cells.is_nan() || cells > MAX_COSTMAP_CELLS as f64 {
+            return Err(invalid(
+                "map_px_per_m",
+                format!(
+                    "the global cost map at {} px/m would be {columns} x {rows} cells, more than \
+                     the limit of {MAX_COSTMAP_CELLS}; lower `map_px_per_m` (10 by default)",
+                    file.map_px_per_m
+                ),
+            ));
+        }
         let nearest_point = |s: f64| {
             let p = centreline.point_at(s);
             (0..points.len())
@@ -146,9 +188,20 @@ impl Track {
                 format!("the centreline crosses itself near s = {s1:.1} m and s = {s2:.1} m (near control points {} and {})", nearest_point(s1), nearest_point(s2)),
             ));
         }
-        if let Some(s) =
-            centreline.edge_overlap(2.0 * (file.barrier.offset + file.barrier.thickness))
-        {
+        let beyond_edge = file.barrier.offset + file.barrier.thickness;
+        if let Some(bend) = centreline.tightest_bend(beyond_edge) {
+            let i = nearest_point(bend.s);
+            return Err(invalid(
+                &format!("centreline[{i}]"),
+                format!(
+                    "the centreline bends with a radius of {:.2} m at s = {:.1} m (near control \
+                     point {i}), tighter than the half-width plus barrier offset and thickness \
+                     ({:.2} m): the inner edge and barrier would fold over",
+                    bend.radius, bend.s, bend.needed
+                ),
+            ));
+        }
+        if let Some(s) = centreline.edge_overlap(2.0 * beyond_edge) {
             return Err(invalid(
                 &format!("centreline[{}]", nearest_point(s)),
                 format!("the track overlaps another part of itself near s = {s:.1} m (edges and barriers need room)"),
@@ -235,6 +288,48 @@ impl Track {
     /// Lateral distance from the centreline to the inner face of the barrier at `s`.
     pub fn barrier_distance_at(&self, s: f64) -> f64 {
         self.centreline.width_at(s) / 2.0 + self.file.barrier.offset
+    }
+}
+
+/// The first control point at which the bounding box of the points so far has a side longer
+/// than `max_extent`, with that side's length.
+fn first_point_beyond_extent(points: &[Vec<f64>], max_extent: f64) -> Option<(usize, f64)> {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for (i, p) in points.iter().enumerate() {
+        for d in 0..2 {
+            lo[d] = lo[d].min(p[d]);
+            hi[d] = hi[d].max(p[d]);
+        }
+        let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        if extent.is_nan() || extent > max_extent {
+            return Some((i, extent));
+        }
+    }
+    None
+}
+
+/// The message for a centreline over [`MAX_LENGTH_M`].
+fn too_long_message(e: TooLong) -> String {
+    let length = if e.lower_bound {
+        // Only the control polygon was measured; the curve through its corners is longer.
+        format!(
+            "at least {} m long (the polygon through its control points is)",
+            metres(e.length)
+        )
+    } else {
+        format!("{} m long", metres(e.length))
+    };
+    format!("the centreline is {length}, more than the limit of {MAX_LENGTH_M} m")
+}
+
+/// A distance for a message: whole metres, or in scientific notation when the number would
+/// run to dozens of digits (coordinates near the limit of `f64`).
+fn metres(v: f64) -> String {
+    if v.abs() < 1e15 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.3e}")
     }
 }
 
