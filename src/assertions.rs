@@ -5,9 +5,15 @@ use serde::{Deserialize, Serialize};
 
 /// The `assert:` section of a scenario. Every bound is optional; per-run bounds must hold in
 /// every run, the `*_rate` and `*_mean`/`*_p90` bounds apply to the runs over all seeds.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+///
+/// The section adds to the default checks (the run completed, the laps asked for, no crash,
+/// the estimator never lost): a bound given here replaces the default of the same check,
+/// `filter_never_lost: false` turns that one off, and `defaults: false` turns them all off.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AssertFile {
+    /// Whether the default checks apply as well (default true).
+    pub defaults: bool,
     /// At least this many laps completed.
     pub min_laps: Option<usize>,
     /// Every lap at most this long, s.
@@ -33,6 +39,26 @@ pub struct AssertFile {
     pub max_lap_time_mean_s: Option<f64>,
     /// Over seeds: 90th-percentile lap time at most, s.
     pub max_lap_time_p90_s: Option<f64>,
+}
+
+impl Default for AssertFile {
+    fn default() -> Self {
+        AssertFile {
+            defaults: true,
+            min_laps: None,
+            max_lap_time_s: None,
+            max_best_lap_s: None,
+            max_crashes: None,
+            max_position_error_mean_m: None,
+            max_position_error_p95_m: None,
+            max_position_error_max_m: None,
+            max_recovery_s: None,
+            filter_never_lost: None,
+            max_crash_rate: None,
+            max_lap_time_mean_s: None,
+            max_lap_time_p90_s: None,
+        }
+    }
 }
 
 /// One assertion's verdict.
@@ -114,27 +140,21 @@ pub struct RunFigures {
     pub completed: bool,
 }
 
-/// Checks the per-run assertions of `a` (or, with no `assert:` section, the defaults: the laps
-/// asked for, no crash, the estimator tracked).
+/// Checks the per-run assertions of `a` and, unless it turns them off, the defaults: the run
+/// completed, the laps asked for, no crash, the estimator never lost.
 pub fn check_run(a: Option<&AssertFile>, f: &RunFigures) -> Vec<AssertionResult> {
-    let Some(a) = a else {
-        let mut out = vec![
-            AssertionResult::holds("completed", f.completed),
-            AssertionResult::at_most("max_crashes", Some(f.crashes as f64), 0.0),
-            AssertionResult::holds("filter_never_lost", f.tracked),
-        ];
-        if let Some(l) = f.laps_asked {
-            out.insert(
-                1,
-                AssertionResult::at_least("min_laps", Some(f.laps as f64), l as f64),
-            );
-        }
-        return out;
-    };
+    let fallback = AssertFile::default();
+    let a = a.unwrap_or(&fallback);
     let mut out = Vec::new();
+    if a.defaults {
+        out.push(AssertionResult::holds("completed", f.completed));
+    }
+    let min_laps = a.min_laps.or(f.laps_asked.filter(|_| a.defaults));
+    let max_crashes = a.max_crashes.or(a.defaults.then_some(0));
+    let never_lost = a.filter_never_lost.unwrap_or(a.defaults);
     let max_lap = f.lap_times_s.iter().copied().reduce(f64::max);
     let best = f.lap_times_s.iter().copied().reduce(f64::min);
-    if let Some(b) = a.min_laps {
+    if let Some(b) = min_laps {
         out.push(AssertionResult::at_least(
             "min_laps",
             Some(f.laps as f64),
@@ -147,7 +167,7 @@ pub fn check_run(a: Option<&AssertFile>, f: &RunFigures) -> Vec<AssertionResult>
     if let Some(b) = a.max_best_lap_s {
         out.push(AssertionResult::at_most("max_best_lap_s", best, b));
     }
-    if let Some(b) = a.max_crashes {
+    if let Some(b) = max_crashes {
         out.push(AssertionResult::at_most(
             "max_crashes",
             Some(f.crashes as f64),
@@ -183,7 +203,7 @@ pub fn check_run(a: Option<&AssertFile>, f: &RunFigures) -> Vec<AssertionResult>
             b,
         ));
     }
-    if a.filter_never_lost == Some(true) {
+    if never_lost {
         out.push(AssertionResult::holds("filter_never_lost", f.tracked));
     }
     out
@@ -348,6 +368,55 @@ mod tests {
             ..AssertFile::default()
         };
         f.worst_recovery_s = Some(f64::INFINITY);
-        assert!(!check_run(Some(&a), &f)[0].passed, "never recovered fails");
+        let r = check_run(Some(&a), &f);
+        assert!(
+            r.iter().any(|x| x.name == "max_recovery_s" && !x.passed),
+            "never recovered fails"
+        );
+    }
+
+    #[test]
+    fn an_assert_section_adds_to_the_defaults() {
+        let mut f = run(&[10.0, 10.5], 0);
+        f.completed = true;
+        f.laps_asked = Some(2);
+        f.tracked = false;
+        let bound = AssertFile {
+            max_lap_time_s: Some(11.0),
+            ..AssertFile::default()
+        };
+        let r = check_run(Some(&bound), &f);
+        let names: Vec<&str> = r.iter().map(|x| x.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "completed",
+                "min_laps",
+                "max_lap_time_s",
+                "max_crashes",
+                "filter_never_lost"
+            ]
+        );
+        assert!(
+            r.iter().any(|x| x.name == "filter_never_lost" && !x.passed),
+            "a lost estimator fails a scenario that only bounds lap times"
+        );
+        // A bound replaces its default; `filter_never_lost: false` turns that default off.
+        let own = AssertFile {
+            max_crashes: Some(2),
+            filter_never_lost: Some(false),
+            ..AssertFile::default()
+        };
+        f.crashes = 1;
+        let r = check_run(Some(&own), &f);
+        assert!(r.iter().all(|x| x.passed), "{r:?}");
+        assert!(!r.iter().any(|x| x.name == "filter_never_lost"));
+        // `defaults: false` leaves only what the section names.
+        let only = AssertFile {
+            defaults: false,
+            max_lap_time_s: Some(11.0),
+            ..AssertFile::default()
+        };
+        assert_eq!(check_run(Some(&only), &f).len(), 1);
     }
 }

@@ -68,7 +68,7 @@ impl ModelFile {
 
     /// Parses a model file's text; `path` names errors.
     pub fn from_yaml_str(text: &str, path: &Path) -> Result<ModelFile, RallyError> {
-        let m: ModelFile = serde_yaml::from_str(text).map_err(|e| RallyError::yaml(path, &e))?;
+        let m: ModelFile = crate::scenario::located::from_yaml_str(text, path)?;
         let p = &m.params;
         for (field, v) in [
             ("params.mass", p.mass),
@@ -97,7 +97,7 @@ impl ModelFile {
 /// left out keep the default car's values.
 pub fn load_vehicle(path: &Path) -> Result<VehicleParams, RallyError> {
     let text = std::fs::read_to_string(path).map_err(|e| RallyError::io(path, e))?;
-    serde_yaml::from_str(&text).map_err(|e| RallyError::yaml(path, &e))
+    crate::scenario::located::from_yaml_str(&text, path)
 }
 
 /// Settings of a data collection.

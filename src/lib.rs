@@ -10,6 +10,7 @@ pub mod error;
 pub mod faults;
 pub mod identify;
 pub mod jobs;
+pub mod limits;
 pub mod perception;
 pub mod perception_eval;
 pub mod render;

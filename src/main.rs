@@ -100,6 +100,10 @@ enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Exit 1 when any run of the shard failed its assertions (by default failing runs are
+        /// data: listed, exit 0). A run that cannot run at all always fails the sweep (exit 2).
+        #[arg(long)]
+        fail_on_failed_runs: bool,
     },
     /// Merges the run records of sweep shards (directories holding runs/) and writes the
     /// combined results.csv, results.json, table.md and plots.
@@ -147,6 +151,9 @@ enum Command {
         /// Output directory (default results/suite-<dir name>).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Scenarios of the suite that the baseline does not hold pass (they fail otherwise).
+        #[arg(long)]
+        allow_new: bool,
         #[command(flatten)]
         parallel: Parallel,
     },
@@ -160,11 +167,11 @@ enum Command {
         /// The track.
         #[arg(long, default_value = "tracks/gtarf.yaml")]
         track: PathBuf,
-        /// Runs.
-        #[arg(long, default_value_t = 21)]
-        runs: usize,
-        /// Simulated seconds per run.
-        #[arg(long, default_value_t = 40.0)]
+        /// Runs (at most rally::limits::MAX_DATASET_RUNS).
+        #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u64).range(1..=rally::limits::MAX_DATASET_RUNS as u64))]
+        runs: u64,
+        /// Simulated seconds per run (at most rally::limits::MAX_DATASET_SECONDS).
+        #[arg(long, default_value_t = 40.0, value_parser = bounded_seconds)]
         seconds: f64,
         /// First seed.
         #[arg(long, default_value_t = 100)]
@@ -201,8 +208,8 @@ enum Command {
     },
     /// Collects driving data on a skid pad and identifies the planning model's parameters.
     Identify {
-        /// Simulated seconds of driving data.
-        #[arg(long, default_value_t = 240.0)]
+        /// Simulated seconds of driving data (at most rally::limits::MAX_DATASET_SECONDS).
+        #[arg(long, default_value_t = 240.0, value_parser = bounded_seconds)]
         seconds: f64,
         /// Seed of the random driving.
         #[arg(long, default_value_t = 1)]
@@ -266,6 +273,17 @@ enum TrackCommand {
     },
 }
 
+/// A positive, finite number of simulated seconds within the dataset limit.
+fn bounded_seconds(text: &str) -> Result<f64, String> {
+    let v: f64 = text.parse().map_err(|e| format!("{e}"))?;
+    let max = rally::limits::MAX_DATASET_SECONDS;
+    if v > 0.0 && v <= max {
+        Ok(v)
+    } else {
+        Err(format!("must be in 0..{max} s, got {v}"))
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
@@ -307,6 +325,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             seed,
             frames_every,
         }) => {
+            let runs = runs as usize;
             let plan = rally::dataset::DatasetPlan {
                 track,
                 runs,
@@ -352,22 +371,54 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 write_atomic(&t, md.as_bytes())?;
             }
             if let Some(fig) = figure {
-                anyhow::ensure!(
-                    loaded.len() >= 2,
-                    "--figure needs two models: single-frame, then recurrent"
-                );
-                let run = runs
-                    .iter()
-                    .find(|r| match &figure_run {
-                        Some(name) => &r.name == name,
-                        None => r.split == "val",
-                    })
-                    .or(runs.first())
-                    .context("the dataset has no runs")?;
+                let single = loaded.iter().position(|m| !m.is_recurrent());
+                let recurrent = loaded.iter().position(|m| m.is_recurrent());
+                let (Some(si), Some(ri)) = (single, recurrent) else {
+                    anyhow::bail!(
+                        "--figure needs a single-frame and a recurrent model among --model; got {}",
+                        models
+                            .iter()
+                            .zip(&loaded)
+                            .map(|(p, m)| format!(
+                                "{} ({})",
+                                p.display(),
+                                if m.is_recurrent() {
+                                    "recurrent"
+                                } else {
+                                    "single-frame"
+                                }
+                            ))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    );
+                };
+                let run = match &figure_run {
+                    Some(name) => runs.iter().find(|r| &r.name == name).with_context(|| {
+                        format!(
+                            "--figure-run {name}: no such run in {}; its runs: {}",
+                            data.display(),
+                            runs.iter()
+                                .map(|r| r.name.as_str())
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        )
+                    })?,
+                    None => runs
+                        .iter()
+                        .find(|r| r.split == "val")
+                        .or(runs.first())
+                        .context("the dataset has no runs")?,
+                };
                 let n = run.frames.len();
                 let picks = [n / 5, 2 * n / 5, 3 * n / 5, 4 * n / 5];
-                let (a, b) = loaded.split_at_mut(1);
-                let img = rally::perception_eval::figure(run, &picks, &mut a[0], &mut b[0])?;
+                // Two distinct models: borrow both mutably from either side of the split.
+                let (lo, hi) = loaded.split_at_mut(si.max(ri));
+                let (single, recurrent) = if si < ri {
+                    (&mut lo[si], &mut hi[0])
+                } else {
+                    (&mut hi[0], &mut lo[ri])
+                };
+                let img = rally::perception_eval::figure(run, &picks, single, recurrent)?;
                 rally::report::write_png(&fig, &img)?;
                 println!(
                     "wrote {} (run {}, frames {:?})",
@@ -409,15 +460,18 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             dir,
             baseline,
             out,
+            allow_new,
             parallel,
         }) => {
             let b = rally::suite::Baseline::load(&baseline)?;
             let report = suite_cli(&dir, out, parallel)?;
             let rows = rally::suite::check_against(&report, &b);
             println!("\ncompared with {}:", baseline.display());
-            let mut regressed = false;
+            let mut failing = Vec::new();
             for r in &rows {
-                regressed |= r.verdict == rally::suite::Verdict::Regressed;
+                if r.fails(allow_new) {
+                    failing.push(format!("{} ({:?})", r.scenario, r.verdict));
+                }
                 println!(
                     "  {:<28} {:<10} {}",
                     r.scenario,
@@ -425,13 +479,13 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                     r.detail.join("; ")
                 );
             }
-            Ok(if regressed || !report.passed {
+            Ok(if !failing.is_empty() || !report.passed {
                 println!(
                     "check FAILED: {}",
-                    if regressed {
-                        "regression against the baseline"
+                    if failing.is_empty() {
+                        "a scenario failed its assertions".to_string()
                     } else {
-                        "a scenario failed"
+                        format!("against the baseline: {}", failing.join(", "))
                     }
                 );
                 ExitCode::from(1)
@@ -446,7 +500,8 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             jobs,
             out,
             quiet,
-        }) => run_sweep_command(&file, shard, jobs, out, quiet),
+            fail_on_failed_runs,
+        }) => run_sweep_command(&file, shard, jobs, out, quiet, fail_on_failed_runs),
         Some(Command::Merge {
             dirs,
             out,
@@ -729,6 +784,7 @@ fn run_sweep_command(
     jobs: Option<usize>,
     out: Option<PathBuf>,
     quiet: bool,
+    fail_on_failed_runs: bool,
 ) -> anyhow::Result<ExitCode> {
     let sweep = rally::sweep::Sweep::load(file)?;
     let shard = shard.unwrap_or(rally::sweep::Shard::ALL);
@@ -778,6 +834,11 @@ fn run_sweep_command(
         dir.join("runs").display()
     );
     let records = rally::sweep::load_records(&dir)?;
+    // Failing runs are data in a sweep: say how many and which, and fail only when asked.
+    let failed: Vec<&rally::sweep::RunRecord> = records
+        .iter()
+        .filter(|r| !r.metrics.passed && shard.contains(r.index))
+        .collect();
     let complete = records.len() >= sweep.points.len();
     if shard == rally::sweep::Shard::ALL || complete {
         rally::sweep::write_reports(&dir, &records)?;
@@ -796,7 +857,38 @@ fn run_sweep_command(
             sweep.points.len()
         );
     }
-    Ok(ExitCode::SUCCESS)
+    if failed.is_empty() {
+        println!("every run of this shard passed its assertions");
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "{} of {} runs of this shard failed their assertions:",
+        failed.len(),
+        progress.in_shard
+    );
+    for r in &failed {
+        let values: Vec<String> = r.values.iter().map(rally::sweep::yaml_scalar).collect();
+        println!(
+            "  {} [{}] seed {}: {}",
+            r.id,
+            values.join(", "),
+            r.seed,
+            if r.metrics.failed.is_empty() {
+                "failed".to_string()
+            } else {
+                r.metrics.failed.join("; ")
+            }
+        );
+    }
+    Ok(if fail_on_failed_runs {
+        println!(
+            "sweep FAILED: --fail-on-failed-runs and {} failing runs",
+            failed.len()
+        );
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
 }
 
 /// `rally run` of a scenario with `seeds: N`: every seed in parallel, each written to

@@ -53,10 +53,24 @@ pub struct OutcomeRules {
     pub converged_for_s: f64,
     /// Time allowed to initialise, s.
     pub init_window_s: f64,
-    /// Error above which it is losing the car, m.
-    pub lost_m: f64,
-    /// How long the error must stay above `lost_m`, s.
+    /// After initialising, the estimator is losing the car while the estimate is off the
+    /// track's surface or further from the truth than this fraction of the local width ...
+    pub lost_width_fraction: f64,
+    /// ... and lost once that has lasted this long, s.
     pub lost_after_s: f64,
+    /// After a fault, recovered once the error stays within this, m ...
+    pub recovered_m: f64,
+    /// ... for this long, s.
+    pub recovered_for_s: f64,
+}
+
+/// Where the truth and the estimate are on the track, for the lost verdict.
+#[derive(Debug, Clone, Copy)]
+pub struct TrackContext {
+    /// The track's width at the car, m.
+    pub width_m: f64,
+    /// Whether the estimate lies on the track's surface.
+    pub estimate_on_track: bool,
 }
 
 /// Accumulates the errors.
@@ -84,8 +98,16 @@ impl ErrorTracker {
         }
     }
 
-    /// Records the error at time `t` (progress `s`): estimate (x, y, yaw) against the truth.
-    pub fn record(&mut self, t: f64, s: f64, estimate: [f64; 3], truth: [f64; 3]) {
+    /// Records the error at time `t` (progress `s`): estimate (x, y, yaw) against the truth,
+    /// with the track around them.
+    pub fn record(
+        &mut self,
+        t: f64,
+        s: f64,
+        estimate: [f64; 3],
+        truth: [f64; 3],
+        track: TrackContext,
+    ) {
         let pos = (estimate[0] - truth[0]).hypot(estimate[1] - truth[1]);
         let mut dyaw = (estimate[2] - truth[2]).rem_euclid(std::f64::consts::TAU);
         if dyaw > std::f64::consts::PI {
@@ -103,7 +125,9 @@ impl ErrorTracker {
             }
         }
         if self.converged_at.is_some() && self.lost_at.is_none() {
-            if pos > self.rules.lost_m {
+            let losing =
+                !track.estimate_on_track || pos > self.rules.lost_width_fraction * track.width_m;
+            if losing {
                 let since = *self.above_since.get_or_insert(t);
                 if t - since >= self.rules.lost_after_s {
                     self.lost_at = Some(t);
@@ -112,6 +136,23 @@ impl ErrorTracker {
                 self.above_since = None;
             }
         }
+    }
+
+    /// Seconds from `end` (a fault's end) until the error came within `recovered_m` to stay
+    /// there for `recovered_for_s`; None when it never did before the run ended.
+    pub fn recovered_after(&self, end: f64) -> Option<f64> {
+        let mut since: Option<f64> = None;
+        for &(t, _, pos, _) in self.samples.iter().filter(|x| x.0 >= end) {
+            if pos <= self.rules.recovered_m {
+                let start = *since.get_or_insert(t);
+                if t - start >= self.rules.recovered_for_s {
+                    return Some(start - end);
+                }
+            } else {
+                since = None;
+            }
+        }
+        None
     }
 
     /// Time the estimator first converged, s.
@@ -154,8 +195,15 @@ mod tests {
         converged_m: 1.0,
         converged_for_s: 0.5,
         init_window_s: 5.0,
-        lost_m: 3.0,
+        lost_width_fraction: 0.5,
         lost_after_s: 1.0,
+        recovered_m: 1.0,
+        recovered_for_s: 1.0,
+    };
+    /// A 6 m wide track, the estimate on it.
+    const ON: TrackContext = TrackContext {
+        width_m: 6.0,
+        estimate_on_track: true,
     };
 
     #[test]
@@ -164,36 +212,105 @@ mod tests {
         assert_eq!((s.mean, s.p95, s.max), (50.5, 95.0, 100.0));
         let mut t = ErrorTracker::new(RULES);
         for k in 0..100 {
-            t.record(k as f64 * 0.1, 0.0, [0.5, 0.0, 0.1], [0.0, 0.0, 0.0]);
+            t.record(k as f64 * 0.1, 0.0, [0.5, 0.0, 0.1], [0.0, 0.0, 0.0], ON);
         }
         assert_eq!(t.outcome(), EstimatorOutcome::Tracked);
         assert!((t.position_stats().mean - 0.5).abs() < 1e-12);
         assert!((t.heading_stats().max - 0.1f64.to_degrees()).abs() < 1e-9);
         for k in 100..130 {
-            t.record(k as f64 * 0.1, 0.0, [5.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
+            t.record(k as f64 * 0.1, 0.0, [5.0, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
         }
         assert_eq!(t.outcome(), EstimatorOutcome::Lost);
         let mut never = ErrorTracker::new(RULES);
-        never.record(1.0, 0.0, [2.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
+        never.record(1.0, 0.0, [2.0, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
         assert_eq!(never.outcome(), EstimatorOutcome::FailedToInitialise);
         // A mean that passes near the car for a moment has not converged.
         let mut passing = ErrorTracker::new(RULES);
-        passing.record(0.0, 0.0, [5.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
-        passing.record(0.1, 0.0, [0.5, 0.0, 0.0], [0.0, 0.0, 0.0]);
+        passing.record(0.0, 0.0, [5.0, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
+        passing.record(0.1, 0.0, [0.5, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
         for k in 2..30 {
-            passing.record(k as f64 * 0.1, 0.0, [5.0, 0.0, 0.0], [0.0, 0.0, 0.0]);
+            passing.record(k as f64 * 0.1, 0.0, [5.0, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
         }
         for k in 30..50 {
-            passing.record(k as f64 * 0.1, 0.0, [0.2, 0.0, 0.0], [0.0, 0.0, 0.0]);
+            passing.record(k as f64 * 0.1, 0.0, [0.2, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
         }
         assert_eq!(passing.converged_at(), Some(3.0));
         assert_eq!(passing.outcome(), EstimatorOutcome::Tracked);
     }
 
     #[test]
+    fn lost_is_in_the_track_terms() {
+        let mut converged = ErrorTracker::new(RULES);
+        for k in 0..20 {
+            converged.record(k as f64 * 0.1, 0.0, [0.2, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
+        }
+        // 2.5 m off on a 6 m track is within half its width: not lost, however long.
+        let mut wide = converged.clone();
+        for k in 20..60 {
+            wide.record(k as f64 * 0.1, 0.0, [2.5, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
+        }
+        assert_eq!(wide.outcome(), EstimatorOutcome::Tracked);
+        // The same error on a 4 m track is more than half its width.
+        let narrow = TrackContext { width_m: 4.0, ..ON };
+        let mut lost = converged.clone();
+        for k in 20..60 {
+            lost.record(
+                k as f64 * 0.1,
+                0.0,
+                [2.5, 0.0, 0.0],
+                [0.0, 0.0, 0.0],
+                narrow,
+            );
+        }
+        assert_eq!(lost.outcome(), EstimatorOutcome::Lost);
+        // An estimate off the surface is losing the car even when close to it ...
+        let off = TrackContext {
+            estimate_on_track: false,
+            ..ON
+        };
+        let mut off_track = converged.clone();
+        for k in 20..25 {
+            off_track.record(k as f64 * 0.1, 0.0, [0.5, 0.0, 0.0], [0.0, 0.0, 0.0], off);
+        }
+        assert_eq!(
+            off_track.outcome(),
+            EstimatorOutcome::Tracked,
+            "not yet for 1 s"
+        );
+        for k in 25..35 {
+            off_track.record(k as f64 * 0.1, 0.0, [0.5, 0.0, 0.0], [0.0, 0.0, 0.0], off);
+        }
+        assert_eq!(off_track.outcome(), EstimatorOutcome::Lost);
+    }
+
+    #[test]
+    fn recovery_needs_the_error_held_within_bounds() {
+        let mut t = ErrorTracker::new(RULES);
+        // Fault ends at 1.0; one sample within 1 m at 1.5, then out again; within from 2.0 on.
+        let errs = [
+            (1.0, 3.0),
+            (1.5, 0.5),
+            (1.6, 2.0),
+            (2.0, 0.8),
+            (2.5, 0.7),
+            (3.0, 0.9),
+            (3.1, 0.9),
+        ];
+        for (time, e) in errs {
+            t.record(time, 0.0, [e, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
+        }
+        assert_eq!(t.recovered_after(1.0), Some(1.0));
+        assert_eq!(
+            t.recovered_after(2.6),
+            None,
+            "0.5 s within is not recovered"
+        );
+    }
+
+    #[test]
     fn heading_error_wraps() {
         let mut t = ErrorTracker::new(RULES);
-        t.record(0.0, 0.0, [0.0, 0.0, 3.1], [0.0, 0.0, -3.1]);
+        t.record(0.0, 0.0, [0.0, 0.0, 3.1], [0.0, 0.0, -3.1], ON);
         assert!((t.samples[0].3 - (std::f64::consts::TAU - 6.2).to_degrees()).abs() < 1e-9);
     }
 }

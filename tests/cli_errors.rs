@@ -99,7 +99,10 @@ fn a_fault_that_names_a_missing_stage() {
     // A fault without its parameter.
     let (code, err) = run_text("param", &format!("{BASE}faults:\n  - kind: wheel_scale\n"));
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("needs `scale`"), "{err}");
+    assert!(
+        err.contains("missing field `scale`") && err.contains("faults[0]") && err.contains(":5:3"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -55,6 +55,53 @@ fn a_dataset_pairs_each_frame_with_the_true_map_of_its_pose() {
         serde_json::from_slice(&std::fs::read(out.join("index.json")).unwrap()).unwrap();
     assert_eq!(json["frame_shape"], serde_json::json!([128, 160, 3]));
     assert_eq!(json["cost_small_shape"], serde_json::json!([56, 40]));
+
+    // The figure of `rally eval-perception`: an unknown run is an error that lists the runs, and
+    // the recurrent model is found whichever order the models come in.
+    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
+    let eval = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_rally"))
+            .arg("eval-perception")
+            .arg("--data")
+            .arg(&out)
+            .args(args)
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let ed_s = models.join("ed-s.onnx");
+    let ed_r_s = models.join("ed-r-s.onnx");
+    let fig = out.join("fig.png");
+    let (s1, s2, r, f) = (
+        ed_s.to_str().unwrap(),
+        ed_r_s.to_str().unwrap(),
+        "--model",
+        fig.to_str().unwrap(),
+    );
+    let (code, err) = eval(&[r, s1, r, s2, "--figure", f, "--figure-run", "no-such-run"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("no-such-run") && err.contains(&index.runs[0].name),
+        "{err}"
+    );
+    let (code, err) = eval(&[r, s1, r, s1, "--figure", f]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("recurrent"), "{err}");
+    let (code, err) = eval(&[
+        r,
+        s2,
+        r,
+        s1,
+        "--figure",
+        f,
+        "--figure-run",
+        &index.runs[1].name,
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(fig.exists());
 }
 
 #[test]

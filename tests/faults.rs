@@ -7,11 +7,20 @@ mod common;
 
 /// A 3 s run on the oval at a steady 5 m/s with the particle filter and `faults`.
 fn run_with(faults: &str, extra: &str) -> (Scenario, RunResult) {
+    run_on(
+        "{ mode: particle_filter, particle_filter: { particles: 800 } }",
+        faults,
+        extra,
+    )
+}
+
+/// The same with the estimation section `estimation`.
+fn run_on(estimation: &str, faults: &str, extra: &str) -> (Scenario, RunResult) {
     let s = common::scenario_on(
         "oval",
         4,
         &format!(
-            "duration_s: 3.0\nstart: {{ speed_mps: 5.0 }}\nestimation: {{ mode: particle_filter, particle_filter: {{ particles: 800 }} }}\nfaults:\n{faults}\n{extra}"
+            "duration_s: 3.0\nstart: {{ speed_mps: 5.0 }}\nestimation: {estimation}\nfaults:\n{faults}\n{extra}"
         ),
     );
     let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
@@ -78,7 +87,10 @@ fn a_place_trigger_starts_where_the_car_passes_that_distance() {
 
 #[test]
 fn imu_bias_and_noise_change_the_delivered_samples() {
-    let (_, r) = run_with(
+    // On the true state: the controller then does not react to the biased samples, so the
+    // car's own acceleration is the same inside the window and out, and the shift is the bias.
+    let (_, r) = run_on(
+        "{ mode: ground_truth }",
         "  - { kind: imu_bias, at: { time_s: 1.0 }, duration_s: 1.0, accel: [4.0, 0.0, 0.0], gyro: [0.0, 0.0, 1.0] }",
         "",
     );
@@ -179,7 +191,9 @@ fn kidnaps_move_the_car_or_the_estimate_at_the_trigger() {
         "",
     );
     let t = r.fault_events[0].start_s;
-    let err = |row: &TraceRow| (row.est_x - row.x).hypot(row.est_y - row.y);
+    let err = |row: &TraceRow| {
+        (row.est_x.expect("an estimate") - row.x).hypot(row.est_y.expect("an estimate") - row.y)
+    };
     let before = r.trace.iter().rfind(|row| row.t < t).unwrap();
     let after = r.trace.iter().find(|row| row.t > t + 0.025).unwrap();
     assert!(
@@ -308,4 +322,56 @@ fn camera_image_faults_reach_the_frames_at_their_times() {
     assert!(luma(at(0.85)) < luma(normal) + 10.0, "exposure ended");
     assert!(luma(at(1.1)) > luma(normal) + 40.0, "glare");
     assert!(roughness(at(1.6)) > 2.0 * roughness(at(1.4)), "noise");
+}
+
+#[test]
+fn a_wheel_dropout_removes_the_wheel_speeds_and_a_blackout_leaves_them() {
+    let (_, r) = run_with(
+        "  - { kind: wheel_dropout, at: { time_s: 1.0 }, duration_s: 1.0 }",
+        "",
+    );
+    let (from, to) = window(&r);
+    let (inside, outside) = split(&r.trace, from, to);
+    assert!(
+        inside.iter().all(|row| row.filter_wheel_updates == 0),
+        "the filter used wheel speeds in the dropout"
+    );
+    assert!(inside.iter().any(|row| row.filter_image_updates > 0));
+    // The wheel sensor runs at 70 Hz, faster than the trace's rows.
+    assert!(outside.iter().all(|row| row.filter_wheel_updates > 0));
+    // A camera blackout (oracle perception: no map) silences the image update only.
+    let (_, r) = run_with(
+        "  - { kind: camera_blackout, at: { time_s: 1.0 }, duration_s: 1.0 }",
+        "",
+    );
+    let (from, to) = window(&r);
+    let (inside, outside) = split(&r.trace, from, to);
+    assert!(inside.iter().all(|row| row.filter_image_updates == 0));
+    assert!(
+        inside.iter().all(|row| row.filter_wheel_updates > 0),
+        "a blackout must not silence the wheel sensor"
+    );
+    assert!(outside.iter().any(|row| row.filter_image_updates > 0));
+}
+
+#[test]
+fn the_trace_has_no_estimate_before_the_estimator_gives_one() {
+    let (_, r) = run_on(
+        "{ mode: particle_filter, latency_ms: 200, particle_filter: { particles: 800 } }",
+        "  []",
+        "",
+    );
+    let early: Vec<&TraceRow> = r.trace.iter().filter(|row| row.t < 0.195).collect();
+    assert!(!early.is_empty());
+    assert!(
+        early
+            .iter()
+            .all(|row| row.est_x.is_none() && row.est_y.is_none() && row.est_yaw.is_none()),
+        "an estimate in the trace before the first one arrived"
+    );
+    assert!(r
+        .trace
+        .iter()
+        .filter(|row| row.t > 0.25)
+        .all(|row| row.est_x.is_some()));
 }

@@ -56,19 +56,41 @@ fn a_blind_filter_is_scored_as_failing_to_initialise() {
 
 #[test]
 fn the_direct_mode_drives_on_the_egocentric_perception_output() {
-    let s = common::scenario_on(
+    // A lap of the oval planned on the perception output alone, close to the centreline.
+    let direct = "controller: { planning_map: direct }\nestimation: { mode: particle_filter, particle_filter: { particles: 800 } }\n";
+    let s = common::scenario_on("oval", 3, &format!("laps: 1\n{direct}"));
+    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
+    assert_eq!(
+        r.outcome,
+        Outcome::Completed,
+        "crashes: {:?}",
+        r.scores.crashes
+    );
+    let half_width = 0.5 * s.track.centreline().min_width();
+    let widest = r
+        .trace
+        .iter()
+        .map(|row| row.lateral.abs())
+        .fold(0.0, f64::max);
+    assert!(
+        widest < 0.5 * half_width,
+        "{widest:.2} m off the centreline (half width {half_width:.2} m)"
+    );
+    // The perception output is what it plans on: zeroed (every cell looks like the centreline),
+    // the same controller no longer sees the barriers and leaves the track at the first bend.
+    let blind = common::scenario_on(
         "oval",
         3,
-        "duration_s: 8.0\ncontroller: { planning_map: direct }\nestimation: { mode: particle_filter, particle_filter: { particles: 800 } }\n",
+        &format!("duration_s: 15\ncrash_policy: count\n{direct}faults:\n  - {{ kind: corrupt_map, mode: zero }}\n"),
     );
-    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
-    assert!(r.scores.crashes.is_empty(), "{:?}", r.scores.crashes);
+    let r = ClosedLoop::new(&blind).unwrap().run(|_, _| {}).unwrap();
+    let widest = r
+        .trace
+        .iter()
+        .map(|row| row.lateral.abs())
+        .fold(0.0, f64::max);
     assert!(
-        r.scores.progress_m > 20.0,
-        "drove {:.1} m",
-        r.scores.progress_m
+        !r.scores.crashes.is_empty() || widest > half_width,
+        "a controller blind to the map stayed on the track ({widest:.2} m off the centreline)"
     );
-    // The controller plans from the true motion in the map frame: the estimate is only scored.
-    let rows = &r.trace;
-    assert!(rows.iter().any(|row| row.speed > 3.0));
 }

@@ -103,6 +103,45 @@ fn check_passes_on_its_baseline_and_catches_a_slowed_controller() {
         cw.contains("Ok"),
         "the untouched scenario must pass: {text}"
     );
+
+    // A renamed scenario: the old name is missing from the suite, the new one from the baseline.
+    write_scenario(&suite, "ccw", "direction: counter_clockwise\n");
+    std::fs::rename(suite.join("cw.yaml"), suite.join("cw-renamed.yaml")).unwrap();
+    let check = |extra: &[&str]| {
+        let mut args = vec![
+            "check",
+            s,
+            "--baseline",
+            baseline.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ];
+        args.extend_from_slice(extra);
+        rally(&args)
+    };
+    let (code, text) = check(&[]);
+    assert_eq!(code, 1, "{text}");
+    let row = |name: &str| {
+        text.lines()
+            .find(|l| l.trim_start().starts_with(&format!("{name} ")))
+            .unwrap_or_default()
+            .to_owned()
+    };
+    assert!(row("cw").contains("Missing"), "{text}");
+    assert!(row("cw-renamed").contains("New"), "{text}");
+    assert!(row("ccw").contains("Ok"), "{text}");
+    assert!(
+        text.contains("check FAILED") && text.contains("cw (Missing)"),
+        "{text}"
+    );
+    // New scenarios may be allowed; a missing one still fails.
+    let (code, text) = check(&["--allow-new"]);
+    assert_eq!(code, 1, "{text}");
+    assert!(
+        text.contains("cw (Missing)") && !text.contains("cw-renamed (New)"),
+        "{text}"
+    );
 }
 
 #[test]

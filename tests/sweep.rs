@@ -143,7 +143,9 @@ fn load_err(name: &str, body: &str) -> String {
 fn bad_sweep_files_are_clear_errors() {
     let e = load_err("unknown", "grid:\n  seed_count: [1]\nsedes: 3\n");
     assert!(
-        e.contains("unknown field `sedes`") && e.contains("line 4"),
+        e.contains("unknown field `sedes`")
+            && e.contains("unknown.yaml:4:1")
+            && e.contains("field `sedes`"),
         "{e}"
     );
     let e = load_err(
@@ -173,4 +175,42 @@ fn bad_sweep_files_are_clear_errors() {
     let e = Sweep::load(&path).unwrap_err().to_string();
     assert!(e.contains("base") && e.contains("missing.yaml"), "{e}");
     let _ = dir;
+}
+
+#[test]
+fn a_sweep_names_its_failing_runs_and_fails_only_when_asked() {
+    let (path, dir) = sweep_file(
+        "failing",
+        &format!("grid:\n  assert.max_position_error_mean_m: [0.000001, 10.0]\n{SHORT}"),
+    );
+    let run = |extra: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_rally"))
+            .args(["sweep", "--quiet", "--out"])
+            .arg(&dir)
+            .args(extra)
+            .arg(&path)
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned()
+                + &String::from_utf8_lossy(&out.stderr),
+        )
+    };
+    let (code, text) = run(&[]);
+    assert_eq!(code, Some(0), "failing runs are data: {text}");
+    assert!(
+        text.contains("1 of 2 runs of this shard failed their assertions")
+            && text.contains("r00000 [")
+            && text.contains("max_position_error_mean_m"),
+        "{text}"
+    );
+    assert!(!text.contains("r00001 ["), "{text}");
+    // Resumed (nothing runs again), with the flag: exit 1.
+    let (code, text) = run(&["--fail-on-failed-runs"]);
+    assert_eq!(code, Some(1), "{text}");
+    assert!(
+        text.contains("0 run now") && text.contains("sweep FAILED"),
+        "{text}"
+    );
 }

@@ -5,11 +5,14 @@ scenarios:
   gtarf-6ms-pf-oracle:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.41375
-    lap_time_sd_s: 0.09015611460128571
+    lap_time_mean_s: 31.2275
+    lap_time_sd_s: 0.038890872965262425
     crashed_runs: 0
     crash_rate: 0.0
-    position_error_mean_m: 0.09980143529099975
+    position_error_mean_m: 0.0908166937322388
+    position_error_sd_m: 0.0060456967330975026
+    position_error_p95_m: 0.32139131394317566
+    lost_runs: 0
   gtarf-6ms-truth:
     runs: 2
     laps: 2
@@ -18,14 +21,20 @@ scenarios:
     crashed_runs: 0
     crash_rate: 0.0
     position_error_mean_m: 0.0
+    position_error_sd_m: 0.0
+    position_error_p95_m: 0.0
+    lost_runs: 0
   gtarf-blackout:
     runs: 1
     laps: 1
-    lap_time_mean_s: 31.557499999999997
+    lap_time_mean_s: 31.1825
     lap_time_sd_s: 0.0
     crashed_runs: 0
     crash_rate: 0.0
-    position_error_mean_m: 0.10833229078683781
+    position_error_mean_m: 0.1250918610393365
+    position_error_sd_m: 0.0
+    position_error_p95_m: 0.31676032644929064
+    lost_runs: 0
   gtarf-cw-6ms-truth:
     runs: 1
     laps: 1
@@ -34,14 +43,20 @@ scenarios:
     crashed_runs: 0
     crash_rate: 0.0
     position_error_mean_m: 0.0
+    position_error_sd_m: 0.0
+    position_error_p95_m: 0.0
+    lost_runs: 0
   gtarf-kidnap-estimate:
     runs: 1
     laps: 1
-    lap_time_mean_s: 31.464999999999996
+    lap_time_mean_s: 31.474999999999998
     lap_time_sd_s: 0.0
     crashed_runs: 0
     crash_rate: 0.0
-    position_error_mean_m: 0.16483308015776535
+    position_error_mean_m: 0.13617510155504375
+    position_error_sd_m: 0.0
+    position_error_p95_m: 0.42162343350473125
+    lost_runs: 0
   oval-6ms-truth:
     runs: 3
     laps: 6
@@ -50,6 +65,9 @@ scenarios:
     crashed_runs: 0
     crash_rate: 0.0
     position_error_mean_m: 0.0
+    position_error_sd_m: 0.0
+    position_error_p95_m: 0.0
+    lost_runs: 0
   oval-race-truth:
     runs: 2
     laps: 4
@@ -58,3 +76,6 @@ scenarios:
     crashed_runs: 0
     crash_rate: 0.0
     position_error_mean_m: 0.0
+    position_error_sd_m: 0.0
+    position_error_p95_m: 0.0
+    lost_runs: 0

@@ -84,3 +84,59 @@ impl ImuModel {
         self.rng.sample(StandardNormal)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    /// An IMU without noise or bias, so that what comes out is the filter and the range alone.
+    fn ideal() -> ImuModel {
+        let params = ImuParams {
+            accel_noise: 0.0,
+            gyro_noise: 0.0,
+            accel_bias: [0.0; 3],
+            gyro_bias: [0.0; 3],
+            accel_bias_walk: 0.0,
+            gyro_bias_walk: 0.0,
+            ..ImuParams::default()
+        };
+        ImuModel::new(params, ChaCha8Rng::seed_from_u64(1))
+    }
+
+    #[test]
+    fn a_one_step_spike_comes_out_as_a_smaller_longer_bump() {
+        // A one-step 100 m/s^2 spike at 400 Hz, inside the range: the anti-aliasing filter, not
+        // the range, must shape it.
+        let dt = 1.0 / 400.0;
+        let mut imu = ideal();
+        imu.feed([0.0; 3], [0.0; 3], dt);
+        imu.feed([100.0, 0.0, 0.0], [0.0; 3], dt);
+        let mut out = Vec::new();
+        for k in 0..12u64 {
+            out.push(imu.sample(SimTime(k * 2_500_000)).accel[0]);
+            imu.feed([0.0; 3], [0.0; 3], dt);
+        }
+        let peak = out.iter().copied().fold(0.0, f64::max);
+        assert!(peak < 0.5 * 100.0, "peak {peak:.1} of a 100 m/s^2 spike");
+        let lasting = out.iter().filter(|a| **a > 0.1 * peak).count();
+        assert!(lasting >= 3, "the bump lasts {lasting} samples: {out:?}");
+        // The impulse is kept: the area under the output equals the input's (100 * dt).
+        let area: f64 = out.iter().sum::<f64>() * dt;
+        assert!((area - 100.0 * dt).abs() < 0.1 * 100.0 * dt, "area {area}");
+    }
+
+    #[test]
+    fn a_sustained_reading_beyond_the_range_saturates_at_the_range() {
+        let dt = 1.0 / 400.0;
+        let mut imu = ideal();
+        for _ in 0..400 {
+            imu.feed([40.0 * 9.81, -2.0, 9.81], [0.0, 0.0, 50.0], dt);
+        }
+        let s = imu.sample(SimTime(1_000_000_000));
+        let p = ImuParams::default();
+        assert_eq!(s.accel[0], p.accel_range);
+        assert!((s.accel[1] + 2.0).abs() < 1e-6 && (s.accel[2] - 9.81).abs() < 1e-6);
+        assert_eq!(s.gyro[2], p.gyro_range);
+    }
+}

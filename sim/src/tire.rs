@@ -73,10 +73,16 @@ mod tests {
             (5.0..20.0).contains(&peak_deg),
             "peak slip angle {peak_deg} deg"
         );
+        // Past the peak the force falls off (the magic formula with C = 1.5 keeps about 80%
+        // of the peak at 45 deg), and keeps falling.
+        assert!(peak_deg < 45.0);
         assert!(
-            at(45.0) > at(peak_deg) * 1.0,
-            "force should fall past the peak"
+            at(45.0).abs() < 0.9 * at(peak_deg).abs(),
+            "force should fall past the peak: {} at 45 deg vs {} at the peak",
+            at(45.0),
+            at(peak_deg)
         );
+        assert!(at(60.0).abs() < at(45.0).abs() && at(45.0).abs() < at(30.0).abs());
         assert!((at(peak_deg) + 100.0).abs() < 1.0, "peak equals mu*Fz");
     }
 }

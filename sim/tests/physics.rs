@@ -198,7 +198,7 @@ fn integrating_the_imu_over_one_second_reproduces_the_velocity_change() {
 }
 
 #[test]
-fn the_imu_reads_gravity_at_rest_and_stays_bounded_through_an_impact() {
+fn the_imu_reads_gravity_at_rest_and_shows_an_impact() {
     let mut sim = pad_sim(quiet_config());
     for _ in 0..400 {
         sim.step(Control::default());
@@ -227,14 +227,11 @@ fn the_imu_reads_gravity_at_rest_and_stays_bounded_through_an_impact() {
         }
     }
     assert!(hit, "the car must reach the barrier");
-    // The impact shows, band-limited, and never beyond the sensor's range (16 g per axis).
+    // The impact shows in the delivered samples (its shaping by the sensor's filter and range
+    // is tested on the IMU model itself, in sim/src/imu.rs).
     assert!(
         peak > 2.0 * 9.81,
         "the impact must show in the IMU: peak {peak:.0} m/s^2"
-    );
-    assert!(
-        peak <= 16.0 * 9.81 * 2f64.sqrt() + 1e-9,
-        "IMU peak {peak:.0} m/s^2 beyond its range"
     );
 }
 

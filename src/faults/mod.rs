@@ -9,6 +9,9 @@ mod file;
 mod timeline;
 
 pub use file::{
-    CorruptMode, FaultFile, FaultKind, KidnapTarget, LatencyStage, RunStages, TriggerFile,
+    CameraExposureParams, CameraGlareParams, CameraNoiseParams, CorruptMapParams, CorruptMode,
+    FaultCommon, FaultFile, FaultKind, FaultSpec, ImuBiasParams, ImuNoiseParams, KidnapParams,
+    KidnapTarget, LatencyParams, LatencyStage, MudParams, NoParams, RunStages, TriggerFile,
+    WheelScaleParams,
 };
 pub use timeline::{Fault, FaultAction, FaultEvent, FaultTimeline, Trigger};

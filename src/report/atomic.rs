@@ -4,7 +4,7 @@ use std::path::Path;
 
 /// Writes `bytes` to `path` whole or not at all: a temporary file beside it, flushed, then
 /// renamed over the target. A reader never sees a half-written file, and a failure leaves any
-/// earlier file in place.
+/// earlier file in place. Missing parent directories are created first.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RallyError> {
     let dir = path
         .parent()
@@ -16,6 +16,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RallyError> {
         .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
     let result = (|| {
+        std::fs::create_dir_all(dir)?;
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
         f.sync_all()?;

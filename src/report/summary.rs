@@ -72,8 +72,9 @@ pub struct FaultReport {
     pub start_s: f64,
     /// End, s (None: lasted to the end of the run).
     pub end_s: Option<f64>,
-    /// Seconds from its end until the position error was within `estimation.converged_m`
-    /// (None: it never was again, or the fault lasted to the end).
+    /// Seconds from its end until the position error came within `estimation.recovered_m` to
+    /// stay there for `estimation.recovered_for_s` (None: it never did, or the fault lasted to
+    /// the end).
     pub recovered_after_s: Option<f64>,
 }
 
@@ -120,7 +121,6 @@ impl Summary {
     /// The summary of a run.
     pub fn new(scenario: &Scenario, r: &RunResult) -> Self {
         let s = &r.scores;
-        let converged_m = scenario.file.estimation.converged_m;
         let faults: Vec<FaultReport> = r
             .fault_events
             .iter()
@@ -128,13 +128,7 @@ impl Summary {
                 name: e.name.clone(),
                 start_s: e.start_s,
                 end_s: e.end_s,
-                recovered_after_s: e.end_s.and_then(|end| {
-                    r.errors
-                        .samples
-                        .iter()
-                        .find(|x| x.0 >= end && x.2 <= converged_m)
-                        .map(|x| x.0 - end)
-                }),
+                recovered_after_s: e.end_s.and_then(|end| r.errors.recovered_after(end)),
             })
             .collect();
         let figures = run_figures(scenario, r, &faults);

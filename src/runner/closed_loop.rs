@@ -5,7 +5,7 @@ use super::{
 use crate::perception::{OraclePerception, PerceptionSource};
 use crate::scenario::{CrashPolicy, EstimationMode, Scenario};
 use crate::scoring::{LapScorer, Scores};
-use crate::scoring_errors::{ErrorTracker, OutcomeRules};
+use crate::scoring_errors::{ErrorTracker, OutcomeRules, TrackContext};
 use crate::RallyError;
 use msgs::{derive_seed, CameraFrame, Control, Pose2, SimTime, VehicleState};
 use serde::Serialize;
@@ -64,12 +64,12 @@ pub struct TraceRow {
     pub steering: f64,
     /// Throttle command applied.
     pub throttle: f64,
-    /// Estimated x, m.
-    pub est_x: f64,
-    /// Estimated y, m.
-    pub est_y: f64,
-    /// Estimated heading, rad.
-    pub est_yaw: f64,
+    /// Estimated x handed to the controller, m (empty until the estimator has produced one).
+    pub est_x: Option<f64>,
+    /// Estimated y, m (empty until the estimator has produced one).
+    pub est_y: Option<f64>,
+    /// Estimated heading, rad (empty until the estimator has produced one).
+    pub est_yaw: Option<f64>,
     /// Rear wheels' mean surface speed, m/s.
     pub rear_wheel_speed: f64,
     /// Lowest MPPI rollout cost of the latest optimisation.
@@ -90,6 +90,11 @@ pub struct TraceRow {
     /// Mean of the last local cost map delivered to the estimator since the previous row (NaN:
     /// none).
     pub map_mean: f64,
+    /// Wheel-speed updates the particle filter applied since the previous row (0 without a
+    /// filter).
+    pub filter_wheel_updates: u32,
+    /// Image updates the particle filter applied since the previous row (0 without a filter).
+    pub filter_image_updates: u32,
     /// Surface friction under the car.
     pub friction: f64,
     /// Age of the estimate the controller uses, ms.
@@ -106,6 +111,8 @@ struct SensorTap {
     imu: Option<(f64, f64)>,
     wheel: Option<f64>,
     map_mean: Option<f64>,
+    filter_wheel_updates: u32,
+    filter_image_updates: u32,
 }
 
 /// Everything a run produced.
@@ -252,7 +259,6 @@ impl ClosedLoop {
                 Estimation::Filter(Box::new(FilterEstimator {
                     filter,
                     perception,
-                    wheels: None,
                     last_imu: None,
                 }))
             }
@@ -262,8 +268,10 @@ impl ClosedLoop {
             converged_m: e.converged_m,
             converged_for_s: e.converged_for_s,
             init_window_s: e.init_window_s,
-            lost_m: e.lost_m,
+            lost_width_fraction: e.lost_width_fraction,
             lost_after_s: e.lost_after_s,
+            recovered_m: e.recovered_m,
+            recovered_for_s: e.recovered_for_s,
         });
         let needs_camera =
             matches!(&estimator, Estimation::Filter(fe) if fe.perception.needs_camera());
@@ -509,19 +517,22 @@ impl ClosedLoop {
             });
             // estimate
             let errors = &mut self.errors;
+            let track = &self.scenario.track;
             let estimate_due = estimate_rate.fire(now);
             timer.time(Stage::Estimate, || {
                 let produced = match &mut self.estimator {
                     Estimation::Truth(gt) => estimate_due.then(|| gt.estimate(&truth)),
                     Estimation::Filter(fe) => {
-                        if let Some(w) = wheels {
-                            fe.wheels = Some(w);
-                        }
                         if let Some(imu) = &imu {
                             fe.on_imu(imu);
                         }
+                        if let Some(w) = &wheels {
+                            fe.on_wheels(w);
+                            tap.filter_wheel_updates += 1;
+                        }
                         if let Some(m) = &map {
                             fe.on_map(m);
+                            tap.filter_image_updates += 1;
                         }
                         if resample_rate.fire(now) {
                             fe.filter.resample();
@@ -531,11 +542,20 @@ impl ClosedLoop {
                 };
                 if let Some(e) = produced {
                     let p = truth.state.pose;
+                    // The verdict's terms are the track's: its width here, and whether the
+                    // estimate is on its surface at all.
+                    let c = track.centreline();
+                    let on = c.project([e.pose.x, e.pose.y]);
+                    let on_track = on.lateral.abs() <= 0.5 * c.width_at(on.s);
                     errors.record(
                         now.as_secs_f64(),
                         truth.s,
                         [e.pose.x, e.pose.y, e.pose.yaw],
                         [p.x, p.y, p.yaw],
+                        TrackContext {
+                            width_m: c.width_at(truth.s),
+                            estimate_on_track: on_track,
+                        },
                     );
                     estimates.push(now, e);
                 }
@@ -617,6 +637,8 @@ impl ClosedLoop {
                     row.imu_gyro_z = tap.imu.map_or(f64::NAN, |v| v.1);
                     row.wheel_front = tap.wheel.unwrap_or(f64::NAN);
                     row.map_mean = tap.map_mean.unwrap_or(f64::NAN);
+                    row.filter_wheel_updates = tap.filter_wheel_updates;
+                    row.filter_image_updates = tap.filter_image_updates;
                     row.friction = self.sim.friction_under_car();
                     row.estimate_age_ms = estimate.map_or(f64::NAN, |e| age(e.stamp));
                     row.command_age_ms = age(command_stamp);
@@ -671,7 +693,6 @@ fn trace_row(
     stats: &MppiStats,
 ) -> TraceRow {
     let s = &truth.state;
-    let e = estimate.copied().unwrap_or(*s);
     TraceRow {
         t: t.as_secs_f64(),
         x: s.pose.x,
@@ -688,9 +709,9 @@ fn trace_row(
         lap,
         steering: applied.steering,
         throttle: applied.throttle,
-        est_x: e.pose.x,
-        est_y: e.pose.y,
-        est_yaw: e.pose.yaw,
+        est_x: estimate.map(|e| e.pose.x),
+        est_y: estimate.map(|e| e.pose.y),
+        est_yaw: estimate.map(|e| e.pose.yaw),
         rear_wheel_speed: 0.5 * (truth.wheel_surface_speed[2] + truth.wheel_surface_speed[3]),
         mppi_min_cost: stats.min_cost as f64,
         mppi_ess: stats.effective_samples as f64,
@@ -700,6 +721,8 @@ fn trace_row(
         imu_gyro_z: f64::NAN,
         wheel_front: f64::NAN,
         map_mean: f64::NAN,
+        filter_wheel_updates: 0,
+        filter_image_updates: 0,
         friction: f64::NAN,
         estimate_age_ms: f64::NAN,
         command_age_ms: f64::NAN,

@@ -46,8 +46,6 @@ pub struct FilterEstimator {
     pub filter: stack::pf::ParticleFilter,
     /// Where its local maps come from.
     pub perception: crate::perception::PerceptionSource,
-    /// Latest wheel speeds (the filter uses the latest at each measurement).
-    pub wheels: Option<msgs::WheelSpeeds>,
     /// Time of the previous IMU sample.
     pub last_imu: Option<msgs::SimTime>,
 }
@@ -65,12 +63,15 @@ impl FilterEstimator {
         }
     }
 
-    /// A measurement update: the perceived local map and the latest wheel speeds.
+    /// A wheel-speed update, once per sample as it arrives (a dropped sample never reaches the
+    /// filter).
+    pub fn on_wheels(&mut self, wheels: &msgs::WheelSpeeds) {
+        self.filter.update_wheels(wheels);
+    }
+
+    /// An image update: the perceived local map, when one arrives.
     pub fn on_map(&mut self, map: &[f32]) {
         self.filter.update_image(map);
-        if let Some(w) = &self.wheels {
-            self.filter.update_wheels(w);
-        }
     }
 
     /// The estimate as the controller's state (steering from the servo's feedback, roll unknown).

@@ -117,20 +117,55 @@ fn rebase_paths(value: &mut Value, dir: &Path) {
     }
 }
 
-/// The layer that sets the dotted `field` (the top file if none does), for naming errors.
+/// The layer that sets the dotted `field` (`faults[2].std`; the top file if none does), for
+/// naming errors.
 pub fn layer_of<'a>(layers: &'a [Layer], field: &str) -> &'a Layer {
     layers
         .iter()
-        .find(|l| {
-            let mut node = &l.value;
-            for key in field.split('.') {
-                let key = key.split('[').next().unwrap_or(key);
-                match node.get(key) {
-                    Some(n) => node = n,
-                    None => return false,
-                }
-            }
-            true
-        })
+        .find(|l| value_at(&l.value, field).is_some())
         .unwrap_or(&layers[0])
+}
+
+/// The node at the dotted `field` of `value`, with `[i]` indexing sequences.
+fn value_at<'a>(value: &'a Value, field: &str) -> Option<&'a Value> {
+    let mut node = value;
+    for part in field.split('.').filter(|p| !p.is_empty()) {
+        let (key, mut rest) = part.split_at(part.find('[').unwrap_or(part.len()));
+        if !key.is_empty() {
+            node = node.get(key)?;
+        }
+        while let Some(r) = rest.strip_prefix('[') {
+            let (index, tail) = r.split_once(']')?;
+            node = node.get(index.parse::<usize>().ok()?)?;
+            rest = tail;
+        }
+    }
+    Some(node)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_the_layer_that_writes_an_indexed_field() {
+        let layer = |name: &str, text: &str| Layer {
+            path: name.into(),
+            text: text.into(),
+            value: serde_yaml::from_str(text).unwrap(),
+        };
+        let layers = [
+            layer("top", "laps: 2\n"),
+            layer("base", "faults:\n  - kind: mud\n    friction: 0.3\n"),
+        ];
+        assert_eq!(
+            layer_of(&layers, "faults[0].friction").path,
+            Path::new("base")
+        );
+        assert_eq!(
+            layer_of(&layers, "faults[1].friction").path,
+            Path::new("top")
+        );
+        assert_eq!(layer_of(&layers, "laps").path, Path::new("top"));
+    }
 }

@@ -294,10 +294,17 @@ pub struct EstimationFile {
     pub converged_for_s: f64,
     /// Scoring: it must do so within this many seconds, else it failed to initialise.
     pub init_window_s: f64,
-    /// Scoring: after initialising, an error above this for `lost_after_s` means lost, m.
-    pub lost_m: f64,
-    /// Scoring: how long the error must stay above `lost_m`, s.
+    /// Scoring: after initialising, the estimator is losing the car while its estimate is off
+    /// the track's surface, or further from the truth than this fraction of the local track
+    /// width (0.5: half a track width) ...
+    pub lost_width_fraction: f64,
+    /// Scoring: ... and lost once that has lasted this long, s.
     pub lost_after_s: f64,
+    /// Scoring: after a fault ends, the estimator has recovered once its error stays within
+    /// this ...
+    pub recovered_m: f64,
+    /// Scoring: ... for this long, s (the recovery time is when that stretch began).
+    pub recovered_for_s: f64,
 }
 
 impl Default for EstimationFile {
@@ -316,8 +323,10 @@ impl Default for EstimationFile {
             converged_m: 1.0,
             converged_for_s: 1.0,
             init_window_s: 10.0,
-            lost_m: 3.0,
+            lost_width_fraction: 0.5,
             lost_after_s: 1.0,
+            recovered_m: 1.0,
+            recovered_for_s: 1.0,
         }
     }
 }

@@ -48,18 +48,14 @@ impl Scenario {
     /// Parses a scenario from YAML text; `path` locates relative files and names errors.
     pub fn from_yaml_str(text: &str, path: &Path) -> Result<Scenario, RallyError> {
         let (merged, layers) = super::extends::resolve(text, path)?;
-        let file: ScenarioFile = if layers.len() == 1 {
-            serde_yaml::from_str(text).map_err(|e| RallyError::yaml(path, &e))?
-        } else {
-            // serde_yaml names the field path of a schema error ("a.b: unknown field ..."):
-            // report it in the file of the chain that sets that field.
-            serde_yaml::from_value(merged).map_err(|e| {
-                let message = e.to_string();
-                let field = message.split_once(": ").map(|(f, _)| f).unwrap_or("");
-                let l = super::extends::layer_of(&layers, field);
-                RallyError::invalid(&l.path, &l.text, field, message.clone())
-            })?
-        };
+        // Every schema error names the dotted path of its field; it is reported in the file of
+        // the chain that writes that field (the top file for a field nobody sets).
+        let file: ScenarioFile = super::located::from_value(merged).map_err(|message| {
+            let (field, rest) = super::located::split(&message);
+            let field = field.unwrap_or_default();
+            let l = super::extends::layer_of(&layers, &field);
+            RallyError::invalid(&l.path, &l.text, &field, rest)
+        })?;
         let base = path.parent().unwrap_or(Path::new("."));
         let invalid = |field: &str, msg: String| {
             let l = super::extends::layer_of(&layers, field);
@@ -75,15 +71,32 @@ impl Scenario {
         }
         let track = Arc::new(Track::load(&track_path)?);
         let direction = file.direction.unwrap_or(track.spec().nominal_direction);
+        use crate::limits::{
+            MAX_DURATION_S, MAX_LAPS, MAX_SAVED_FRAMES, MAX_SEEDS, MAX_TRACE_ROWS,
+        };
         if let Some(0) = file.laps {
             return Err(invalid("laps", "must be at least 1".into()));
+        }
+        if let Some(l) = file.laps.filter(|l| *l > MAX_LAPS) {
+            return Err(invalid(
+                "laps",
+                format!("{l} laps exceed the limit of {MAX_LAPS}"),
+            ));
         }
         let duration_s = match (file.duration_s, file.laps) {
             (Some(d), _) if !(d > 0.0 && d.is_finite()) => {
                 return Err(invalid("duration_s", format!("must be positive, got {d}")))
             }
+            (Some(d), _) if d > MAX_DURATION_S => {
+                return Err(invalid(
+                    "duration_s",
+                    format!(
+                        "{d} s exceeds the limit of {MAX_DURATION_S} s of simulated time a run"
+                    ),
+                ))
+            }
             (Some(d), _) => d,
-            (None, Some(l)) => (60.0 * l as f64).max(30.0),
+            (None, Some(l)) => (60.0 * l as f64).clamp(30.0, MAX_DURATION_S),
             (None, None) => {
                 return Err(invalid("laps", "give `laps`, `duration_s` or both".into()))
             }
@@ -112,6 +125,20 @@ impl Scenario {
         if let Err(stack::MppiError::Config { field, message }) = file.controller.mppi.validate() {
             return Err(invalid(&format!("controller.mppi.{field}"), message));
         }
+        // The warm start shifts the plan by one step a call: right only when a call comes
+        // every step.
+        let steps_per_call = file.controller.rate_hz * file.controller.mppi.dt as f64;
+        if (steps_per_call - 1.0).abs() > 1e-3 {
+            return Err(invalid(
+                "controller.rate_hz",
+                format!(
+                    "{} Hz with controller.mppi.dt = {} s is {steps_per_call:.3} plan steps a call; the warm start shifts the plan by one step a call, so rate_hz must be 1 / dt ({:.3} Hz)",
+                    file.controller.rate_hz,
+                    file.controller.mppi.dt,
+                    1.0 / file.controller.mppi.dt as f64
+                ),
+            ));
+        }
         positive("estimation.rate_hz", file.estimation.rate_hz)?;
         not_negative("estimation.latency_ms", file.estimation.latency_ms)?;
         not_negative(
@@ -133,8 +160,10 @@ impl Scenario {
         positive("estimation.converged_m", e.converged_m)?;
         positive("estimation.converged_for_s", e.converged_for_s)?;
         positive("estimation.init_window_s", e.init_window_s)?;
-        positive("estimation.lost_m", e.lost_m)?;
+        positive("estimation.lost_width_fraction", e.lost_width_fraction)?;
         positive("estimation.lost_after_s", e.lost_after_s)?;
+        positive("estimation.recovered_m", e.recovered_m)?;
+        positive("estimation.recovered_for_s", e.recovered_for_s)?;
         let pf = &e.particle_filter;
         if pf.particles == 0 || pf.particles > 1 << 22 {
             return Err(invalid(
@@ -321,6 +350,42 @@ impl Scenario {
         }
         if file.seeds == Some(0) {
             return Err(invalid("seeds", "must be at least 1".into()));
+        }
+        if let Some(n) = file.seeds.filter(|n| *n as u64 > MAX_SEEDS) {
+            return Err(invalid(
+                "seeds",
+                format!("{n} seeds exceed the limit of {MAX_SEEDS}"),
+            ));
+        }
+        if file
+            .seed
+            .checked_add(file.seeds.unwrap_or(1) as u64)
+            .is_none()
+        {
+            return Err(invalid(
+                "seed",
+                format!("seed {} plus `seeds` overflows a 64-bit seed", file.seed),
+            ));
+        }
+        if file.output.trace && file.output.trace_hz * duration_s > MAX_TRACE_ROWS {
+            return Err(invalid(
+                "output.trace_hz",
+                format!(
+                    "{} Hz for {duration_s} s is more than the limit of {MAX_TRACE_ROWS} trace rows a run",
+                    file.output.trace_hz
+                ),
+            ));
+        }
+        if file.output.save_frames
+            && cam.rate_hz * duration_s / file.output.frames_every as f64 > MAX_SAVED_FRAMES
+        {
+            return Err(invalid(
+                "output.frames_every",
+                format!(
+                    "saving every {} frame(s) at {} Hz for {duration_s} s exceeds the limit of {MAX_SAVED_FRAMES} saved frames a run",
+                    file.output.frames_every, cam.rate_hz
+                ),
+            ));
         }
         let stages = crate::faults::RunStages {
             perception: file.estimation.mode == super::EstimationMode::ParticleFilter,

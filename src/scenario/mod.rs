@@ -4,6 +4,7 @@
 mod extends;
 mod file;
 mod load;
+pub mod located;
 
 pub use file::{
     CameraFile, ControllerFile, CrashPolicy, EstimationFile, EstimationMode, ObjectiveFile,

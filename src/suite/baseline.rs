@@ -1,5 +1,6 @@
 //! Baselines: a suite's figures recorded to a committed file, and the check that fails when lap
-//! times or crash rates regress beyond what the seeds' spread explains.
+//! times, laps, crash rates, position errors or estimator outcomes regress beyond what the seeds'
+//! spread explains, or when the suite and the baseline do not hold the same scenarios.
 
 use super::run_suite::SuiteReport;
 use crate::sweep::wilson;
@@ -12,8 +13,13 @@ use std::path::Path;
 const LAP_ABS_TOLERANCE_S: f64 = 0.05;
 /// ... nor below this fraction of the baseline's lap time.
 const LAP_REL_TOLERANCE: f64 = 0.005;
-/// Standard errors of the difference of means that a regression must exceed.
-const LAP_SIGMAS: f64 = 3.0;
+/// Standard errors of the difference of means that a regression must exceed (lap times and
+/// position errors alike).
+const SIGMAS: f64 = 3.0;
+/// Position-error increases below this are never a regression, m ...
+const ERROR_ABS_TOLERANCE_M: f64 = 0.03;
+/// ... nor below this fraction of the baseline's error.
+const ERROR_REL_TOLERANCE: f64 = 0.15;
 
 /// One scenario's recorded figures.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -31,8 +37,14 @@ pub struct BaselineEntry {
     pub crashed_runs: usize,
     /// Fraction of runs with a crash.
     pub crash_rate: f64,
-    /// Mean position error, m.
+    /// Mean over runs of the mean position error, m.
     pub position_error_mean_m: f64,
+    /// Standard deviation over runs of the mean position error, m.
+    pub position_error_sd_m: f64,
+    /// Mean over runs of the 95th-percentile position error, m.
+    pub position_error_p95_m: f64,
+    /// Runs whose estimator was lost or failed to initialise.
+    pub lost_runs: usize,
 }
 
 /// A baseline file.
@@ -67,6 +79,9 @@ impl Baseline {
                             crashed_runs: s.stats.crashed_runs,
                             crash_rate: s.stats.crash_rate,
                             position_error_mean_m: s.position_error_mean_m,
+                            position_error_sd_m: s.position_error_sd_m,
+                            position_error_p95_m: s.position_error_p95_m,
+                            lost_runs: s.lost_runs,
                         },
                     )
                 })
@@ -77,7 +92,7 @@ impl Baseline {
     /// Reads a baseline file.
     pub fn load(path: &Path) -> Result<Baseline, RallyError> {
         let text = std::fs::read_to_string(path).map_err(|e| RallyError::io(path, e))?;
-        serde_yaml::from_str(&text).map_err(|e| RallyError::yaml(path, &e))
+        crate::scenario::located::from_yaml_str(&text, path)
     }
 }
 
@@ -89,9 +104,10 @@ pub enum Verdict {
     Ok,
     /// Worse beyond tolerance.
     Regressed,
-    /// Not in the baseline (recorded on the next `rally baseline`).
+    /// Not in the baseline: fails the check unless new scenarios are allowed (record it with
+    /// `rally baseline`).
     New,
-    /// In the baseline but not in the suite.
+    /// In the baseline but not in the suite (renamed or deleted): fails the check.
     Missing,
 }
 
@@ -114,7 +130,7 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
             rows.push(CheckRow {
                 scenario: s.scenario.clone(),
                 verdict: Verdict::New,
-                detail: vec!["no baseline".into()],
+                detail: vec!["not in the baseline (record it with `rally baseline`)".into()],
             });
             continue;
         };
@@ -126,13 +142,13 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
                 let se = (b.lap_time_sd_s.unwrap_or(0.0).powi(2) / b.laps.max(1) as f64
                     + st.lap_time_sd_s.unwrap_or(0.0).powi(2) / st.laps.max(1) as f64)
                     .sqrt();
-                let tol = (LAP_SIGMAS * se)
+                let tol = (SIGMAS * se)
                     .max(LAP_ABS_TOLERANCE_S)
                     .max(LAP_REL_TOLERANCE * base);
                 let d = now - base;
                 if d > tol {
                     regressed = true;
-                    detail.push(format!("lap time {now:.3} s vs {base:.3} s: {d:+.3} s ({:+.1}%), tolerance {tol:.3} s", 100.0 * d / base));
+                    detail.push(format!("lap time {now:.3} s vs {base:.3} s ({d:+.3} s, {:+.1}%, tolerance {tol:.3} s): REGRESSED", 100.0 * d / base));
                 } else {
                     detail.push(format!(
                         "lap time {now:.3} s vs {base:.3} s ({d:+.3} s, tolerance {tol:.3} s)"
@@ -141,7 +157,9 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
             }
             (None, Some(base)) => {
                 regressed = true;
-                detail.push(format!("no lap completed (baseline {base:.3} s)"));
+                detail.push(format!(
+                    "no lap completed (baseline {base:.3} s): REGRESSED"
+                ));
             }
             _ => {}
         }
@@ -150,14 +168,59 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
         let laps_base = b.laps as f64 / b.runs.max(1) as f64;
         if laps_now + 1e-9 < laps_base {
             regressed = true;
+            detail.push(format!(
+                "{laps_now:.2} laps per run vs {laps_base:.2}: REGRESSED"
+            ));
+        } else {
             detail.push(format!("{laps_now:.2} laps per run vs {laps_base:.2}"));
+        }
+        // Position error, mean and p95: an increase beyond the runs' spread and a small floor.
+        let runs_b = b.runs.max(1) as f64;
+        let runs_n = st.runs.max(1) as f64;
+        let se = (b.position_error_sd_m.powi(2) / runs_b + s.position_error_sd_m.powi(2) / runs_n)
+            .sqrt();
+        for (what, now, base) in [
+            (
+                "position error mean",
+                s.position_error_mean_m,
+                b.position_error_mean_m,
+            ),
+            (
+                "position error p95",
+                s.position_error_p95_m,
+                b.position_error_p95_m,
+            ),
+        ] {
+            let tol = (SIGMAS * se)
+                .max(ERROR_ABS_TOLERANCE_M)
+                .max(ERROR_REL_TOLERANCE * base);
+            let d = now - base;
+            let worse = d > tol || !now.is_finite();
+            regressed |= worse;
+            detail.push(format!(
+                "{what} {now:.3} m vs {base:.3} m ({d:+.3} m, tolerance {tol:.3} m){}",
+                if worse { ": REGRESSED" } else { "" }
+            ));
+        }
+        // Every run whose estimator is lost that was not lost before fails.
+        if s.lost_runs > b.lost_runs {
+            regressed = true;
+            detail.push(format!(
+                "estimator lost in {} of {} runs vs {} of {}: REGRESSED",
+                s.lost_runs, st.runs, b.lost_runs, b.runs
+            ));
+        } else {
+            detail.push(format!(
+                "estimator lost in {} runs vs {}",
+                s.lost_runs, b.lost_runs
+            ));
         }
         // A crash rate is worse when even the low end of its 95% interval exceeds the baseline's.
         let low = wilson(st.crashed_runs, st.runs)[0];
         if st.crash_rate > b.crash_rate && low > b.crash_rate {
             regressed = true;
             detail.push(format!(
-                "crash rate {:.2} ({}/{}; 95% interval from {low:.2}) vs {:.2}",
+                "crash rate {:.2} ({}/{}; 95% interval from {low:.2}) vs {:.2}: REGRESSED",
                 st.crash_rate, st.crashed_runs, st.runs, b.crash_rate
             ));
         } else {
@@ -181,9 +244,115 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
             rows.push(CheckRow {
                 scenario: name.clone(),
                 verdict: Verdict::Missing,
-                detail: vec!["in the baseline, not in the suite".into()],
+                detail: vec!["in the baseline, not in the suite (renamed or removed?)".into()],
             });
         }
     }
     rows
+}
+
+impl CheckRow {
+    /// Whether this row fails the check (`allow_new`: scenarios not in the baseline pass).
+    pub fn fails(&self, allow_new: bool) -> bool {
+        match self.verdict {
+            Verdict::Ok => false,
+            Verdict::New => !allow_new,
+            Verdict::Regressed | Verdict::Missing => true,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assertions::SeedStats;
+    use crate::suite::repeat::ScenarioReport;
+
+    /// A scenario of two runs, two laps of 20 s each, with this error and lost count.
+    fn scenario(name: &str, error_mean: f64, error_p95: f64, lost_runs: usize) -> ScenarioReport {
+        ScenarioReport {
+            scenario: name.into(),
+            file: format!("{name}.yaml"),
+            passed: true,
+            stats: SeedStats {
+                runs: 2,
+                laps: 4,
+                lap_time_mean_s: Some(20.0),
+                lap_time_sd_s: Some(0.1),
+                ..SeedStats::default()
+            },
+            position_error_mean_m: error_mean,
+            position_error_sd_m: 0.01,
+            position_error_p95_m: error_p95,
+            lost_runs,
+            assertions: Vec::new(),
+            runs: Vec::new(),
+            wall_s: 1.0,
+        }
+    }
+
+    fn suite(scenarios: Vec<ScenarioReport>) -> SuiteReport {
+        SuiteReport {
+            suite: "s".into(),
+            scenarios,
+            passed: true,
+            wall_s: 1.0,
+        }
+    }
+
+    fn verdicts(now: Vec<ScenarioReport>, base: Vec<ScenarioReport>) -> Vec<(String, Verdict)> {
+        let b = Baseline::of(&suite(base), "test");
+        check_against(&suite(now), &b)
+            .into_iter()
+            .map(|r| (r.scenario, r.verdict))
+            .collect()
+    }
+
+    #[test]
+    fn a_worse_estimator_is_a_regression() {
+        let base = || vec![scenario("pf", 0.10, 0.25, 0)];
+        let ok = verdicts(vec![scenario("pf", 0.11, 0.26, 0)], base());
+        assert_eq!(ok, [("pf".to_string(), Verdict::Ok)]);
+        let doubled = verdicts(vec![scenario("pf", 0.20, 0.26, 0)], base());
+        assert_eq!(doubled[0].1, Verdict::Regressed, "mean error doubled");
+        let tail = verdicts(vec![scenario("pf", 0.10, 0.40, 0)], base());
+        assert_eq!(tail[0].1, Verdict::Regressed, "p95 error up by 60%");
+        let lost = verdicts(vec![scenario("pf", 0.10, 0.25, 1)], base());
+        assert_eq!(lost[0].1, Verdict::Regressed, "a newly lost run");
+        // Below the floor: truth runs at 0 m stay at 0 m; 2 cm more is noise.
+        let truth = verdicts(
+            vec![scenario("t", 0.02, 0.02, 0)],
+            vec![scenario("t", 0.0, 0.0, 0)],
+        );
+        assert_eq!(truth[0].1, Verdict::Ok);
+    }
+
+    #[test]
+    fn missing_and_new_scenarios_fail_unless_new_ones_are_allowed() {
+        let b = Baseline::of(&suite(vec![scenario("old", 0.1, 0.2, 0)]), "test");
+        let rows = check_against(&suite(vec![scenario("renamed", 0.1, 0.2, 0)]), &b);
+        let get = |name: &str| rows.iter().find(|r| r.scenario == name).unwrap();
+        assert_eq!(get("old").verdict, Verdict::Missing);
+        assert_eq!(get("renamed").verdict, Verdict::New);
+        assert!(get("old").fails(true) && get("old").fails(false));
+        assert!(get("renamed").fails(false) && !get("renamed").fails(true));
+    }
+
+    #[test]
+    fn every_compared_figure_is_printed_with_its_tolerance() {
+        let b = Baseline::of(&suite(vec![scenario("pf", 0.1, 0.2, 0)]), "test");
+        let rows = check_against(&suite(vec![scenario("pf", 0.1, 0.2, 0)]), &b);
+        let text = rows[0].detail.join("; ");
+        for what in [
+            "lap time",
+            "laps per run",
+            "position error mean",
+            "position error p95",
+            "estimator lost",
+            "crash rate",
+        ] {
+            assert!(text.contains(what), "{what} missing from: {text}");
+        }
+        assert!(text.matches("tolerance").count() >= 3, "{text}");
+    }
 }

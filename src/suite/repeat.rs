@@ -33,6 +33,10 @@ pub struct RunBrief {
     pub crashes: usize,
     /// Mean position error, m.
     pub position_error_mean_m: f64,
+    /// 95th-percentile position error, m.
+    pub position_error_p95_m: f64,
+    /// How the estimator fared.
+    pub estimator_outcome: crate::scoring_errors::EstimatorOutcome,
     /// Its assertions that failed.
     pub failed: Vec<String>,
 }
@@ -50,6 +54,12 @@ pub struct ScenarioReport {
     pub stats: SeedStats,
     /// Mean over runs of the mean position error, m.
     pub position_error_mean_m: f64,
+    /// Standard deviation over runs of the mean position error, m (0 for one run).
+    pub position_error_sd_m: f64,
+    /// Mean over runs of the 95th-percentile position error, m.
+    pub position_error_p95_m: f64,
+    /// Runs whose estimator was lost or failed to initialise.
+    pub lost_runs: usize,
     /// Over-seeds assertions.
     pub assertions: Vec<AssertionResult>,
     /// Every run.
@@ -105,6 +115,8 @@ impl ScenarioReport {
                 lap_times_s: r.summary.lap_times_s.clone(),
                 crashes: r.summary.crashes.len(),
                 position_error_mean_m: r.summary.position_error_m.mean,
+                position_error_p95_m: r.summary.position_error_m.p95,
+                estimator_outcome: r.summary.estimator_outcome,
                 failed: r
                     .summary
                     .assertions
@@ -114,20 +126,39 @@ impl ScenarioReport {
                     .collect(),
             })
             .collect();
-        let n = runs.len().max(1) as f64;
+        let means: Vec<f64> = briefs.iter().map(|b| b.position_error_mean_m).collect();
+        let p95s: Vec<f64> = briefs.iter().map(|b| b.position_error_p95_m).collect();
+        let (mean, sd) = mean_sd(&means);
         ScenarioReport {
             scenario: scenario.name.clone(),
             file: scenario.path.display().to_string(),
             passed: briefs.iter().all(|b| b.passed) && assertions.iter().all(|a| a.passed),
             stats,
-            position_error_mean_m: runs
+            position_error_mean_m: mean,
+            position_error_sd_m: sd,
+            position_error_p95_m: mean_sd(&p95s).0,
+            lost_runs: briefs
                 .iter()
-                .map(|r| r.summary.position_error_m.mean)
-                .sum::<f64>()
-                / n,
+                .filter(|b| b.estimator_outcome != crate::scoring_errors::EstimatorOutcome::Tracked)
+                .count(),
             assertions,
             runs: briefs,
             wall_s,
         }
     }
+}
+
+/// Mean and sample standard deviation (0 for fewer than two values; both 0 for none).
+fn mean_sd(v: &[f64]) -> (f64, f64) {
+    if v.is_empty() {
+        return (0.0, 0.0);
+    }
+    let n = v.len() as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    let sd = if v.len() < 2 {
+        0.0
+    } else {
+        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+    };
+    (mean, sd)
 }

@@ -84,7 +84,7 @@ impl Sweep {
 
     /// Parses and checks a sweep from YAML text; `path` locates relative files and names errors.
     pub fn from_yaml_str(text: &str, path: &Path) -> Result<Sweep, RallyError> {
-        let file: SweepFile = serde_yaml::from_str(text).map_err(|e| RallyError::yaml(path, &e))?;
+        let file: SweepFile = crate::scenario::located::from_yaml_str(text, path)?;
         let invalid = |field: &str, msg: String| located(path, text, field, msg);
         let base_path = path.parent().unwrap_or(Path::new(".")).join(&file.base);
         let base_text = std::fs::read_to_string(&base_path).map_err(|e| {
@@ -121,10 +121,33 @@ impl Sweep {
         if keys.is_empty() {
             return Err(invalid("grid", "needs at least one field".into()));
         }
-        let seeds = file.seeds.list();
-        if seeds.is_empty() || matches!(file.seeds, Seeds::Count(0)) {
+        use crate::limits::{MAX_SEEDS, MAX_SWEEP_RUNS};
+        let seed_count = match &file.seeds {
+            Seeds::Count(n) => *n,
+            Seeds::List(v) => v.len() as u64,
+        };
+        if seed_count == 0 {
             return Err(invalid("seeds", "needs at least one seed".into()));
         }
+        if seed_count > MAX_SEEDS {
+            return Err(invalid(
+                "seeds",
+                format!("{seed_count} seeds exceed the limit of {MAX_SEEDS}"),
+            ));
+        }
+        let runs = axes
+            .iter()
+            .try_fold(seed_count, |n, a| n.checked_mul(a.len() as u64))
+            .filter(|n| *n <= MAX_SWEEP_RUNS);
+        if runs.is_none() {
+            return Err(invalid(
+                "grid",
+                format!(
+                    "the grid times the seeds exceeds the limit of {MAX_SWEEP_RUNS} runs a sweep"
+                ),
+            ));
+        }
+        let seeds = file.seeds.list();
         let name = file.name.clone().unwrap_or_else(|| {
             path.file_stem()
                 .map(|s| s.to_string_lossy().into_owned())

@@ -10,8 +10,11 @@ use serde_yaml::Value;
 /// The figures of one run that sweeps aggregate.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunMetrics {
-    /// The run passed (laps done, no crash, estimator tracked).
+    /// The run passed its assertions (by default: laps done, no crash, estimator tracked).
     pub passed: bool,
+    /// The assertions it failed, each with its measured value and bound.
+    #[serde(default)]
+    pub failed: Vec<String>,
     /// Laps completed.
     pub laps_completed: usize,
     /// Mean lap time, s.
@@ -50,6 +53,12 @@ impl RunMetrics {
         let updates = (summary.sim_time_s * scenario.file.estimation.measurement_hz).max(1.0);
         RunMetrics {
             passed: summary.passed,
+            failed: summary
+                .assertions
+                .iter()
+                .filter(|a| !a.passed)
+                .map(|a| a.describe())
+                .collect(),
             laps_completed: summary.laps_completed,
             mean_lap_s: summary.mean_lap_s,
             best_lap_s: summary.best_lap_s,
