@@ -58,10 +58,10 @@ fn bench(c: &mut Criterion) {
         b.iter(|| black_box(smooth_mppi.compute(&x0)))
     });
     g.bench_function("noise_1920x100", |b| {
-        let mut buf = vec![0.0f32; 200];
+        let mut buf = vec![0.0f32; 200 * stack::LANES];
         b.iter(|| {
-            for k in 0..1920 {
-                sampler.fill(1, 2, k, &mut buf);
+            for k in (0..1920).step_by(stack::LANES) {
+                sampler.fill_lanes(1, 2, k, &mut buf);
             }
             black_box(&buf);
         })

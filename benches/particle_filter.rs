@@ -60,6 +60,34 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("resample", |b| b.iter(|| pf.resample()));
     g.bench_function("estimate", |b| b.iter(|| black_box(pf.estimate())));
+    // One simulated second at the default scenario's rates: IMU propagation at 200 Hz, wheel
+    // updates at 70 Hz, image updates at 20 Hz (the 35 x 25 crop and all 40 x 56 pixels),
+    // resampling at 5 Hz, the estimate at the controller's 50 Hz. Events in time order.
+    let second = |f: &mut ParticleFilter| {
+        let tick = |hz: u32, k: u32| (k * hz / 400) != ((k + 1) * hz / 400);
+        for k in 0..400u32 {
+            if tick(200, k) {
+                f.propagate(&imu, 0.005);
+            }
+            if tick(70, k) {
+                f.update_wheels(&wheels);
+            }
+            if tick(20, k) {
+                f.update_image(black_box(&observed));
+            }
+            if tick(5, k) {
+                f.resample();
+            }
+            if tick(50, k) {
+                black_box(f.estimate());
+            }
+        }
+    };
+    g.sample_size(10);
+    g.bench_function("one_simulated_second_35x25", |b| {
+        b.iter(|| second(&mut crop))
+    });
+    g.bench_function("one_simulated_second_40x56", |b| b.iter(|| second(&mut pf)));
     g.finish();
 }
 

@@ -89,6 +89,16 @@ impl ModelFile {
                 ));
             }
         }
+        // The magic formula's shape factor: at 2 or more the curve turns back on itself (and
+        // the planning model's sine is evaluated without range reduction up to C pi / 2 < pi).
+        if p.tire_c >= 2.0 {
+            return Err(RallyError::invalid(
+                path,
+                text,
+                "params.tire_c",
+                format!("must be below 2, got {}", p.tire_c),
+            ));
+        }
         Ok(m)
     }
 }

@@ -285,6 +285,13 @@ fn bounded_seconds(text: &str) -> Result<f64, String> {
 }
 
 fn main() -> ExitCode {
+    // Mesa's llvmpipe renders the camera with its own worker threads by default, which then
+    // compete with the controller's and the filter's for the same cores; rendering on the
+    // calling thread made the default scenario about 13% faster on two cores. Set before any
+    // other thread exists; a value the user gives is kept.
+    if std::env::var_os("LP_NUM_THREADS").is_none() {
+        std::env::set_var("LP_NUM_THREADS", "0");
+    }
     let cli = Cli::parse();
     match run(cli) {
         Ok(code) => code,

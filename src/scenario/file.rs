@@ -311,7 +311,8 @@ impl Default for EstimationFile {
     fn default() -> Self {
         EstimationFile {
             mode: EstimationMode::GroundTruth,
-            rate_hz: 200.0,
+            // The controller's rate: the estimate is computed when the controller reads it.
+            rate_hz: 50.0,
             latency_ms: 0.0,
             position_noise_m: 0.0,
             heading_noise_rad: 0.0,

@@ -137,6 +137,15 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
         let st = &s.stats;
         let mut detail = Vec::new();
         let mut regressed = false;
+        // Every compared figure goes into the detail; a worse one is marked and regresses.
+        let mut compare = |worse: bool, text: String| {
+            regressed |= worse;
+            detail.push(if worse {
+                format!("{text}: REGRESSED")
+            } else {
+                text
+            });
+        };
         match (st.lap_time_mean_s, b.lap_time_mean_s) {
             (Some(now), Some(base)) => {
                 let se = (b.lap_time_sd_s.unwrap_or(0.0).powi(2) / b.laps.max(1) as f64
@@ -146,38 +155,29 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
                     .max(LAP_ABS_TOLERANCE_S)
                     .max(LAP_REL_TOLERANCE * base);
                 let d = now - base;
-                if d > tol {
-                    regressed = true;
-                    detail.push(format!("lap time {now:.3} s vs {base:.3} s ({d:+.3} s, {:+.1}%, tolerance {tol:.3} s): REGRESSED", 100.0 * d / base));
-                } else {
-                    detail.push(format!(
-                        "lap time {now:.3} s vs {base:.3} s ({d:+.3} s, tolerance {tol:.3} s)"
-                    ));
-                }
+                compare(
+                    d > tol,
+                    format!(
+                        "lap time {now:.3} s vs {base:.3} s ({d:+.3} s, {:+.1}%, tolerance {tol:.3} s)",
+                        100.0 * d / base
+                    ),
+                );
             }
             (None, Some(base)) => {
-                regressed = true;
-                detail.push(format!(
-                    "no lap completed (baseline {base:.3} s): REGRESSED"
-                ));
+                compare(true, format!("no lap completed (baseline {base:.3} s)"));
             }
             _ => {}
         }
         // Laps per run must not fall (time-outs and crashes cut laps).
         let laps_now = st.laps as f64 / st.runs.max(1) as f64;
         let laps_base = b.laps as f64 / b.runs.max(1) as f64;
-        if laps_now + 1e-9 < laps_base {
-            regressed = true;
-            detail.push(format!(
-                "{laps_now:.2} laps per run vs {laps_base:.2}: REGRESSED"
-            ));
-        } else {
-            detail.push(format!("{laps_now:.2} laps per run vs {laps_base:.2}"));
-        }
+        compare(
+            laps_now + 1e-9 < laps_base,
+            format!("{laps_now:.2} laps per run vs {laps_base:.2}"),
+        );
         // Position error, mean and p95: an increase beyond the runs' spread and a small floor.
-        let runs_b = b.runs.max(1) as f64;
-        let runs_n = st.runs.max(1) as f64;
-        let se = (b.position_error_sd_m.powi(2) / runs_b + s.position_error_sd_m.powi(2) / runs_n)
+        let se = (b.position_error_sd_m.powi(2) / b.runs.max(1) as f64
+            + s.position_error_sd_m.powi(2) / st.runs.max(1) as f64)
             .sqrt();
         for (what, now, base) in [
             (
@@ -195,40 +195,28 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
                 .max(ERROR_ABS_TOLERANCE_M)
                 .max(ERROR_REL_TOLERANCE * base);
             let d = now - base;
-            let worse = d > tol || !now.is_finite();
-            regressed |= worse;
-            detail.push(format!(
-                "{what} {now:.3} m vs {base:.3} m ({d:+.3} m, tolerance {tol:.3} m){}",
-                if worse { ": REGRESSED" } else { "" }
-            ));
+            compare(
+                d > tol || !now.is_finite(),
+                format!("{what} {now:.3} m vs {base:.3} m ({d:+.3} m, tolerance {tol:.3} m)"),
+            );
         }
         // Every run whose estimator is lost that was not lost before fails.
-        if s.lost_runs > b.lost_runs {
-            regressed = true;
-            detail.push(format!(
-                "estimator lost in {} of {} runs vs {} of {}: REGRESSED",
+        compare(
+            s.lost_runs > b.lost_runs,
+            format!(
+                "estimator lost in {} of {} runs vs {} of {}",
                 s.lost_runs, st.runs, b.lost_runs, b.runs
-            ));
-        } else {
-            detail.push(format!(
-                "estimator lost in {} runs vs {}",
-                s.lost_runs, b.lost_runs
-            ));
-        }
+            ),
+        );
         // A crash rate is worse when even the low end of its 95% interval exceeds the baseline's.
         let low = wilson(st.crashed_runs, st.runs)[0];
-        if st.crash_rate > b.crash_rate && low > b.crash_rate {
-            regressed = true;
-            detail.push(format!(
-                "crash rate {:.2} ({}/{}; 95% interval from {low:.2}) vs {:.2}: REGRESSED",
+        compare(
+            st.crash_rate > b.crash_rate && low > b.crash_rate,
+            format!(
+                "crash rate {:.2} ({}/{}; 95% interval from {low:.2}) vs {:.2}",
                 st.crash_rate, st.crashed_runs, st.runs, b.crash_rate
-            ));
-        } else {
-            detail.push(format!(
-                "crash rate {:.2} vs {:.2}",
-                st.crash_rate, b.crash_rate
-            ));
-        }
+            ),
+        );
         rows.push(CheckRow {
             scenario: s.scenario.clone(),
             verdict: if regressed {

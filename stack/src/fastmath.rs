@@ -38,6 +38,49 @@ pub fn sin(x: f32) -> f32 {
         + x2 * (-0.166_666_67 + x2 * (0.008_333_331 + x2 * (-0.000_198_409 + x2 * 2.752_6e-6))))
 }
 
+/// sin(x) for |x| <= pi, without the range reduction of [`sin`].
+#[inline(always)]
+pub fn sin_pi(x: f32) -> f32 {
+    let a = x.abs();
+    // sin(pi - a) = sin(a) folds [pi/2, pi] onto [0, pi/2].
+    let folded = if a > std::f32::consts::FRAC_PI_2 {
+        std::f32::consts::PI - a
+    } else {
+        a
+    };
+    sin_core(folded).copysign(x)
+}
+
+/// (sin x, cos x) for |x| <= pi, without range reduction: cos x = sin(pi/2 - |x|).
+#[inline(always)]
+pub fn sin_cos_pi(x: f32) -> (f32, f32) {
+    (sin_pi(x), sin_core(std::f32::consts::FRAC_PI_2 - x.abs()))
+}
+
+/// The sine polynomial on [-pi/2, pi/2].
+#[inline(always)]
+fn sin_core(x: f32) -> f32 {
+    let x2 = x * x;
+    x * (1.0
+        + x2 * (-0.166_666_67 + x2 * (0.008_333_331 + x2 * (-0.000_198_409 + x2 * 2.752_6e-6))))
+}
+
+/// e^x for x <= 0 (arguments below -87 give e^-87, about 1.6e-38, instead of the underflow
+/// that sends libm down a slow path); relative error about 2e-7, branch-free, so it vectorises.
+#[inline(always)]
+pub fn exp_neg(x: f32) -> f32 {
+    let x = x.max(-87.0).min(0.0);
+    // x = n ln 2 + r with |r| <= ln 2 / 2 (Cody-Waite: ln 2 in two parts).
+    let n = (x * std::f32::consts::LOG2_E + 0.5).floor();
+    let r = x - n * 0.693_145_75 - n * 1.428_606_8e-6;
+    let p = 1.0
+        + r * (1.0
+            + r * (0.5
+                + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0 + r * (1.0 / 720.0))))));
+    // 2^n from its exponent bits; n >= -126 for x >= -87.
+    p * f32::from_bits(((n as i32 + 127) as u32) << 23)
+}
+
 /// cos(x), via sin.
 #[inline(always)]
 pub fn cos(x: f32) -> f32 {
@@ -57,12 +100,34 @@ mod tests {
     use super::*;
 
     #[test]
+    fn exp_neg_matches_libm() {
+        for i in 0..=20000 {
+            let x = -(i as f32) * 0.0043;
+            let (got, want) = (exp_neg(x), (x as f64).exp());
+            assert!(
+                ((got as f64 - want) / want).abs() < 5e-7,
+                "exp {x}: {got} vs {want}"
+            );
+        }
+        assert!(exp_neg(-1e9) > 0.0 && exp_neg(-1e9) < 2e-38);
+        assert_eq!(exp_neg(0.0), 1.0);
+    }
+
+    #[test]
     fn match_libm() {
         for i in -2000..=2000 {
             let x = i as f32 * 0.01;
             assert!((atan(x) - x.atan()).abs() < 2e-5, "atan {x}");
             assert!((sin(x) - x.sin()).abs() < 2e-5, "sin {x}");
             assert!((cos(x) - x.cos()).abs() < 2e-5, "cos {x}");
+            if x.abs() <= std::f32::consts::PI {
+                let (s, c) = sin_cos_pi(x);
+                assert!(
+                    (s - x.sin()).abs() < 2e-5 && (c - x.cos()).abs() < 2e-5,
+                    "sin_cos_pi {x}"
+                );
+                assert_eq!(sin_pi(x), s);
+            }
         }
     }
 }

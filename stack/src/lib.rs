@@ -19,6 +19,7 @@ mod padded_map;
 pub mod perception;
 pub mod pf;
 mod sampling;
+pub mod simd;
 
 pub use cost::{Cost, CostWeights, PaperCost, SpeedObjective};
 pub use dynamics::{Dynamics, SingleTrack, SingleTrackParams};

@@ -1,3 +1,4 @@
+use crate::simd::Kernel;
 use crate::{Cost, Dynamics, LaneControl, LaneState, ModelControl, ModelState, Sampler, LANES};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -254,24 +255,39 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
             self.config.gamma,
             self.config.min_effective_fraction * k_real as f32,
         );
-        let weights: Vec<f32> = self
-            .costs
-            .iter()
-            .map(|&c| (-(gamma * (c - min_cost))).exp())
-            .collect();
-        let norm: f32 = weights.iter().sum();
-        let ess = norm * norm / weights.iter().map(|w| w * w).sum::<f32>();
+        let mut weights = vec![0.0f32; self.costs.len()];
+        let (norm, ess) = crate::simd::run(Weights {
+            costs: &self.costs,
+            min_cost,
+            gamma,
+            out: &mut weights,
+        });
+        let norm = norm as f32;
 
-        // Weighted mean of the noise, one time step per task: deterministic for any thread count.
-        let noise = &self.noise;
+        // Weighted mean of the noise: each task sums a fixed run of groups into lane
+        // accumulators laid out like the noise (contiguous reads), then the partial sums are
+        // added in task order and the lanes in lane order. The grouping is a constant, so the
+        // result has the same bits for any thread count.
+        let stride = 2 * h * LANES;
+        let partials: Vec<Vec<f32>> = self
+            .noise
+            .par_chunks(stride * MEAN_GROUPS_PER_TASK)
+            .zip(weights.par_chunks(LANES * MEAN_GROUPS_PER_TASK))
+            .map(|(noise, weights)| {
+                crate::simd::run(PartialMean {
+                    noise,
+                    weights,
+                    stride,
+                })
+            })
+            .collect();
         let delta: Vec<(f32, f32)> = (0..h)
-            .into_par_iter()
             .map(|t| {
                 let (mut ds, mut dth) = (0.0f32, 0.0f32);
-                for (k, w) in weights.iter().enumerate().take(k_real) {
-                    if *w > 1e-12 {
-                        ds += w * noise[k * 2 * h + 2 * t];
-                        dth += w * noise[k * 2 * h + 2 * t + 1];
+                for p in &partials {
+                    for l in 0..LANES {
+                        ds += p[2 * t * LANES + l];
+                        dth += p[(2 * t + 1) * LANES + l];
                     }
                 }
                 (ds / norm, dth / norm)
@@ -301,7 +317,7 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
         }
         MppiStats {
             min_cost,
-            effective_samples: ess,
+            effective_samples: ess as f32,
             gamma,
         }
     }
@@ -322,68 +338,38 @@ struct RolloutJob<'a, D, C, S> {
 }
 
 impl<D: Dynamics, C: Cost, S: Sampler> RolloutJob<'_, D, C, S> {
-    /// Runs rollouts `first..first + LANES`: fills their noise into `eps` (LANES blocks of
-    /// 2 * horizon), rolls them out in lock-step and writes their costs.
+    /// Runs rollouts `first..first + LANES`: fills their noise into `eps` (laid out by step,
+    /// channel and lane), rolls them out in lock-step and writes their costs; compiled for the
+    /// widest vector instruction set the CPU has.
     fn run_group(&self, first: usize, eps: &mut [f32], costs: &mut [f32]) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
-                // SAFETY: the CPU was just checked for the features the function enables.
-                unsafe { self.run_group_avx512(first, eps, costs) };
-                return;
-            }
-            if std::arch::is_x86_feature_detected!("avx2")
-                && std::arch::is_x86_feature_detected!("fma")
-            {
-                // SAFETY: the CPU was just checked for the features the function enables.
-                unsafe { self.run_group_avx2(first, eps, costs) };
-                return;
-            }
-        }
-        self.run_group_portable(first, eps, costs);
-    }
-
-    /// The same code compiled with AVX-512 enabled (picked at run time; map lookups become
-    /// vector gathers). Floating-point results equal the portable path: every operation is
-    /// IEEE-exact and Rust never contracts a * b + c into an FMA on its own.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
-    unsafe fn run_group_avx512(&self, first: usize, eps: &mut [f32], costs: &mut [f32]) {
-        self.run_group_portable(first, eps, costs);
-    }
-
-    /// The AVX2 build of the same code.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn run_group_avx2(&self, first: usize, eps: &mut [f32], costs: &mut [f32]) {
-        self.run_group_portable(first, eps, costs);
+        crate::simd::run(GroupKernel {
+            job: self,
+            first,
+            eps,
+            costs,
+        });
     }
 
     #[inline(always)]
-    fn run_group_portable(&self, first: usize, eps: &mut [f32], costs: &mut [f32]) {
-        let h = self.nominal.len();
-        for (i, block) in eps.chunks_exact_mut(2 * h).enumerate() {
-            self.sampler
-                .fill(self.seed, self.iteration, first + i, block);
-        }
+    fn run_group_lanes(&self, first: usize, eps: &mut [f32], costs: &mut [f32]) {
+        self.sampler
+            .fill_lanes(self.seed, self.iteration, first, eps);
         let [s_lo, s_hi] = self.steering_limits;
         let [t_lo, t_hi] = self.throttle_limits;
         let mut x = LaneState::splat(&self.x0);
         let mut totals = [0.0f32; LANES];
         let mut u = LaneControl::default();
-        for t in 0..h {
+        for (t, step) in eps.chunks_exact_mut(2 * LANES).enumerate() {
             let n = self.nominal[t];
+            let (steer, throttle) = step.split_at_mut(LANES);
             for i in 0..LANES {
-                let e = &mut eps[i * 2 * h + 2 * t..i * 2 * h + 2 * t + 2];
-                let steering = (n.steering + e[0]).clamp(s_lo, s_hi);
-                let throttle = (n.throttle + e[1]).clamp(t_lo, t_hi);
+                let s = (n.steering + steer[i]).clamp(s_lo, s_hi);
+                let th = (n.throttle + throttle[i]).clamp(t_lo, t_hi);
                 // Keep the noise actually applied, so the update stays within the limits.
-                e[0] = steering - n.steering;
-                e[1] = throttle - n.throttle;
-                u.steering[i] = steering;
-                u.throttle[i] = throttle;
+                steer[i] = s - n.steering;
+                throttle[i] = th - n.throttle;
+                u.steering[i] = s;
+                u.throttle[i] = th;
             }
             self.dynamics.step_lanes(&mut x, &u, self.dt);
             self.cost.running_lanes(&x, &u, t, &mut totals);
@@ -394,23 +380,102 @@ impl<D: Dynamics, C: Cost, S: Sampler> RolloutJob<'_, D, C, S> {
     }
 }
 
-/// The largest inverse temperature, at most `gamma`, whose weights keep an effective sample size
-/// of at least `min_ess` (bisection in log space; deterministic).
-fn effective_gamma(costs: &[f32], min_cost: f32, gamma: f32, min_ess: f32) -> f32 {
-    let ess = |g: f32| {
-        let (mut s, mut s2) = (0.0f64, 0.0f64);
-        for &c in costs {
-            let w = (-(g * (c - min_cost))).exp() as f64;
-            s += w;
-            s2 += w * w;
+/// One group's rollouts as a [`Kernel`].
+struct GroupKernel<'j, 'a, D, C, S> {
+    job: &'j RolloutJob<'a, D, C, S>,
+    first: usize,
+    eps: &'j mut [f32],
+    costs: &'j mut [f32],
+}
+
+impl<D: Dynamics, C: Cost, S: Sampler> Kernel for GroupKernel<'_, '_, D, C, S> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        self.job.run_group_lanes(self.first, self.eps, self.costs);
+    }
+}
+
+/// Groups of rollouts whose weighted noise one task sums.
+const MEAN_GROUPS_PER_TASK: usize = 8;
+
+/// The weighted sum of the noise of a run of groups, per step, channel and lane.
+struct PartialMean<'a> {
+    noise: &'a [f32],
+    weights: &'a [f32],
+    /// Length of a group's block.
+    stride: usize,
+}
+
+impl Kernel for PartialMean<'_> {
+    type Output = Vec<f32>;
+    #[inline(always)]
+    fn run(self) -> Vec<f32> {
+        let mut acc = vec![0.0f32; self.stride];
+        for (block, w) in self
+            .noise
+            .chunks_exact(self.stride)
+            .zip(self.weights.chunks_exact(LANES))
+        {
+            let w: &[f32; LANES] = w.try_into().unwrap();
+            for (a, e) in acc.chunks_exact_mut(LANES).zip(block.chunks_exact(LANES)) {
+                for l in 0..LANES {
+                    a[l] += w[l] * e[l];
+                }
+            }
         }
-        (s * s / s2) as f32
+        acc
+    }
+}
+
+/// The rollouts' weights exp(-gamma (cost - min)) into `out` (padding rollouts, at an infinite
+/// cost, get 0), with their sum and effective sample size, sums in f64 in a fixed order.
+struct Weights<'a> {
+    costs: &'a [f32],
+    min_cost: f32,
+    gamma: f32,
+    out: &'a mut [f32],
+}
+
+impl Kernel for Weights<'_> {
+    type Output = (f64, f64);
+    #[inline(always)]
+    fn run(self) -> (f64, f64) {
+        let (mut s, mut s2) = (0.0f64, 0.0f64);
+        for (w, &c) in self.out.iter_mut().zip(self.costs) {
+            // exp_neg maps an infinite cost (argument -inf) to its floor, e^-87: zero it.
+            let v = if c.is_finite() {
+                crate::fastmath::exp_neg(-(self.gamma * (c - self.min_cost)))
+            } else {
+                0.0
+            };
+            *w = v;
+            s += v as f64;
+            s2 += v as f64 * v as f64;
+        }
+        (s, s * s / s2)
+    }
+}
+
+/// The largest inverse temperature, at most `gamma`, whose weights keep an effective sample size
+/// of at least `min_ess` (bisection in log space to 0.1% of gamma; deterministic).
+fn effective_gamma(costs: &[f32], min_cost: f32, gamma: f32, min_ess: f32) -> f32 {
+    let mut scratch = vec![0.0f32; costs.len()];
+    let mut ess = |g: f32| {
+        crate::simd::run(Weights {
+            costs,
+            min_cost,
+            gamma: g,
+            out: &mut scratch,
+        })
+        .1 as f32
     };
     if min_ess <= 1.0 || ess(gamma) >= min_ess {
         return gamma;
     }
+    // From gamma * 1e-6 up to gamma: ln(1e6) = 13.8 halved 14 times is 0.1%.
     let (mut lo, mut hi) = ((gamma * 1e-6).ln(), gamma.ln());
-    for _ in 0..24 {
+    for _ in 0..14 {
         let mid = 0.5 * (lo + hi);
         if ess(mid.exp()) >= min_ess {
             lo = mid;

@@ -1,10 +1,27 @@
+use crate::LANES;
 use msgs::SplitMix64;
 
-/// Fills the exploration noise of one rollout. Implementations must depend only on
+/// Draws the exploration noise of rollouts. Implementations must depend only on
 /// (seed, iteration, rollout), so results never depend on how rollouts are spread over threads.
 pub trait Sampler: Sync {
     /// Writes `2 * horizon` values (steering, throttle interleaved) for `rollout` of `iteration`.
     fn fill(&self, seed: u64, iteration: u64, rollout: usize, out: &mut [f32]);
+
+    /// Writes the noise of rollouts `first..first + LANES` in the layout the rollout kernel and
+    /// the weighted mean read: step by step, the steering values of every lane, then their
+    /// throttle values (`out[(2 * t + channel) * LANES + lane]`). Must equal [`Sampler::fill`]
+    /// lane by lane, bit for bit.
+    fn fill_lanes(&self, seed: u64, iteration: u64, first: usize, out: &mut [f32]) {
+        let h = out.len() / (2 * LANES);
+        let mut one = vec![0.0f32; 2 * h];
+        for lane in 0..LANES {
+            self.fill(seed, iteration, first + lane, &mut one);
+            for (t, pair) in one.chunks_exact(2).enumerate() {
+                out[2 * t * LANES + lane] = pair[0];
+                out[(2 * t + 1) * LANES + lane] = pair[1];
+            }
+        }
+    }
 }
 
 /// Gaussian exploration noise per channel: independent per step (white, as AutoRally) or a
@@ -37,48 +54,90 @@ impl GaussianSampler {
     }
 }
 
-impl Sampler for GaussianSampler {
-    fn fill(&self, seed: u64, iteration: u64, rollout: usize, out: &mut [f32]) {
-        let key = SplitMix64::mix(seed ^ SplitMix64::mix(iteration.wrapping_add(1)))
+impl GaussianSampler {
+    /// The key of one rollout's stream: a counter-based generator, so that any draw is a pure
+    /// function of (seed, iteration, rollout, step, channel).
+    #[inline(always)]
+    fn rollout_key(seed: u64, iteration: u64, rollout: usize) -> u64 {
+        SplitMix64::mix(seed ^ SplitMix64::mix(iteration.wrapping_add(1)))
             ^ SplitMix64::mix(
                 (rollout as u64)
                     .wrapping_mul(0x9e37_79b9_7f4a_7c15)
                     .wrapping_add(7),
-            );
-        let mut g = SplitMix64::new(key);
-        if self.correlation == 0.0 {
-            for pair in out.chunks_exact_mut(2) {
-                pair[0] = irwin_hall_normal(g.next_u64()) * self.steering_std;
-                pair[1] = irwin_hall_normal(g.next_u64()) * self.throttle_std;
-            }
-            return;
-        }
+            )
+    }
+
+    /// The standard normal draw of step `t`, channel `c` (0 steering, 1 throttle) of the stream
+    /// `key`: two rounds of a 32-bit integer hash (vectorises on any x86-64 vector unit), then
+    /// Irwin-Hall of its four bytes.
+    #[inline(always)]
+    fn draw(key: u64, t: usize, c: usize) -> f32 {
+        let counter = (2 * t + c) as u32;
+        let bits = hash32((key as u32).wrapping_add(hash32(counter ^ (key >> 32) as u32)));
+        irwin_hall_normal32(bits)
+    }
+}
+
+impl Sampler for GaussianSampler {
+    fn fill(&self, seed: u64, iteration: u64, rollout: usize, out: &mut [f32]) {
+        let key = Self::rollout_key(seed, iteration, rollout);
         // A stationary first-order process: each step keeps `a` of the last and adds fresh noise
-        // scaled so the spread stays the requested one.
+        // scaled so the spread stays the requested one (a = 0: white noise, b = 1).
         let a = self.correlation;
         debug_assert!((0.0..1.0).contains(&a), "correlation {a} outside [0, 1)");
         let b = (1.0 - a * a).sqrt();
-        let (mut s, mut t) = (
-            irwin_hall_normal(g.next_u64()),
-            irwin_hall_normal(g.next_u64()),
-        );
-        for pair in out.chunks_exact_mut(2) {
+        let (mut s, mut th) = (Self::draw(key, 0, 0), Self::draw(key, 0, 1));
+        for (t, pair) in out.chunks_exact_mut(2).enumerate() {
+            if t > 0 {
+                s = a * s + b * Self::draw(key, t, 0);
+                th = a * th + b * Self::draw(key, t, 1);
+            }
             pair[0] = s * self.steering_std;
-            pair[1] = t * self.throttle_std;
-            s = a * s + b * irwin_hall_normal(g.next_u64());
-            t = a * t + b * irwin_hall_normal(g.next_u64());
+            pair[1] = th * self.throttle_std;
+        }
+    }
+
+    #[inline(always)]
+    fn fill_lanes(&self, seed: u64, iteration: u64, first: usize, out: &mut [f32]) {
+        let keys: [u64; LANES] =
+            std::array::from_fn(|l| Self::rollout_key(seed, iteration, first + l));
+        let a = self.correlation;
+        let b = (1.0 - a * a).sqrt();
+        let (sd_s, sd_t) = (self.steering_std, self.throttle_std);
+        let mut s: [f32; LANES] = std::array::from_fn(|l| Self::draw(keys[l], 0, 0));
+        let mut th: [f32; LANES] = std::array::from_fn(|l| Self::draw(keys[l], 0, 1));
+        for (t, step) in out.chunks_exact_mut(2 * LANES).enumerate() {
+            let (steer, throttle) = step.split_at_mut(LANES);
+            for l in 0..LANES {
+                if t > 0 {
+                    s[l] = a * s[l] + b * Self::draw(keys[l], t, 0);
+                    th[l] = a * th[l] + b * Self::draw(keys[l], t, 1);
+                }
+                steer[l] = s[l] * sd_s;
+                throttle[l] = th[l] * sd_t;
+            }
         }
     }
 }
 
-/// A standard normal number from 64 random bits: the sum of four 16-bit uniforms, centred and
-/// scaled to unit variance (Irwin-Hall). Tails stop at +-3.46 sigma, which exploration noise
-/// does not miss, and it costs one generator call instead of a logarithm and a cosine.
+/// A 32-bit integer hash with full avalanche (Wellons' lowbias32).
 #[inline(always)]
-pub(crate) fn irwin_hall_normal(bits: u64) -> f32 {
-    let sum = (bits & 0xffff) + ((bits >> 16) & 0xffff) + ((bits >> 32) & 0xffff) + (bits >> 48);
-    // Each uniform is (k + 0.5) / 65536; four of them have mean 2 and variance 1/3.
-    let u = (sum as f32 + 2.0) * (1.0 / 65536.0);
+pub(crate) fn hash32(mut x: u32) -> u32 {
+    x ^= x >> 16;
+    x = x.wrapping_mul(0x7feb_352d);
+    x ^= x >> 15;
+    x = x.wrapping_mul(0x846c_a68b);
+    x ^ (x >> 16)
+}
+
+/// A standard normal number from 32 random bits: the sum of its four bytes as uniforms, centred
+/// and scaled to unit variance (Irwin-Hall). Tails stop at +-3.46 sigma and values fall on a
+/// grid of 0.007 sigma, neither of which exploration noise notices.
+#[inline(always)]
+pub(crate) fn irwin_hall_normal32(bits: u32) -> f32 {
+    let sum = (bits & 0xff) + ((bits >> 8) & 0xff) + ((bits >> 16) & 0xff) + (bits >> 24);
+    // Each uniform is (k + 0.5) / 256; four of them have mean 2 and variance about 1/3.
+    let u = (sum as f32 + 2.0) * (1.0 / 256.0);
     (u - 2.0) * 1.732_050_8
 }
 
@@ -105,6 +164,31 @@ mod tests {
         assert!((var(thr).sqrt() - 0.5).abs() < 0.015);
         s.fill(3, 4, 6, &mut b);
         assert_ne!(a, b, "another rollout draws other numbers");
+    }
+
+    #[test]
+    fn the_lane_layout_holds_the_same_draws_bit_for_bit() {
+        for correlation in [0.0, 0.8] {
+            let s = GaussianSampler {
+                steering_std: 0.3,
+                throttle_std: 0.5,
+                correlation,
+            };
+            let h = 37;
+            let mut lanes = vec![0.0f32; 2 * h * LANES];
+            s.fill_lanes(9, 2, 3 * LANES, &mut lanes);
+            let mut one = vec![0.0f32; 2 * h];
+            for lane in 0..LANES {
+                s.fill(9, 2, 3 * LANES + lane, &mut one);
+                for t in 0..h {
+                    assert_eq!(one[2 * t].to_bits(), lanes[2 * t * LANES + lane].to_bits());
+                    assert_eq!(
+                        one[2 * t + 1].to_bits(),
+                        lanes[(2 * t + 1) * LANES + lane].to_bits()
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -18,18 +18,66 @@ impl MapView {
     /// Bilinear value at (x, y); points outside the map read the border (1).
     #[inline(always)]
     pub fn value(&self, x: f32, y: f32) -> f32 {
+        self.reader().bilinear(x, y)
+    }
+
+    /// The map's dimensions and data as plain values, for a loop to copy into its locals.
+    #[inline(always)]
+    pub(crate) fn reader(&self) -> MapReader<'_> {
         let m = &self.map;
-        let max_x = (m.width - 2) as f32;
-        let max_y = (m.height - 2) as f32;
-        // Clamp in float first: a saturating float-to-int cast would keep the loop scalar.
-        let fx = ((x - m.origin_x) * m.px_per_m).clamp(0.0, max_x);
-        let fy = ((y - m.origin_y) * m.px_per_m).clamp(0.0, max_y);
-        let (c, r) = (fx as usize, fy as usize);
+        MapReader {
+            origin_x: m.origin_x,
+            origin_y: m.origin_y,
+            px_per_m: m.px_per_m,
+            width: m.width as i32,
+            max_x: (m.width - 2) as f32,
+            max_y: (m.height - 2) as f32,
+            data: &m.data,
+        }
+    }
+}
+
+/// A copy of a [`MapView`]'s dimensions (reading them through a reference inside a loop keeps
+/// the loop scalar) with branch-free bilinear reads.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct MapReader<'a> {
+    origin_x: f32,
+    origin_y: f32,
+    px_per_m: f32,
+    width: i32,
+    max_x: f32,
+    max_y: f32,
+    data: &'a [f32],
+}
+
+impl MapReader<'_> {
+    /// Bilinear value at (x, y), clamped onto the map (whose border reads 1).
+    #[inline(always)]
+    pub fn bilinear(self, x: f32, y: f32) -> f32 {
+        // Clamp in float first (max and min map a NaN coordinate to the border), then convert
+        // without the saturating cast's checks and index in 32 bits: the lane loop then uses the
+        // CPU's 16-wide gathers.
+        let fx = ((x - self.origin_x) * self.px_per_m)
+            .max(0.0)
+            .min(self.max_x);
+        let fy = ((y - self.origin_y) * self.px_per_m)
+            .max(0.0)
+            .min(self.max_y);
+        // SAFETY: 0 <= fx <= width - 2 and 0 <= fy <= height - 2 (finite, far below 2^31).
+        let (c, r) = unsafe { (fx.to_int_unchecked::<i32>(), fy.to_int_unchecked::<i32>()) };
         let (tx, ty) = (fx - c as f32, fy - r as f32);
-        let i = r * m.width + c;
-        let d = &m.data;
-        let top = d[i] + (d[i + 1] - d[i]) * tx;
-        let bottom = d[i + m.width] + (d[i + m.width + 1] - d[i + m.width]) * tx;
+        // Every index in 32 bits: a 64-bit one halves the width of the gathers.
+        let w = self.width;
+        let i = r * w + c;
+        debug_assert!(((i + w + 1) as usize) < self.data.len());
+        // SAFETY: c <= width - 2 and r <= height - 2 (the clamps above), so the largest index
+        // read, i + width + 1, is at most width * height - 1.
+        let (a, b, cc, d) = unsafe {
+            let at = |k: i32| *self.data.get_unchecked(k as usize);
+            (at(i), at(i + 1), at(i + w), at(i + w + 1))
+        };
+        let top = a + (b - a) * tx;
+        let bottom = cc + (d - cc) * tx;
         top + (bottom - top) * ty
     }
 }

@@ -1,6 +1,7 @@
+use super::map_view::MapReader;
 use super::{Cost, MapView};
 use crate::fastmath;
-use crate::{ModelControl, ModelState};
+use crate::{LaneControl, LaneState, ModelControl, ModelState, LANES};
 use serde::{Deserialize, Serialize};
 
 /// What the speed term rewards.
@@ -84,32 +85,94 @@ impl PaperCost {
     /// The track cost at a state: the mean of the map ahead of and behind the centre of mass.
     #[inline(always)]
     pub fn track_cost(&self, s: &ModelState) -> f32 {
-        let d = self.weights.map_probe_distance;
-        let (sy, cy) = (fastmath::sin(s.yaw), fastmath::cos(s.yaw));
-        let front = self.map.value(s.x + d * cy, s.y + d * sy);
-        let back = self.map.value(s.x - d * cy, s.y - d * sy);
-        0.5 * (front + back)
+        track_cost(self.map.reader(), self.weights.map_probe_distance, s)
     }
+
+    /// The crash discount of step `t`.
+    #[inline(always)]
+    fn discount_at(&self, t: usize) -> f32 {
+        self.discount[t.min(self.discount.len() - 1)]
+    }
+
+    /// The running cost's terms as plain values, for the lane loop's locals.
+    #[inline(always)]
+    fn terms(&self) -> Terms {
+        let w = &self.weights;
+        let (speed, race) = match self.speed {
+            SpeedObjective::Target(v) => (v, false),
+            SpeedObjective::Race(v) => (v, true),
+        };
+        Terms {
+            track: w.track,
+            speed_weight: w.speed,
+            crash: w.crash,
+            slip: w.slip,
+            track_crash: w.track_crash_threshold,
+            slip_crash: w.slip_crash_threshold,
+            roll_crash: w.roll_crash_threshold,
+            probe: w.map_probe_distance,
+            speed,
+            race,
+        }
+    }
+}
+
+/// The weights and thresholds of [`PaperCost`] copied out of it.
+#[derive(Debug, Clone, Copy)]
+struct Terms {
+    track: f32,
+    speed_weight: f32,
+    crash: f32,
+    slip: f32,
+    track_crash: f32,
+    slip_crash: f32,
+    roll_crash: f32,
+    probe: f32,
+    speed: f32,
+    race: bool,
+}
+
+/// The mean of the map `d` ahead of and behind the centre of mass.
+#[inline(always)]
+fn track_cost(map: MapReader<'_>, d: f32, s: &ModelState) -> f32 {
+    let (sy, cy) = fastmath::sin_cos_pi(fastmath::wrap_pi(s.yaw));
+    let front = map.bilinear(s.x + d * cy, s.y + d * sy);
+    let back = map.bilinear(s.x - d * cy, s.y - d * sy);
+    0.5 * (front + back)
+}
+
+/// The running cost of one state with crash discount `discount`: one function for the scalar
+/// and the lane paths, so that both give the same bits. Every choice is a select, not a branch,
+/// so that the lane loop vectorises.
+#[inline(always)]
+fn stage(map: MapReader<'_>, w: Terms, s: &ModelState, discount: f32) -> f32 {
+    let track = track_cost(map, w.probe, s);
+    let dv = s.vx - w.speed;
+    let speed = if w.race { dv.abs() } else { dv * dv };
+    let beta = -fastmath::atan(s.vy / s.vx.abs().max(0.1));
+    let crashed =
+        (track > w.track_crash) | (beta.abs() > w.slip_crash) | (s.roll.abs() > w.roll_crash);
+    let crash = if crashed { discount } else { 0.0 };
+    w.track * track + w.speed_weight * speed + w.crash * crash + w.slip * beta * beta
 }
 
 impl Cost for PaperCost {
     #[inline(always)]
     fn running(&self, s: &ModelState, _u: ModelControl, t: usize) -> f32 {
-        let w = &self.weights;
-        let track = self.track_cost(s);
-        let speed = match self.speed {
-            SpeedObjective::Target(v) => (s.vx - v) * (s.vx - v),
-            SpeedObjective::Race(v) => (s.vx - v).abs(),
-        };
-        let beta = -fastmath::atan(s.vy / s.vx.abs().max(0.1));
-        let crashed = track > w.track_crash_threshold
-            || beta.abs() > w.slip_crash_threshold
-            || s.roll.abs() > w.roll_crash_threshold;
-        let crash = if crashed {
-            self.discount[t.min(self.discount.len() - 1)]
-        } else {
-            0.0
-        };
-        w.track * track + w.speed * speed + w.crash * crash + w.slip * beta * beta
+        stage(self.map.reader(), self.terms(), s, self.discount_at(t))
+    }
+
+    #[inline(always)]
+    fn running_lanes(
+        &self,
+        states: &LaneState,
+        _u: &LaneControl,
+        t: usize,
+        totals: &mut [f32; LANES],
+    ) {
+        let (map, w, discount) = (self.map.reader(), self.terms(), self.discount_at(t));
+        for (i, total) in totals.iter_mut().enumerate() {
+            *total += stage(map, w, &states.get(i), discount);
+        }
     }
 }

@@ -86,6 +86,15 @@ pub struct SingleTrack {
     pub p: SingleTrackParams,
 }
 
+/// Reciprocals of the parameters the step divides by.
+#[derive(Debug, Clone, Copy)]
+struct Reciprocals {
+    mass: f32,
+    yaw_inertia: f32,
+    wheelbase: f32,
+    no_load_speed: f32,
+}
+
 /// Speed below which slip angles are computed against this floor (keeps the tyre equations
 /// well conditioned at standstill).
 const LOW_SPEED: f32 = 1.5;
@@ -96,24 +105,37 @@ impl SingleTrack {
         SingleTrack { p }
     }
 
+    /// The reciprocals the step divides by, computed once a call: a vector division costs
+    /// several multiplications, and the lanes would otherwise divide by constants every substep.
     #[inline(always)]
-    fn derivatives(&self, s: &ModelState, u: ModelControl) -> [f32; 4] {
+    fn reciprocals(&self) -> Reciprocals {
+        let p = &self.p;
+        Reciprocals {
+            mass: 1.0 / p.mass,
+            yaw_inertia: 1.0 / p.yaw_inertia,
+            wheelbase: 1.0 / (p.lf + p.lr),
+            no_load_speed: 1.0 / p.no_load_speed,
+        }
+    }
+
+    #[inline(always)]
+    fn derivatives(&self, s: &ModelState, u: ModelControl, inv: Reciprocals) -> [f32; 4] {
         let p = &self.p;
         let delta = s.steer * p.max_steer;
-        let l = p.lf + p.lr;
-        let vx_d = s.vx.abs().max(LOW_SPEED);
+        let inv_vx = 1.0 / s.vx.abs().max(LOW_SPEED);
         // Longitudinal forces: drive at the rear, brakes on both axles (against the motion).
         let thr = u.throttle;
-        let drive = p.drive_force * thr.max(0.0) * (1.0 - s.vx / p.no_load_speed).clamp(0.0, 1.0);
+        let drive = p.drive_force * thr.max(0.0) * (1.0 - s.vx * inv.no_load_speed).clamp(0.0, 1.0);
         let brake = p.brake_force * (-thr).max(0.0) * (s.vx / 0.5).clamp(-1.0, 1.0);
         let fx_f = -brake * p.brake_front_share;
         let fx_r = drive - brake * (1.0 - p.brake_front_share);
         // Loads with longitudinal transfer from the previous acceleration estimate (drive).
-        let fz_f = (p.mass * G * p.lr - (fx_f + fx_r) * p.cg_height) / l;
+        let fz_f = (p.mass * G * p.lr - (fx_f + fx_r) * p.cg_height) * inv.wheelbase;
         let fz_r = p.mass * G - fz_f;
-        let alpha_f = fastmath::atan((s.vy + p.lf * s.yaw_rate) / vx_d) - delta;
-        let alpha_r = fastmath::atan((s.vy - p.lr * s.yaw_rate) / vx_d);
-        let shape = |alpha: f32| fastmath::sin(p.tire_c * fastmath::atan(p.tire_b * alpha));
+        let alpha_f = fastmath::atan((s.vy + p.lf * s.yaw_rate) * inv_vx) - delta;
+        let alpha_r = fastmath::atan((s.vy - p.lr * s.yaw_rate) * inv_vx);
+        // C atan(B alpha) stays within C pi / 2 < pi for the shape factors the model allows.
+        let shape = |alpha: f32| fastmath::sin_pi(p.tire_c * fastmath::atan(p.tire_b * alpha));
         let cap_f = (p.mu * fz_f).max(0.0);
         let cap_r = (p.mu * fz_r).max(0.0);
         // Friction circle: longitudinal force uses up the tyre's lateral capacity. A demand above
@@ -121,11 +143,12 @@ impl SingleTrack {
         // lateral grip left, which is what power oversteer is.
         let (fx_r, fy_r) = self.tyre(fx_r, cap_r, alpha_r, shape(alpha_r));
         let (fx_f, fy_f) = self.tyre(fx_f, cap_f, alpha_f, shape(alpha_f));
-        let (sd, cd) = (fastmath::sin(delta), fastmath::cos(delta));
+        // |delta| <= max_steer < pi: no range reduction needed.
+        let (sd, cd) = fastmath::sin_cos_pi(delta);
         let drag = p.drag * s.vx * s.vx.abs();
-        let ax = (fx_r + fx_f * cd - fy_f * sd - drag) / p.mass + s.vy * s.yaw_rate;
-        let ay = (fy_r + fy_f * cd + fx_f * sd) / p.mass - s.vx * s.yaw_rate;
-        let yaw_acc = (p.lf * (fy_f * cd + fx_f * sd) - p.lr * fy_r) / p.yaw_inertia;
+        let ax = (fx_r + fx_f * cd - fy_f * sd - drag) * inv.mass + s.vy * s.yaw_rate;
+        let ay = (fy_r + fy_f * cd + fx_f * sd) * inv.mass - s.vx * s.yaw_rate;
+        let yaw_acc = (p.lf * (fy_f * cd + fx_f * sd) - p.lr * fy_r) * inv.yaw_inertia;
         [ax, ay, yaw_acc, 0.0]
     }
 }
@@ -163,14 +186,16 @@ impl SingleTrack {
 
     /// One explicit Euler substep of `h` seconds.
     #[inline(always)]
-    fn substep(&self, s: &mut ModelState, u: ModelControl, h: f32) {
+    fn substep(&self, s: &mut ModelState, u: ModelControl, h: f32, inv: Reciprocals) {
         let max_step = self.p.steer_rate * h;
         s.steer += (u.steering - s.steer).clamp(-max_step, max_step);
-        let [ax, ay, yaw_acc, _] = self.derivatives(s, u);
-        let (sy, cy) = (fastmath::sin(s.yaw), fastmath::cos(s.yaw));
+        let [ax, ay, yaw_acc, _] = self.derivatives(s, u, inv);
+        // Wrapped first, so that sine and cosine need no range reduction of their own.
+        let yaw = fastmath::wrap_pi(s.yaw);
+        let (sy, cy) = fastmath::sin_cos_pi(yaw);
         s.x += (s.vx * cy - s.vy * sy) * h;
         s.y += (s.vx * sy + s.vy * cy) * h;
-        s.yaw = fastmath::wrap_pi(s.yaw + s.yaw_rate * h);
+        s.yaw = fastmath::wrap_pi(yaw + s.yaw_rate * h);
         s.vx += ax * h;
         s.vy += ay * h;
         s.yaw_rate += yaw_acc * h;
@@ -182,8 +207,9 @@ impl Dynamics for SingleTrack {
     fn step(&self, s: &mut ModelState, u: ModelControl, dt: f32) {
         let n = self.p.substeps.max(1);
         let h = dt / n as f32;
+        let inv = self.reciprocals();
         for _ in 0..n {
-            self.substep(s, u, h);
+            self.substep(s, u, h, inv);
         }
     }
 
@@ -191,11 +217,12 @@ impl Dynamics for SingleTrack {
     fn step_lanes(&self, states: &mut LaneState, u: &LaneControl, dt: f32) {
         let n = self.p.substeps.max(1);
         let h = dt / n as f32;
+        let inv = self.reciprocals();
         // Substeps outside, lanes inside: the innermost loop is the one that vectorises.
         for _ in 0..n {
             for i in 0..LANES {
                 let mut s = states.get(i);
-                self.substep(&mut s, u.get(i), h);
+                self.substep(&mut s, u.get(i), h, inv);
                 states.set(i, s);
             }
         }

@@ -1,7 +1,8 @@
 use super::image_likelihood::PARTICLE_LANES;
 use super::{InitMode, MapPatch, ParticleFilterConfig};
 use crate::fastmath;
-use crate::sampling::irwin_hall_normal as normal;
+use crate::sampling::{hash32, irwin_hall_normal32};
+use crate::simd::Kernel;
 use msgs::{ImuSample, SplitMix64, WheelSpeeds};
 use rayon::prelude::*;
 use tracks::Track;
@@ -24,8 +25,6 @@ pub struct Estimate {
     pub vy: f64,
     /// Yaw rate of the latest IMU sample, rad/s.
     pub yaw_rate: f64,
-    /// Weighted standard deviation of position, m (the filter's own spread).
-    pub position_spread: f64,
     /// Effective sample size, particles.
     pub effective_samples: f64,
 }
@@ -47,6 +46,10 @@ pub struct ParticleFilter {
     patch: MapPatch,
     last_gyro_z: f32,
     scratch: Vec<f32>,
+    /// The normalised weights and their effective sample size, computed when first read after
+    /// the log weights change (a wheel update at 70 Hz need not normalise; the estimate at the
+    /// controller's rate and the resampling read them).
+    normalised: std::cell::OnceCell<(Vec<f64>, f64)>,
 }
 
 impl ParticleFilter {
@@ -72,6 +75,7 @@ impl ParticleFilter {
             patch,
             last_gyro_z: 0.0,
             scratch: vec![0.0; n],
+            normalised: std::cell::OnceCell::new(),
             config,
         };
         f.initialise(track, start);
@@ -108,6 +112,7 @@ impl ParticleFilter {
     /// Draws the particles anew as `config.init` says.
     pub fn initialise(&mut self, track: &Track, start: [f64; 4]) {
         let ev = self.next_event();
+        self.normalised.take();
         let c = track.centreline();
         for i in 0..self.px.len() {
             let mut g = self.stream(ev, i);
@@ -149,7 +154,8 @@ impl ParticleFilter {
         self.last_gyro_z = wz;
         let sq = dt.sqrt();
         let (s_psi, s_v) = (self.config.sigma_psi * sq, self.config.sigma_v * sq);
-        let seed = self.seed;
+        let key =
+            SplitMix64::mix(self.seed ^ SplitMix64::mix(ev.wrapping_mul(0x9e37_79b9_7f4a_7c15)));
         let chunks = self
             .px
             .par_chunks_mut(CHUNK)
@@ -160,29 +166,23 @@ impl ParticleFilter {
         chunks
             .enumerate()
             .for_each(|(k, ((((px, py), psi), vx), vy))| {
-                for j in 0..px.len() {
-                    let i = k * CHUNK + j;
-                    let mut g = SplitMix64::new(SplitMix64::mix(
-                        seed ^ SplitMix64::mix(ev.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ i as u64),
-                    ));
-                    let (n1, n2, n3) = (
-                        normal(g.next_u64()),
-                        normal(g.next_u64()),
-                        normal(g.next_u64()),
-                    );
-                    let (s, c) = (fastmath::sin(psi[j]), fastmath::cos(psi[j]));
-                    px[j] += (vx[j] * c - vy[j] * s) * dt;
-                    py[j] += (vx[j] * s + vy[j] * c) * dt;
-                    psi[j] = fastmath::wrap_pi(psi[j] + wz * dt + s_psi * n1);
-                    let (ux, uy) = (vx[j], vy[j]);
-                    vx[j] = ux + (ax + wz * uy) * dt + s_v * n2;
-                    vy[j] = uy + (ay - wz * ux) * dt + s_v * n3;
-                }
+                crate::simd::run(Propagate {
+                    px,
+                    py,
+                    psi,
+                    vx,
+                    vy,
+                    first: (k * CHUNK) as u32,
+                    key,
+                    motion: [ax, ay, wz, dt],
+                    sigma: [s_psi, s_v],
+                });
             });
     }
 
     /// Weights the particles by the front wheels' mean speed (Gaussian in |v_x| - W).
     pub fn update_wheels(&mut self, wheels: &WheelSpeeds) {
+        self.normalised.take();
         let w = wheels.front_mean() as f32;
         let inv = 1.0 / (self.config.wheel_sigma * self.config.wheel_sigma);
         self.log_w
@@ -197,6 +197,7 @@ impl ParticleFilter {
     /// Weights the particles by the local cost map `observed` (row-major, the patch's layout):
     /// log p = ln(lambda) - (lambda / N) sum |M_local - I| over the N pixels of the window.
     pub fn update_image(&mut self, observed: &[f32]) {
+        self.normalised.take();
         let spec = self.patch.spec();
         assert_eq!(
             observed.len(),
@@ -245,24 +246,31 @@ impl ParticleFilter {
         }
     }
 
-    /// Normalised weights (in a fixed order) and their effective sample size.
-    fn weights(&self) -> (Vec<f64>, f64) {
-        let max = self.log_w.iter().cloned().fold(f32::NEG_INFINITY, f32::max);
-        let mut w: Vec<f64> = self
-            .log_w
-            .iter()
-            .map(|l| ((l - max) as f64).exp())
-            .collect();
-        let sum: f64 = w.iter().sum();
-        w.iter_mut().for_each(|v| *v /= sum);
-        let ess = 1.0 / w.iter().map(|v| v * v).sum::<f64>();
-        (w, ess)
+    /// Normalised weights (in a fixed order) and their effective sample size, cached until the
+    /// log weights change.
+    fn weights(&self) -> &(Vec<f64>, f64) {
+        self.normalised.get_or_init(|| {
+            let max = self.log_w.iter().cloned().fold(f32::NEG_INFINITY, f32::max);
+            let mut w: Vec<f64> = self
+                .log_w
+                .iter()
+                .map(|l| ((l - max) as f64).exp())
+                .collect();
+            let sum: f64 = w.iter().sum();
+            w.iter_mut().for_each(|v| *v /= sum);
+            let ess = 1.0 / w.iter().map(|v| v * v).sum::<f64>();
+            (w, ess)
+        })
     }
 
     /// Low-variance (systematic) resampling; weights return to uniform.
     pub fn resample(&mut self) {
         let ev = self.next_event();
-        let (w, _) = self.weights();
+        let w = self
+            .normalised
+            .take()
+            .unwrap_or_else(|| self.weights().clone())
+            .0;
         let n = self.px.len();
         let u0 = self.stream(ev, 0).next_f64() / n as f64;
         let mut idx = Vec::with_capacity(n);
@@ -296,16 +304,15 @@ impl ParticleFilter {
         let (w, ess) = self.weights();
         let (mut x, mut y, mut s, mut c, mut vx, mut vy) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         for (i, wi) in w.iter().enumerate() {
+            // The polynomial sine and cosine (about 1e-6): the mean heading needs no more.
+            let (sp, cp) = fastmath::sin_cos_pi(fastmath::wrap_pi(self.psi[i]));
             x += wi * self.px[i] as f64;
             y += wi * self.py[i] as f64;
-            s += wi * (self.psi[i] as f64).sin();
-            c += wi * (self.psi[i] as f64).cos();
+            s += wi * sp as f64;
+            c += wi * cp as f64;
             vx += wi * self.vx[i] as f64;
             vy += wi * self.vy[i] as f64;
         }
-        let var: f64 = (0..w.len())
-            .map(|i| w[i] * ((self.px[i] as f64 - x).powi(2) + (self.py[i] as f64 - y).powi(2)))
-            .sum();
         Estimate {
             x,
             y,
@@ -313,9 +320,19 @@ impl ParticleFilter {
             vx,
             vy,
             yaw_rate: self.last_gyro_z as f64,
-            position_spread: var.sqrt(),
-            effective_samples: ess,
+            effective_samples: *ess,
         }
+    }
+
+    /// The weighted standard deviation of the particles' positions about their mean, m (the
+    /// filter's own spread).
+    pub fn position_spread(&self) -> f64 {
+        let (w, _) = self.weights();
+        let e = self.estimate();
+        (0..w.len())
+            .map(|i| w[i] * ((self.px[i] as f64 - e.x).powi(2) + (self.py[i] as f64 - e.y).powi(2)))
+            .sum::<f64>()
+            .sqrt()
     }
 
     /// The log weights (unnormalised), one per particle.
@@ -348,6 +365,54 @@ impl ParticleFilter {
                 (s[0], s[1], s[2], s[3], s[4]);
         }
         self.log_w.iter_mut().for_each(|l| *l = 0.0);
+        self.normalised.take();
+    }
+}
+
+/// One chunk of particles propagated over one IMU period, as a [`Kernel`]: every particle's
+/// three normal draws come from a counter-based 32-bit hash of (event, particle), which
+/// vectorises on any x86-64 vector unit and keeps the bits the same for any thread count.
+struct Propagate<'a> {
+    px: &'a mut [f32],
+    py: &'a mut [f32],
+    psi: &'a mut [f32],
+    vx: &'a mut [f32],
+    vy: &'a mut [f32],
+    /// Index of the chunk's first particle.
+    first: u32,
+    /// The event's key.
+    key: u64,
+    /// Body accelerations x, y (m/s^2), yaw rate (rad/s), period (s).
+    motion: [f32; 4],
+    /// Heading and velocity diffusion over the period.
+    sigma: [f32; 2],
+}
+
+impl Kernel for Propagate<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let [ax, ay, wz, dt] = self.motion;
+        let [s_psi, s_v] = self.sigma;
+        let (lo, hi) = (self.key as u32, (self.key >> 32) as u32);
+        let n = self.px.len();
+        let (px, py, psi) = (&mut self.px[..n], &mut self.py[..n], &mut self.psi[..n]);
+        let (vx, vy) = (&mut self.vx[..n], &mut self.vy[..n]);
+        for j in 0..n {
+            let base = hash32(lo.wrapping_add(hash32((self.first + j as u32) ^ hi)));
+            let draw = |c: u32| {
+                irwin_hall_normal32(hash32(base.wrapping_add(c.wrapping_mul(0x9e37_79b9))))
+            };
+            let (n1, n2, n3) = (draw(1), draw(2), draw(3));
+            let heading = fastmath::wrap_pi(psi[j]);
+            let (s, c) = fastmath::sin_cos_pi(heading);
+            px[j] += (vx[j] * c - vy[j] * s) * dt;
+            py[j] += (vx[j] * s + vy[j] * c) * dt;
+            psi[j] = fastmath::wrap_pi(heading + wz * dt + s_psi * n1);
+            let (ux, uy) = (vx[j], vy[j]);
+            vx[j] = ux + (ax + wz * uy) * dt + s_v * n2;
+            vy[j] = uy + (ay - wz * ux) * dt + s_v * n3;
+        }
     }
 }
 
@@ -360,43 +425,29 @@ fn image_sums(
     yaw: &[f32; PARTICLE_LANES],
     observed: &[f32],
 ) -> [f32; PARTICLE_LANES] {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f")
-            && std::arch::is_x86_feature_detected!("avx512vl")
-        {
-            // SAFETY: the CPU was just checked for the features the function enables.
-            return unsafe { image_sums_avx512(patch, x, y, yaw, observed) };
-        }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the CPU was just checked for the features the function enables.
-            return unsafe { image_sums_avx2(patch, x, y, yaw, observed) };
-        }
+    crate::simd::run(ImageSums {
+        patch,
+        x,
+        y,
+        yaw,
+        observed,
+    })
+}
+
+/// [`MapPatch::abs_difference_lanes`] as a [`Kernel`].
+struct ImageSums<'a> {
+    patch: &'a MapPatch,
+    x: &'a [f32; PARTICLE_LANES],
+    y: &'a [f32; PARTICLE_LANES],
+    yaw: &'a [f32; PARTICLE_LANES],
+    observed: &'a [f32],
+}
+
+impl Kernel for ImageSums<'_> {
+    type Output = [f32; PARTICLE_LANES];
+    #[inline(always)]
+    fn run(self) -> [f32; PARTICLE_LANES] {
+        self.patch
+            .abs_difference_lanes(self.x, self.y, self.yaw, self.observed)
     }
-    patch.abs_difference_lanes(x, y, yaw, observed)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
-unsafe fn image_sums_avx512(
-    patch: &MapPatch,
-    x: &[f32; PARTICLE_LANES],
-    y: &[f32; PARTICLE_LANES],
-    yaw: &[f32; PARTICLE_LANES],
-    observed: &[f32],
-) -> [f32; PARTICLE_LANES] {
-    patch.abs_difference_lanes(x, y, yaw, observed)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn image_sums_avx2(
-    patch: &MapPatch,
-    x: &[f32; PARTICLE_LANES],
-    y: &[f32; PARTICLE_LANES],
-    yaw: &[f32; PARTICLE_LANES],
-    observed: &[f32],
-) -> [f32; PARTICLE_LANES] {
-    patch.abs_difference_lanes(x, y, yaw, observed)
 }

@@ -1,0 +1,131 @@
+//! The lane kernels against their scalar references, bit for bit, on every vector instruction set
+//! this CPU has: the single-track model's step and the paper's running cost over LANES states,
+//! and the sampler's lane layout.
+use stack::cost::MapView;
+use stack::simd::{available, run_on, Kernel};
+use stack::{
+    Cost, CostWeights, Dynamics, LaneControl, LaneState, ModelControl, ModelState, PaperCost,
+    SingleTrack, SingleTrackParams, SpeedObjective, LANES,
+};
+use tracks::{GlobalCostMap, Track};
+
+fn model() -> SingleTrack {
+    SingleTrack::new(SingleTrackParams::nominal())
+}
+
+/// A deterministic spread of states and commands: standstill, reversing, sliding sideways,
+/// spinning, full lock, off the map.
+fn cases(track: &Track) -> Vec<(ModelState, ModelControl)> {
+    let c = track.centreline();
+    let mut out = Vec::new();
+    let mut r = 0x2545_f491u32;
+    let mut next = || {
+        r ^= r << 13;
+        r ^= r >> 17;
+        r ^= r << 5;
+        r as f32 / u32::MAX as f32
+    };
+    for k in 0..(8 * LANES) {
+        let s = c.length() * k as f64 / (8 * LANES) as f64;
+        let p = c.point_at(s);
+        let off = if k % 7 == 0 { 50.0 } else { 0.0 };
+        out.push((
+            ModelState {
+                x: p[0] as f32 + 3.0 * (next() - 0.5) + off,
+                y: p[1] as f32 + 3.0 * (next() - 0.5),
+                yaw: c.heading_at(s) as f32 + 2.0 * (next() - 0.5),
+                vx: 16.0 * next() - 2.0,
+                vy: 6.0 * (next() - 0.5),
+                yaw_rate: 8.0 * (next() - 0.5),
+                steer: 2.0 * next() - 1.0,
+                roll: 0.3 * (next() - 0.5),
+            },
+            ModelControl {
+                steering: 2.0 * next() - 1.0,
+                throttle: 2.0 * next() - 1.0,
+            },
+        ));
+    }
+    out
+}
+
+/// Five steps of LANES states, compiled for the instruction set under test.
+struct Rollout<'a> {
+    model: &'a SingleTrack,
+    cost: &'a PaperCost,
+    lanes: &'a mut LaneState,
+    u: &'a LaneControl,
+    totals: &'a mut [f32; LANES],
+}
+
+impl Kernel for Rollout<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        for t in 0..5 {
+            self.model.step_lanes(self.lanes, self.u, 0.02);
+            self.cost.running_lanes(self.lanes, self.u, t, self.totals);
+        }
+    }
+}
+
+#[test]
+fn the_lane_step_and_cost_equal_the_scalar_ones_bit_for_bit() {
+    let track = Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../tracks/gtarf.yaml")).unwrap();
+    let m = model();
+    let cost = PaperCost::new(
+        MapView::new(&GlobalCostMap::from_track(&track)),
+        CostWeights::default(),
+        SpeedObjective::Race(25.0),
+        100,
+    );
+    let all = cases(&track);
+    for isa in available() {
+        for group in all.chunks_exact(LANES) {
+            let mut lanes = LaneState::default();
+            let mut u = LaneControl::default();
+            for (i, (s, c)) in group.iter().enumerate() {
+                lanes.set(i, *s);
+                u.steering[i] = c.steering;
+                u.throttle[i] = c.throttle;
+            }
+            let mut totals = [0.0f32; LANES];
+            run_on(
+                isa,
+                Rollout {
+                    model: &m,
+                    cost: &cost,
+                    lanes: &mut lanes,
+                    u: &u,
+                    totals: &mut totals,
+                },
+            );
+            for (i, (s0, c)) in group.iter().enumerate() {
+                let mut s = *s0;
+                let mut total = 0.0f32;
+                for t in 0..5 {
+                    m.step(&mut s, *c, 0.02);
+                    total += cost.running(&s, *c, t);
+                }
+                let l = lanes.get(i);
+                for (a, b) in [
+                    (l.x, s.x),
+                    (l.y, s.y),
+                    (l.yaw, s.yaw),
+                    (l.vx, s.vx),
+                    (l.vy, s.vy),
+                    (l.yaw_rate, s.yaw_rate),
+                    (l.steer, s.steer),
+                ] {
+                    assert_eq!(a.to_bits(), b.to_bits(), "{isa:?} lane {i}: {a} vs {b}");
+                }
+                assert_eq!(
+                    totals[i].to_bits(),
+                    total.to_bits(),
+                    "{isa:?} cost of lane {i}: {} vs {total}",
+                    totals[i]
+                );
+            }
+        }
+    }
+}
