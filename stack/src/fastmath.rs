@@ -68,6 +68,7 @@ fn sin_core(x: f32) -> f32 {
 /// e^x for x <= 0 (arguments below -87 give e^-87, about 1.6e-38, instead of the underflow
 /// that sends libm down a slow path); relative error about 2e-7, branch-free, so it vectorises.
 #[inline(always)]
+#[allow(clippy::manual_clamp)] // max, then min, maps a NaN argument to e^-87; clamp keeps NaN
 pub fn exp_neg(x: f32) -> f32 {
     let x = x.max(-87.0).min(0.0);
     // x = n ln 2 + r with |r| <= ln 2 / 2 (Cody-Waite: ln 2 in two parts).
