@@ -353,6 +353,42 @@ mod tests {
         assert!(r[1].passed);
     }
 
+    /// Quantiles interpolate linearly between sorted lap times (a 4 s gap, so that the weight
+    /// shows); a single lap is every quantile of itself with no spread, the spread of two uses
+    /// n - 1, and no lap gives no figure at all.
+    #[test]
+    fn lap_time_quantiles_and_spread_of_one_and_two_laps() {
+        let one = SeedStats::of(&[run(&[12.5], 0)]);
+        assert_eq!(
+            (one.lap_time_p10_s, one.lap_time_p50_s, one.lap_time_p90_s),
+            (Some(12.5), Some(12.5), Some(12.5))
+        );
+        assert_eq!(one.lap_time_sd_s, Some(0.0));
+        let two = SeedStats::of(&[run(&[14.0], 0), run(&[10.0], 0)]);
+        assert!(
+            (two.lap_time_p10_s.unwrap() - 10.4).abs() < 1e-12,
+            "{two:?}"
+        );
+        assert_eq!(two.lap_time_p50_s, Some(12.0));
+        assert!(
+            (two.lap_time_p90_s.unwrap() - 13.6).abs() < 1e-12,
+            "{two:?}"
+        );
+        assert!(
+            (two.lap_time_sd_s.unwrap() - 8f64.sqrt()).abs() < 1e-12,
+            "{two:?}"
+        );
+        let none = SeedStats::of(&[run(&[], 1)]);
+        assert_eq!(
+            (
+                none.lap_time_mean_s,
+                none.lap_time_sd_s,
+                none.lap_time_p90_s
+            ),
+            (None, None, None)
+        );
+    }
+
     #[test]
     fn without_an_assert_section_the_defaults_apply() {
         let mut f = run(&[10.0], 0);

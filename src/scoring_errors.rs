@@ -283,6 +283,71 @@ mod tests {
         assert_eq!(off_track.outcome(), EstimatorOutcome::Lost);
     }
 
+    /// The position error is the distance from the truth wherever the car is, not from the
+    /// origin (a 3-4-5 triangle away from it).
+    #[test]
+    fn the_error_is_measured_from_the_truth() {
+        let mut t = ErrorTracker::new(RULES);
+        t.record(0.0, 0.0, [13.0, -2.0, 0.0], [10.0, 2.0, 0.0], ON);
+        assert!((t.samples[0].2 - 5.0).abs() < 1e-12, "{:?}", t.samples);
+    }
+
+    /// Converged means strictly below `converged_m` (an error of exactly 1 m never converges),
+    /// held for `converged_for_s` counted from when it came below, not from the run's start.
+    #[test]
+    fn convergence_is_strictly_below_the_bound_for_the_hold_time() {
+        let mut at_bound = ErrorTracker::new(RULES);
+        for k in 0..30 {
+            at_bound.record(k as f64 / 10.0, 0.0, [1.0, 0.0, 0.0], [0.0; 3], ON);
+        }
+        assert_eq!(at_bound.converged_at(), None);
+        assert_eq!(at_bound.outcome(), EstimatorOutcome::FailedToInitialise);
+        // Below from 2.0 s on: held 0.4 s at 2.4 s is not yet converged; at 2.5 s it is.
+        let mut late = ErrorTracker::new(RULES);
+        for k in 0..25 {
+            let e = if k < 20 { 3.0 } else { 0.5 };
+            late.record(k as f64 / 10.0, 0.0, [e, 0.0, 0.0], [0.0; 3], ON);
+        }
+        assert_eq!(late.converged_at(), None, "held 0.4 s of 0.5 s");
+        late.record(2.5, 0.0, [0.5, 0.0, 0.0], [0.0; 3], ON);
+        assert_eq!(late.converged_at(), Some(2.0));
+    }
+
+    /// Losing the car means strictly further from the truth than the width fraction: exactly
+    /// half of a 6 m track (3 m), however long, is still tracking.
+    #[test]
+    fn an_error_of_exactly_the_lost_fraction_is_not_lost() {
+        let mut t = ErrorTracker::new(RULES);
+        for k in 0..20 {
+            t.record(k as f64 / 10.0, 0.0, [0.2, 0.0, 0.0], [0.0; 3], ON);
+        }
+        for k in 20..60 {
+            t.record(k as f64 / 10.0, 0.0, [3.0, 0.0, 0.0], [0.0; 3], ON);
+        }
+        assert_eq!(t.outcome(), EstimatorOutcome::Tracked);
+    }
+
+    /// Initialising counts only within `init_window_s` (5 s): converged at exactly 5 s is in
+    /// time, at 5.5 s it is a failure to initialise however well it tracks afterwards.
+    #[test]
+    fn converging_after_the_initialisation_window_fails_to_initialise() {
+        let converging_from = |t0: f64| {
+            let mut t = ErrorTracker::new(RULES);
+            for k in 0..100 {
+                let time = k as f64 / 10.0;
+                let e = if time < t0 { 3.0 } else { 0.2 };
+                t.record(time, 0.0, [e, 0.0, 0.0], [0.0; 3], ON);
+            }
+            t
+        };
+        let in_time = converging_from(5.0);
+        assert_eq!(in_time.converged_at(), Some(5.0));
+        assert_eq!(in_time.outcome(), EstimatorOutcome::Tracked);
+        let late = converging_from(5.5);
+        assert_eq!(late.converged_at(), Some(5.5));
+        assert_eq!(late.outcome(), EstimatorOutcome::FailedToInitialise);
+    }
+
     #[test]
     fn recovery_needs_the_error_held_within_bounds() {
         let mut t = ErrorTracker::new(RULES);

@@ -1,6 +1,6 @@
 //! Lap scoring from the track-progress coordinate: direction checked, no double counts.
 use rally::scoring::LapScorer;
-use sim::TrueState;
+use sim::{CrashEvent, CrashKind, TrueState};
 use tracks::Track;
 
 fn oval() -> Track {
@@ -94,4 +94,93 @@ fn a_teleport_is_not_progress() {
         "progress {}",
         scorer.progress_m()
     );
+}
+
+/// A state at progress `s` with body velocities `vx`, `vy`.
+fn moving(s: f64, vx: f64, vy: f64) -> TrueState {
+    let mut t = TrueState {
+        s,
+        ..TrueState::default()
+    };
+    t.state.vx = vx;
+    t.state.vy = vy;
+    t
+}
+
+/// Top and mean speed are over every step, and a scorer fed nothing reports a mean of 0 (not
+/// NaN). Body slip counts only above 2 m/s: the 45 degree slip at 1.4 m/s and the 90 degree one
+/// at exactly 2 m/s are ignored, so the largest slip is the 18.4 degrees at 3.2 m/s.
+#[test]
+fn speeds_and_slip_are_scored_over_every_step() {
+    let track = oval();
+    let mut scorer = LapScorer::new(&track, 10.0, 1.0);
+    let empty = scorer.scores();
+    assert_eq!(
+        (
+            empty.top_speed_mps,
+            empty.mean_speed_mps,
+            empty.max_body_slip_deg
+        ),
+        (0.0, 0.0, 0.0)
+    );
+    scorer.update(0.1, &moving(10.0, 1.0, 1.0));
+    scorer.update(0.2, &moving(10.0, 0.0, 2.0));
+    scorer.update(0.3, &moving(10.0, 3.0, -1.0));
+    scorer.update(0.4, &moving(10.0, 6.0, 0.0));
+    let s = scorer.scores();
+    assert_eq!(s.top_speed_mps, 6.0);
+    let mean = (2f64.sqrt() + 2.0 + 10f64.sqrt() + 6.0) / 4.0;
+    assert!(
+        (s.mean_speed_mps - mean).abs() < 1e-12,
+        "{}",
+        s.mean_speed_mps
+    );
+    let slip = (1.0f64 / 3.0).atan().to_degrees();
+    assert!(
+        (s.max_body_slip_deg - slip).abs() < 1e-9,
+        "{}",
+        s.max_body_slip_deg
+    );
+}
+
+/// `lap_position` is the lap being driven, from 1, and the distance past the start line in it:
+/// negative before the car first reaches the line, and measured from the line again after every
+/// completed lap (two laps here, so that the laps times the length shows).
+#[test]
+fn lap_position_counts_laps_from_one_and_distance_from_the_line() {
+    let track = oval();
+    let len = track.centreline().length();
+    let s0 = track.start_s() - 2.0;
+    let mut scorer = LapScorer::new(&track, s0, 1.0);
+    let mut t = 0.0;
+    drive(&mut scorer, len, s0, 1.0, 0.5, &mut t);
+    let (lap, past) = scorer.lap_position();
+    assert_eq!(lap, 1);
+    assert!((past + 1.5).abs() < 0.02, "{past}");
+    // On to 3 m past the line two laps later.
+    assert_eq!(
+        drive(&mut scorer, len, s0 + 0.5, 1.0, 2.0 * len + 4.5, &mut t),
+        2
+    );
+    assert_eq!(scorer.laps(), 2);
+    let (lap, past) = scorer.lap_position();
+    assert_eq!(lap, 3);
+    assert!((past - 3.0).abs() < 0.02, "{past}");
+}
+
+/// Every recorded crash is in the scores.
+#[test]
+fn recorded_crashes_are_in_the_scores() {
+    let mut scorer = LapScorer::new(&oval(), 0.0, 1.0);
+    let crash = CrashEvent {
+        kind: CrashKind::Barrier,
+        time_s: 1.5,
+        s_m: 3.0,
+        lateral_m: 1.2,
+        x_m: 4.0,
+        y_m: -2.0,
+        speed_mps: 4.0,
+    };
+    scorer.crash(crash);
+    assert_eq!(scorer.scores().crashes, vec![crash]);
 }

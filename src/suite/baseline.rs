@@ -296,6 +296,110 @@ mod tests {
             .collect()
     }
 
+    /// A scenario of `runs` runs and `laps` laps in all, with this lap-time mean and spread, no
+    /// estimator error spread and no crash.
+    fn laps_of(runs: usize, laps: usize, mean: Option<f64>, sd: f64) -> ScenarioReport {
+        let mut s = scenario("lap", 0.1, 0.2, 0);
+        s.stats.runs = runs;
+        s.stats.laps = laps;
+        s.stats.lap_time_mean_s = mean;
+        s.stats.lap_time_sd_s = mean.map(|_| sd);
+        s
+    }
+
+    /// The verdict of one scenario against its baseline.
+    fn verdict(now: ScenarioReport, base: ScenarioReport) -> Verdict {
+        let v = verdicts(vec![now], vec![base]);
+        assert_eq!(v.len(), 1, "{v:?}");
+        v[0].1
+    }
+
+    /// A slower mean lap regresses only beyond the largest of three standard errors of the
+    /// difference of the means, 0.05 s and 0.5% of the baseline; exactly the tolerance is within.
+    #[test]
+    fn a_slower_lap_time_regresses_only_beyond_its_tolerance() {
+        let lap = |mean: f64, sd: f64| laps_of(2, 4, Some(mean), sd);
+        // sd 0.1 s over 4 laps on both sides: se = sqrt(0.01 / 4 + 0.01 / 4) = 0.0707 s, so the
+        // tolerance is 3 se = 0.212 s (above 0.05 s and 0.1 s).
+        assert_eq!(verdict(lap(20.21, 0.1), lap(20.0, 0.1)), Verdict::Ok);
+        assert_eq!(
+            verdict(lap(20.215, 0.1), lap(20.0, 0.1)),
+            Verdict::Regressed
+        );
+        // No spread: a 100 s lap may slow by 0.5 s (0.5%) ...
+        assert_eq!(verdict(lap(100.4, 0.0), lap(100.0, 0.0)), Verdict::Ok);
+        assert_eq!(
+            verdict(lap(100.6, 0.0), lap(100.0, 0.0)),
+            Verdict::Regressed
+        );
+        // ... and a 5 s lap by 0.05 s (the absolute floor).
+        assert_eq!(verdict(lap(5.04, 0.0), lap(5.0, 0.0)), Verdict::Ok);
+        assert_eq!(verdict(lap(5.06, 0.0), lap(5.0, 0.0)), Verdict::Regressed);
+        // Baseline sd 1 s over 4 laps, none now: se = 0.5 s, tolerance 1.5 s, which a slowdown of
+        // exactly 1.5 s does not exceed.
+        assert_eq!(verdict(lap(101.5, 0.0), lap(100.0, 1.0)), Verdict::Ok);
+    }
+
+    /// No lap completed where the baseline timed laps regresses, and says so (here with the same
+    /// lap count, so that only the missing lap time can fail it).
+    #[test]
+    fn no_lap_time_where_the_baseline_had_one_is_a_regression() {
+        let b = Baseline::of(&suite(vec![laps_of(2, 4, Some(20.0), 0.1)]), "test");
+        let rows = check_against(&suite(vec![laps_of(2, 4, None, 0.0)]), &b);
+        assert_eq!(rows[0].verdict, Verdict::Regressed);
+        assert!(
+            rows[0]
+                .detail
+                .iter()
+                .any(|d| d.contains("no lap completed")),
+            "{:?}",
+            rows[0].detail
+        );
+    }
+
+    /// Laps are compared per run: four runs with 6 laps in all (1.5 per run) against two runs
+    /// with 4 (2 per run) regress although the total is higher; 8 laps in four runs do not.
+    #[test]
+    fn fewer_laps_per_run_is_a_regression() {
+        let base = || laps_of(2, 4, Some(20.0), 0.0);
+        assert_eq!(
+            verdict(laps_of(4, 6, Some(20.0), 0.0), base()),
+            Verdict::Regressed
+        );
+        assert_eq!(verdict(laps_of(4, 8, Some(20.0), 0.0), base()), Verdict::Ok);
+    }
+
+    /// The position-error tolerance widens with the runs' spread: with sd 0.1 m over 2 runs on
+    /// both sides se is 0.1 m and the tolerance 0.3 m; with sd 0.5 m it is 1.5 m, and an increase
+    /// of exactly that is within it.
+    #[test]
+    fn the_position_error_tolerance_follows_the_spread_of_the_runs() {
+        let err = |e: f64, sd: f64| {
+            let mut s = scenario("pf", e, e, 0);
+            s.position_error_sd_m = sd;
+            s
+        };
+        assert_eq!(verdict(err(0.79, 0.1), err(0.5, 0.1)), Verdict::Ok);
+        assert_eq!(verdict(err(0.81, 0.1), err(0.5, 0.1)), Verdict::Regressed);
+        assert_eq!(verdict(err(2.5, 0.5), err(1.0, 0.5)), Verdict::Ok);
+    }
+
+    /// A higher crash rate regresses only when the low end of its Wilson 95% interval is above
+    /// the baseline's rate: 4 crashes in 4 runs (interval from 0.51) against none do; 1 in 2
+    /// (from 0.09) against 1 in 4 (0.25) does not, although its rate is twice as high.
+    #[test]
+    fn a_crash_rate_regresses_when_its_interval_clears_the_baseline() {
+        let crashes = |runs: usize, crashed: usize| {
+            let mut s = laps_of(runs, 2 * runs, Some(20.0), 0.1);
+            s.stats.crashed_runs = crashed;
+            s.stats.crash_rate = crashed as f64 / runs as f64;
+            s
+        };
+        assert_eq!(verdict(crashes(4, 4), crashes(4, 0)), Verdict::Regressed);
+        assert_eq!(verdict(crashes(2, 1), crashes(4, 1)), Verdict::Ok);
+        assert_eq!(verdict(crashes(4, 0), crashes(4, 1)), Verdict::Ok);
+    }
+
     #[test]
     fn a_worse_estimator_is_a_regression() {
         let base = || vec![scenario("pf", 0.10, 0.25, 0)];
