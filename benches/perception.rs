@@ -1,9 +1,10 @@
-//! Network inference per frame through ort (tract backend, one thread): the shipped ED-S and
-//! ED-R-S on a rendered gtarf frame.
+//! Network inference per frame through ort, one thread: the shipped ED-S and ED-R-S on a
+//! rendered gtarf frame, with the backend of the build in the name (tract by default;
+//! `--features stack/onnxruntime` with `ORT_DYLIB_PATH` for ONNX Runtime).
 use criterion::{criterion_group, criterion_main, Criterion};
 use msgs::SimTime;
 use sim::camera::{CameraParams, CameraPose, ChassisPose, Lighting, Renderer, SceneParams};
-use stack::perception::OnnxPerception;
+use stack::perception::{OnnxPerception, BACKEND};
 use tracks::Track;
 
 fn bench(c: &mut Criterion) {
@@ -25,7 +26,7 @@ fn bench(c: &mut Criterion) {
     for name in ["ed-s", "ed-r-s"] {
         let mut net =
             OnnxPerception::load(format!("{root}/models/{name}.onnx").as_ref(), 56, 40).unwrap();
-        g.bench_function(format!("{name}_one_frame_tract_one_thread"), |b| {
+        g.bench_function(format!("{name}_one_frame_{BACKEND}_one_thread"), |b| {
             b.iter(|| net.infer(&frame).unwrap())
         });
     }

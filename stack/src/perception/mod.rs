@@ -3,4 +3,4 @@
 
 mod onnx;
 
-pub use onnx::{OnnxPerception, PerceptionError, FRAME_HEIGHT, FRAME_WIDTH};
+pub use onnx::{OnnxPerception, PerceptionError, BACKEND, FRAME_HEIGHT, FRAME_WIDTH};

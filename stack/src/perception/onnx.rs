@@ -50,11 +50,21 @@ pub enum PerceptionError {
     },
 }
 
+/// The inference backend this build runs networks with: `tract` (pure Rust, the default) or
+/// `onnxruntime` (the `onnxruntime` feature).
+pub const BACKEND: &str = if cfg!(feature = "onnxruntime") {
+    "onnxruntime"
+} else {
+    "tract"
+};
+
 fn environment() -> Result<&'static ort::environment::Environment, PerceptionError> {
     static ENV: OnceLock<Result<ort::environment::Environment, String>> = OnceLock::new();
     ENV.get_or_init(|| {
         #[cfg(not(feature = "onnxruntime"))]
         ort::set_api(ort_tract::api());
+        #[cfg(feature = "onnxruntime")]
+        ort::set_api(onnxruntime_api()?);
         ort::init()
             .with_name("rally")
             .build()
@@ -62,6 +72,43 @@ fn environment() -> Result<&'static ort::environment::Environment, PerceptionErr
     })
     .as_ref()
     .map_err(|e| PerceptionError::Runtime(e.clone()))
+}
+
+/// The API of the ONNX Runtime library at `ORT_DYLIB_PATH`, loaded once and kept for the
+/// process. (ort's own `load-dynamic` is ignored while its `alternative-backend` feature, which
+/// the tract backend needs, is on: the library is loaded here instead.)
+#[cfg(feature = "onnxruntime")]
+fn onnxruntime_api() -> Result<ort::sys::OrtApi, String> {
+    let path = std::env::var("ORT_DYLIB_PATH")
+        .ok()
+        .filter(|p| !p.is_empty())
+        .ok_or("the `onnxruntime` feature needs ORT_DYLIB_PATH, the path of libonnxruntime.so")?;
+    // SAFETY: loading a shared library runs its initialisers; ONNX Runtime's are sound, and the
+    // library is leaked so that the API's function pointers stay valid for the process.
+    let lib = unsafe { libloading::Library::new(&path) }
+        .map_err(|e| format!("ORT_DYLIB_PATH {path}: {e}"))?;
+    let lib: &'static libloading::Library = Box::leak(Box::new(lib));
+    // SAFETY: `OrtGetApiBase` has this signature in every ONNX Runtime release.
+    let base = unsafe {
+        let get: libloading::Symbol<unsafe extern "C" fn() -> *const ort::sys::OrtApiBase> = lib
+            .get(b"OrtGetApiBase")
+            .map_err(|e| format!("ORT_DYLIB_PATH {path}: no OrtGetApiBase: {e}"))?;
+        get()
+    };
+    if base.is_null() {
+        return Err(format!("ORT_DYLIB_PATH {path}: OrtGetApiBase returned null"));
+    }
+    // SAFETY: `base` is the library's static API base; GetApi returns null for a version the
+    // library does not offer.
+    let api = unsafe { ((*base).GetApi)(ort::sys::ORT_API_VERSION) };
+    if api.is_null() {
+        return Err(format!(
+            "ORT_DYLIB_PATH {path}: the library does not offer ONNX Runtime API version {}",
+            ort::sys::ORT_API_VERSION
+        ));
+    }
+    // SAFETY: a non-null API pointer from GetApi points at the library's static OrtApi table.
+    Ok(unsafe { std::ptr::read(api) })
 }
 
 /// The dimensions of a tensor outlet, or None when it is not a float tensor.
