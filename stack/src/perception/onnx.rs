@@ -96,7 +96,9 @@ fn onnxruntime_api() -> Result<ort::sys::OrtApi, String> {
         get()
     };
     if base.is_null() {
-        return Err(format!("ORT_DYLIB_PATH {path}: OrtGetApiBase returned null"));
+        return Err(format!(
+            "ORT_DYLIB_PATH {path}: OrtGetApiBase returned null"
+        ));
     }
     // SAFETY: `base` is the library's static API base; GetApi returns null for a version the
     // library does not offer.
