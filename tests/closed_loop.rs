@@ -1,7 +1,7 @@
 //! Short closed loops on the oval: MPPI on the true state completes laps without crashing, in
 //! both directions, and the result does not depend on the thread count.
 use rally::report::Summary;
-use rally::runner::{ClosedLoop, Outcome};
+use rally::runner::Outcome;
 use rally::scenario::Scenario;
 
 mod common;
@@ -13,13 +13,7 @@ fn scenario(extra: &str) -> Scenario {
 #[test]
 fn mppi_on_the_true_state_laps_the_oval_counter_clockwise() {
     let s = scenario("laps: 2\ndirection: counter_clockwise\n");
-    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
-    assert_eq!(
-        r.outcome,
-        Outcome::Completed,
-        "crashes: {:?}",
-        r.scores.crashes
-    );
+    let r = common::run_completed(&s);
     assert_eq!(r.scores.laps_completed, 2);
     assert!(r.scores.crashes.is_empty());
     for t in &r.scores.lap_times_s {
@@ -31,13 +25,7 @@ fn mppi_on_the_true_state_laps_the_oval_counter_clockwise() {
 #[test]
 fn mppi_on_the_true_state_laps_the_oval_clockwise() {
     let s = scenario("laps: 1\ndirection: clockwise\n");
-    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
-    assert_eq!(
-        r.outcome,
-        Outcome::Completed,
-        "crashes: {:?}",
-        r.scores.crashes
-    );
+    let r = common::run_completed(&s);
     assert_eq!(r.scores.laps_completed, 1);
     assert!(
         r.scores.progress_m > 69.0,
@@ -49,7 +37,7 @@ fn mppi_on_the_true_state_laps_the_oval_clockwise() {
 #[test]
 fn a_run_that_cannot_finish_times_out_and_fails() {
     let s = scenario("laps: 3\nduration_s: 4\n");
-    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
+    let r = common::run(&s);
     assert_eq!(r.outcome, Outcome::TimedOut);
     assert!(r.scores.laps_completed < 3);
 }
@@ -62,7 +50,7 @@ fn deterministic_bytes(threads: usize, extra: &str) -> (String, Vec<u8>) {
         .num_threads(threads)
         .build()
         .unwrap();
-    let r = pool.install(|| ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap());
+    let r = pool.install(|| common::run(&s));
     let mut json = serde_json::to_value(Summary::new(&s, &r)).unwrap();
     json.as_object_mut().unwrap().remove("compute");
     let mut w = csv::Writer::from_writer(Vec::new());

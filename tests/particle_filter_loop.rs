@@ -1,6 +1,6 @@
 //! The particle filter in the closed loop: MPPI drives on its estimate, it tracks
 //! the car, and a global initialisation finds the car within a few seconds.
-use rally::runner::{ClosedLoop, Outcome};
+
 use rally::scenario::Scenario;
 use rally::scoring_errors::EstimatorOutcome;
 
@@ -19,13 +19,7 @@ fn mppi_on_the_filter_laps_the_oval_and_the_filter_tracks() {
     let s = scenario(
         "laps: 1\nestimation:\n  mode: particle_filter\n  particle_filter:\n    particles: 1600\n",
     );
-    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
-    assert_eq!(
-        r.outcome,
-        Outcome::Completed,
-        "crashes: {:?}",
-        r.scores.crashes
-    );
+    let r = common::run_completed(&s);
     assert_eq!(r.errors.outcome(), EstimatorOutcome::Tracked);
     let p = r.errors.position_stats();
     assert!(p.mean < 0.3, "mean position error {:.3} m", p.mean);
@@ -38,7 +32,7 @@ fn global_initialisation_finds_the_car_within_a_few_seconds() {
         "gtarf",
         "duration_s: 10\nestimation:\n  mode: particle_filter\n  particle_filter:\n    particles: 6400\n    init:\n      mode: global\n",
     );
-    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
+    let r = common::run(&s);
     let t = r.errors.converged_at().expect("the filter converges");
     assert!(t < 6.0, "converged after {t:.1} s");
     assert_eq!(r.errors.outcome(), EstimatorOutcome::Tracked);
@@ -50,7 +44,7 @@ fn a_blind_filter_is_scored_as_failing_to_initialise() {
     let s = scenario(
         "duration_s: 12\ncrash_policy: count\nestimation:\n  mode: particle_filter\n  particle_filter:\n    particles: 400\n    init:\n      mode: global\n  perception:\n    oracle:\n      drop_probability: 1.0\n",
     );
-    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
+    let r = common::run(&s);
     assert_eq!(r.errors.outcome(), EstimatorOutcome::FailedToInitialise);
 }
 
@@ -59,19 +53,9 @@ fn the_direct_mode_drives_on_the_egocentric_perception_output() {
     // A lap of the oval planned on the perception output alone, close to the centreline.
     let direct = "controller: { planning_map: direct }\nestimation: { mode: particle_filter, particle_filter: { particles: 800 } }\n";
     let s = common::scenario_on("oval", 3, &format!("laps: 1\n{direct}"));
-    let r = ClosedLoop::new(&s).unwrap().run(|_, _| {}).unwrap();
-    assert_eq!(
-        r.outcome,
-        Outcome::Completed,
-        "crashes: {:?}",
-        r.scores.crashes
-    );
+    let r = common::run_completed(&s);
     let half_width = 0.5 * s.track.centreline().min_width();
-    let widest = r
-        .trace
-        .iter()
-        .map(|row| row.lateral.abs())
-        .fold(0.0, f64::max);
+    let widest = common::widest_lateral(&r);
     assert!(
         widest < 0.5 * half_width,
         "{widest:.2} m off the centreline (half width {half_width:.2} m)"
@@ -83,12 +67,8 @@ fn the_direct_mode_drives_on_the_egocentric_perception_output() {
         3,
         &format!("duration_s: 15\ncrash_policy: count\n{direct}faults:\n  - {{ kind: corrupt_map, mode: zero }}\n"),
     );
-    let r = ClosedLoop::new(&blind).unwrap().run(|_, _| {}).unwrap();
-    let widest = r
-        .trace
-        .iter()
-        .map(|row| row.lateral.abs())
-        .fold(0.0, f64::max);
+    let r = common::run(&blind);
+    let widest = common::widest_lateral(&r);
     assert!(
         !r.scores.crashes.is_empty() || widest > half_width,
         "a controller blind to the map stayed on the track ({widest:.2} m off the centreline)"

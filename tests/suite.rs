@@ -51,15 +51,20 @@ fn check_passes_on_its_baseline_and_catches_a_slowed_controller() {
         "--quiet",
     ]);
     assert_eq!(code, 0, "{text}");
-    let (code, text) = rally(&[
-        "check",
-        s,
-        "--baseline",
-        baseline.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let check = |extra: &[&str]| {
+        let mut args = vec![
+            "check",
+            s,
+            "--baseline",
+            baseline.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ];
+        args.extend_from_slice(extra);
+        rally(&args)
+    };
+    let (code, text) = check(&[]);
     assert_eq!(code, 0, "{text}");
     assert!(text.contains("check passed"), "{text}");
     let junit = std::fs::read_to_string(out.join("junit.xml")).unwrap();
@@ -77,15 +82,7 @@ fn check_passes_on_its_baseline_and_catches_a_slowed_controller() {
         "ccw",
         "direction: counter_clockwise\nobjective: { target_speed_mps: 5.0 }\n",
     );
-    let (code, text) = rally(&[
-        "check",
-        s,
-        "--baseline",
-        baseline.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let (code, text) = check(&[]);
     assert_eq!(code, 1, "{text}");
     let line = text
         .lines()
@@ -107,19 +104,6 @@ fn check_passes_on_its_baseline_and_catches_a_slowed_controller() {
     // A renamed scenario: the old name is missing from the suite, the new one from the baseline.
     write_scenario(&suite, "ccw", "direction: counter_clockwise\n");
     std::fs::rename(suite.join("cw.yaml"), suite.join("cw-renamed.yaml")).unwrap();
-    let check = |extra: &[&str]| {
-        let mut args = vec![
-            "check",
-            s,
-            "--baseline",
-            baseline.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-        ];
-        args.extend_from_slice(extra);
-        rally(&args)
-    };
     let (code, text) = check(&[]);
     assert_eq!(code, 1, "{text}");
     let row = |name: &str| {

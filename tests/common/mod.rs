@@ -11,3 +11,34 @@ pub fn scenario_on(track: &str, seed: u64, extra: &str) -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/test.yaml");
     Scenario::from_yaml_str(&text, &path).unwrap()
 }
+
+/// Runs `s` to its end, without progress reports.
+#[allow(dead_code)] // Not every test file that includes this module runs a loop.
+pub fn run(s: &Scenario) -> rally::runner::RunResult {
+    rally::runner::ClosedLoop::new(s)
+        .unwrap()
+        .run(|_, _| {})
+        .unwrap()
+}
+
+/// Runs `s` and asserts that it completed, naming the crashes when it did not.
+#[allow(dead_code)]
+pub fn run_completed(s: &Scenario) -> rally::runner::RunResult {
+    let r = run(s);
+    assert_eq!(
+        r.outcome,
+        rally::runner::Outcome::Completed,
+        "crashes: {:?}",
+        r.scores.crashes
+    );
+    r
+}
+
+/// The largest distance from the centreline a run's trace reached, m.
+#[allow(dead_code)]
+pub fn widest_lateral(r: &rally::runner::RunResult) -> f64 {
+    r.trace
+        .iter()
+        .map(|row| row.lateral.abs())
+        .fold(0.0, f64::max)
+}
