@@ -8,7 +8,7 @@ pub const MAX_SEEDS: u64 = 10_000;
 /// Laps of one run (`laps:`).
 pub const MAX_LAPS: u32 = 1_000;
 /// Simulated time of one run, s (`duration_s:`, and the limit that `laps:` implies, 60 s a lap,
-/// which is capped here).
+/// when no `duration_s` is given).
 pub const MAX_DURATION_S: f64 = 3_600.0;
 /// Rows of one run's trace (`output.trace_hz` times the run's duration).
 pub const MAX_TRACE_ROWS: f64 = 2_000_000.0;

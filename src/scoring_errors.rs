@@ -71,6 +71,21 @@ pub struct TrackContext {
     pub width_m: f64,
     /// Whether the estimate lies on the track's surface.
     pub estimate_on_track: bool,
+    /// Whether the car itself is on the track's surface (an estimate that follows a car off
+    /// the track is not lost).
+    pub truth_on_track: bool,
+}
+
+/// Tracks a condition that must hold for `hold` seconds: `since` is when it last became true
+/// (None while false). Returns that start once the condition has held for `hold` at `t`.
+fn held(since: &mut Option<f64>, t: f64, condition: bool, hold: f64) -> Option<f64> {
+    if condition {
+        let start = *since.get_or_insert(t);
+        (t - start >= hold).then_some(start)
+    } else {
+        *since = None;
+        None
+    }
 }
 
 /// Accumulates the errors.
@@ -115,25 +130,14 @@ impl ErrorTracker {
         }
         self.samples.push((t, s, pos, dyaw.to_degrees()));
         if self.converged_at.is_none() {
-            if pos < self.rules.converged_m {
-                let since = *self.below_since.get_or_insert(t);
-                if t - since >= self.rules.converged_for_s {
-                    self.converged_at = Some(since);
-                }
-            } else {
-                self.below_since = None;
-            }
+            let below = pos < self.rules.converged_m;
+            self.converged_at = held(&mut self.below_since, t, below, self.rules.converged_for_s);
         }
         if self.converged_at.is_some() && self.lost_at.is_none() {
-            let losing =
-                !track.estimate_on_track || pos > self.rules.lost_width_fraction * track.width_m;
-            if losing {
-                let since = *self.above_since.get_or_insert(t);
-                if t - since >= self.rules.lost_after_s {
-                    self.lost_at = Some(t);
-                }
-            } else {
-                self.above_since = None;
+            let off_surface = !track.estimate_on_track && track.truth_on_track;
+            let losing = off_surface || pos > self.rules.lost_width_fraction * track.width_m;
+            if held(&mut self.above_since, t, losing, self.rules.lost_after_s).is_some() {
+                self.lost_at = Some(t);
             }
         }
     }
@@ -142,17 +146,14 @@ impl ErrorTracker {
     /// there for `recovered_for_s`; None when it never did before the run ended.
     pub fn recovered_after(&self, end: f64) -> Option<f64> {
         let mut since: Option<f64> = None;
-        for &(t, _, pos, _) in self.samples.iter().filter(|x| x.0 >= end) {
-            if pos <= self.rules.recovered_m {
-                let start = *since.get_or_insert(t);
-                if t - start >= self.rules.recovered_for_s {
-                    return Some(start - end);
-                }
-            } else {
-                since = None;
-            }
-        }
-        None
+        self.samples
+            .iter()
+            .filter(|x| x.0 >= end)
+            .find_map(|&(t, _, pos, _)| {
+                let within = pos <= self.rules.recovered_m;
+                held(&mut since, t, within, self.rules.recovered_for_s)
+            })
+            .map(|start| start - end)
     }
 
     /// Time the estimator first converged, s.
@@ -204,6 +205,7 @@ mod tests {
     const ON: TrackContext = TrackContext {
         width_m: 6.0,
         estimate_on_track: true,
+        truth_on_track: true,
     };
 
     #[test]
@@ -281,6 +283,23 @@ mod tests {
             off_track.record(k as f64 * 0.1, 0.0, [0.5, 0.0, 0.0], [0.0, 0.0, 0.0], off);
         }
         assert_eq!(off_track.outcome(), EstimatorOutcome::Lost);
+        // ... but not when it follows the car off the track (a run-off, a slide wide).
+        let both_off = TrackContext {
+            estimate_on_track: false,
+            truth_on_track: false,
+            ..ON
+        };
+        let mut run_off = converged.clone();
+        for k in 20..35 {
+            run_off.record(
+                k as f64 * 0.1,
+                0.0,
+                [0.5, 0.0, 0.0],
+                [0.0, 0.0, 0.0],
+                both_off,
+            );
+        }
+        assert_eq!(run_off.outcome(), EstimatorOutcome::Tracked);
     }
 
     /// The position error is the distance from the truth wherever the car is, not from the

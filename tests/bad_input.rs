@@ -163,13 +163,13 @@ fn a_fault_without_a_required_field_names_the_field() {
     let text = format!("{}faults:\n  - at: {{ time_s: 1.0 }}\n", base_text());
     let e = load("fault-nokind", &[("one.yaml", &text)]);
     assert!(
-        e.contains("faults[0]") && e.contains("missing field `kind`"),
+        e.contains("field `faults[0]`") && e.contains("missing field `kind`"),
         "{e}"
     );
     let text = format!("{}faults:\n  - kind: meteor\n", base_text());
     let e = load("fault-badkind", &[("one.yaml", &text)]);
     assert!(
-        e.contains("faults[0].kind")
+        e.contains("field `faults[0].kind`")
             && e.contains("unknown variant `meteor`")
             && e.contains("one.yaml:6:"),
         "{e}"
@@ -201,6 +201,7 @@ fn sizes_beyond_the_limits_are_refused_by_name() {
         ("duration_s: 1.0\nseeds: 4000000000\n", "seeds", "limit"),
         ("duration_s: 1.0\nseeds: 20000\n", "seeds", "limit of 10000"),
         ("laps: 100000\n", "laps", "limit of 1000"),
+        ("laps: 100\n", "laps", "give `duration_s`"),
         ("duration_s: 1.0e9\n", "duration_s", "limit of 3600"),
         (
             "duration_s: 3600\nsim: { physics_hz: 2000 }\noutput: { trace_hz: 2000 }\n",
@@ -211,6 +212,11 @@ fn sizes_beyond_the_limits_are_refused_by_name() {
             "duration_s: 1.0\nseed: 18446744073709551615\nseeds: 2\n",
             "seed",
             "overflows",
+        ),
+        (
+            "duration_s: 3600\ncamera: { rate_hz: 40 }\noutput: { save_frames: true }\n",
+            "output.frames_every",
+            "saved frames",
         ),
     ];
     let track = root().join("tracks/oval.yaml");
@@ -225,6 +231,16 @@ fn sizes_beyond_the_limits_are_refused_by_name() {
             "{extra}: {e}"
         );
     }
+}
+
+#[test]
+fn the_largest_seed_is_a_seed() {
+    // One run on seed 2^64 - 1 overflows nothing: only `seeds` beyond it would.
+    let text = format!("{}seed: 18446744073709551615\n", base_text());
+    let dir = fresh_dir("largest-seed");
+    std::fs::write(dir.join("one.yaml"), text).unwrap();
+    let s = Scenario::load(dir.join("one.yaml")).unwrap();
+    assert_eq!(s.file.seed, u64::MAX);
 }
 
 #[test]

@@ -5,18 +5,12 @@
 //! `cargo test --release --test fuzz_loaders` runs proptest's default 256 cases a property;
 //! `PROPTEST_CASES=1000000 cargo test --release --test fuzz_loaders` runs a million.
 use proptest::prelude::*;
+use rally::scenario::located;
 use serde_yaml::{Mapping, Value};
 use std::path::{Path, PathBuf};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// Where files of the fuzz cases are written (one directory a process).
-fn scratch() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rally-fuzz-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 /// The valid files each loader reads, the seeds of the shaped cases.
@@ -156,18 +150,14 @@ fn replaced(doc: &Value, path: &[Value], v: Value) -> Value {
     doc
 }
 
-/// Every loader on one text: each gives Ok or Err, and an Err names the file.
+/// Every loader on one text: each gives Ok or Err, and an Err names the file. (The vehicle and
+/// baseline loaders are a file read and `located::from_yaml_str`; the text goes to the latter
+/// directly, so that tests running in parallel never share a file.)
 fn load_all(text: &str) {
-    let dir = scratch();
-    let scenario = dir.join("scenarios/fuzz.yaml");
-    std::fs::create_dir_all(scenario.parent().unwrap()).unwrap();
     if let Err(e) =
         rally::scenario::Scenario::from_yaml_str(text, &root().join("scenarios/fuzz.yaml"))
     {
-        assert!(
-            e.to_string().contains("fuzz.yaml") || e.to_string().contains(".yaml"),
-            "{e}"
-        );
+        assert!(e.to_string().contains(".yaml"), "{e}");
     }
     if let Err(e) = tracks::Track::from_yaml_str(text, Path::new("fuzz-track.yaml")) {
         assert!(e.to_string().contains("fuzz-track.yaml"), "{e}");
@@ -180,12 +170,11 @@ fn load_all(text: &str) {
     if let Err(e) = rally::identify::ModelFile::from_yaml_str(text, Path::new("fuzz-model.yaml")) {
         assert!(e.to_string().contains("fuzz-model.yaml"), "{e}");
     }
-    let file = dir.join("fuzz-file.yaml");
-    std::fs::write(&file, text).unwrap();
-    if let Err(e) = rally::identify::load_vehicle(&file) {
+    let file = Path::new("fuzz-file.yaml");
+    if let Err(e) = located::from_yaml_str::<sim::VehicleParams>(text, file) {
         assert!(e.to_string().contains("fuzz-file.yaml"), "{e}");
     }
-    if let Err(e) = rally::suite::Baseline::load(&file) {
+    if let Err(e) = located::from_yaml_str::<rally::suite::Baseline>(text, file) {
         assert!(e.to_string().contains("fuzz-file.yaml"), "{e}");
     }
 }
@@ -248,11 +237,7 @@ proptest! {
             2 => { let _ = tracks::Track::from_yaml_str(&text, &at); }
             3 => { let _ = rally::sweep::Sweep::from_yaml_str(&text, &at); }
             4 => { let _ = rally::identify::ModelFile::from_yaml_str(&text, &at); }
-            _ => {
-                let file = scratch().join("baseline.yaml");
-                std::fs::write(&file, &text).unwrap();
-                let _ = rally::suite::Baseline::load(&file);
-            }
+            _ => { let _ = located::from_yaml_str::<rally::suite::Baseline>(&text, &at); }
         }
     }
 }

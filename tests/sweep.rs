@@ -145,7 +145,7 @@ fn bad_sweep_files_are_clear_errors() {
     assert!(
         e.contains("unknown field `sedes`")
             && e.contains("unknown.yaml:4:1")
-            && e.contains("field `sedes`"),
+            && e.contains("field `sedes`: unknown field"),
         "{e}"
     );
     let e = load_err(

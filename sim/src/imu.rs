@@ -118,7 +118,8 @@ mod tests {
             imu.feed([0.0; 3], [0.0; 3], dt);
         }
         let peak = out.iter().copied().fold(0.0, f64::max);
-        assert!(peak < 0.5 * 100.0, "peak {peak:.1} of a 100 m/s^2 spike");
+        // Two filter stages bring it to about 23 m/s^2; one alone would leave about 47.
+        assert!(peak < 0.3 * 100.0, "peak {peak:.1} of a 100 m/s^2 spike");
         let lasting = out.iter().filter(|a| **a > 0.1 * peak).count();
         assert!(lasting >= 3, "the bump lasts {lasting} samples: {out:?}");
         // The impulse is kept: the area under the output equals the input's (100 * dt).

@@ -40,6 +40,15 @@ pub enum FaultKind {
     CorruptMap,
 }
 
+impl FaultKind {
+    /// The kind as fault files write it (`camera_blackout`).
+    pub fn name(self) -> String {
+        serde_yaml::to_string(&self)
+            .map(|t| t.trim().to_owned())
+            .unwrap_or_default()
+    }
+}
+
 /// What a kidnapping moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -325,9 +334,8 @@ impl FaultFile {
             }
         }
         let common: FaultCommon = located::from_value(serde_yaml::Value::Mapping(common))?;
-        let kind_name = serde_yaml::to_string(&kind).unwrap_or_default();
         let spec = FaultSpec::from_params(kind, serde_yaml::Value::Mapping(entry))
-            .map_err(|m| format!("{m} (in a `{}` fault)", kind_name.trim()))?;
+            .map_err(|m| format!("{m} (in a `{}` fault)", kind.name()))?;
         Ok(FaultFile { common, spec })
     }
 }
@@ -366,6 +374,12 @@ impl FaultFile {
                 Err((field.to_owned(), format!("must be finite, got {v}")))
             }
         };
+        let finite3 = |v: &[f64; 3], field: &str| {
+            for (k, x) in v.iter().enumerate() {
+                finite(*x, &format!("{field}[{k}]"))?;
+            }
+            Ok::<(), (String, String)>(())
+        };
         let action = match self.spec {
             FaultSpec::CameraBlackout(_) => FaultAction::Camera(CameraFault::Blackout),
             FaultSpec::CameraFrozen(_) => FaultAction::Camera(CameraFault::Frozen),
@@ -393,12 +407,8 @@ impl FaultFile {
                 }
                 let accel = p.accel.unwrap_or_default();
                 let gyro = p.gyro.unwrap_or_default();
-                for (k, v) in accel.iter().enumerate() {
-                    finite(*v, &format!("accel[{k}]"))?;
-                }
-                for (k, v) in gyro.iter().enumerate() {
-                    finite(*v, &format!("gyro[{k}]"))?;
-                }
+                finite3(&accel, "accel")?;
+                finite3(&gyro, "gyro")?;
                 FaultAction::ImuBias { accel, gyro }
             }
             FaultSpec::ImuNoise(p) => {
@@ -433,9 +443,7 @@ impl FaultFile {
                 if p.target == KidnapTarget::Estimate && !stages.particle_filter {
                     return Err(("target".into(), "kidnapping the estimate needs the particle filter (estimation.mode: particle_filter)".into()));
                 }
-                for (k, v) in p.offset.iter().enumerate() {
-                    finite(*v, &format!("offset[{k}]"))?;
-                }
+                finite3(&p.offset, "offset")?;
                 FaultAction::Kidnap {
                     target: p.target,
                     offset: p.offset,
@@ -499,14 +507,10 @@ impl FaultFile {
             return Err(("at.lap".into(), "laps count from 1".into()));
         }
         Ok(Fault {
-            name: c.name.clone().unwrap_or_else(|| {
-                format!(
-                    "{}#{index}",
-                    serde_yaml::to_string(&self.kind())
-                        .unwrap_or_default()
-                        .trim()
-                )
-            }),
+            name: c
+                .name
+                .clone()
+                .unwrap_or_else(|| format!("{}#{index}", self.kind().name())),
             action,
             trigger: Trigger {
                 time_s: t.time_s,
@@ -515,5 +519,26 @@ impl FaultFile {
             },
             duration_s: c.duration_s,
         })
+    }
+}
+
+#[cfg(test)]
+mod common_fields_tests {
+    use super::*;
+
+    #[test]
+    fn common_fields_are_the_keys_of_fault_common() {
+        // A field added to FaultCommon but not to COMMON_FIELDS would be refused as a field of
+        // the kind.
+        let every = FaultCommon {
+            name: Some("n".into()),
+            at: TriggerFile::default(),
+            duration_s: Some(1.0),
+        };
+        let serde_yaml::Value::Mapping(m) = serde_yaml::to_value(&every).unwrap() else {
+            panic!("FaultCommon serialises to a mapping");
+        };
+        let keys: Vec<&str> = m.keys().filter_map(|k| k.as_str()).collect();
+        assert_eq!(keys, COMMON_FIELDS);
     }
 }

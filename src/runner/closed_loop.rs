@@ -519,50 +519,55 @@ impl ClosedLoop {
             let errors = &mut self.errors;
             let track = &self.scenario.track;
             let estimate_due = estimate_rate.fire(now);
-            timer.time(Stage::Estimate, || {
-                let produced = match &mut self.estimator {
-                    Estimation::Truth(gt) => estimate_due.then(|| gt.estimate(&truth)),
-                    Estimation::Filter(fe) => {
-                        if let Some(imu) = &imu {
-                            fe.on_imu(imu);
-                        }
-                        if let Some(w) = &wheels {
-                            fe.on_wheels(w);
-                            tap.filter_wheel_updates += 1;
-                        }
-                        if let Some(m) = &map {
-                            fe.on_map(m);
-                            tap.filter_image_updates += 1;
-                        }
-                        if resample_rate.fire(now) {
-                            fe.filter.resample();
-                        }
-                        estimate_due.then(|| fe.estimate(&truth))
+            let produced = timer.time(Stage::Estimate, || match &mut self.estimator {
+                Estimation::Truth(gt) => estimate_due.then(|| gt.estimate(&truth)),
+                Estimation::Filter(fe) => {
+                    if let Some(imu) = &imu {
+                        fe.on_imu(imu);
                     }
-                };
-                if let Some(e) = produced {
-                    let p = truth.state.pose;
-                    // The verdict's terms are the track's: its width here, and whether the
-                    // estimate is on its surface at all.
-                    let c = track.centreline();
-                    let on = c.project([e.pose.x, e.pose.y]);
-                    let on_track = on.lateral.abs() <= 0.5 * c.width_at(on.s);
-                    errors.record(
-                        now.as_secs_f64(),
-                        truth.s,
-                        [e.pose.x, e.pose.y, e.pose.yaw],
-                        [p.x, p.y, p.yaw],
-                        TrackContext {
-                            width_m: c.width_at(truth.s),
-                            estimate_on_track: on_track,
-                        },
-                    );
-                    estimates.push(now, e);
-                }
-                if let Some(e) = estimates.pop_latest(now) {
-                    estimate = Some(e);
+                    // Counted by the filter itself: what it applied, not what it was given.
+                    let before = fe.filter.update_counts();
+                    if let Some(w) = &wheels {
+                        fe.on_wheels(w);
+                    }
+                    if let Some(m) = &map {
+                        fe.on_map(m);
+                    }
+                    let after = fe.filter.update_counts();
+                    tap.filter_wheel_updates += (after.wheels - before.wheels) as u32;
+                    tap.filter_image_updates += (after.images - before.images) as u32;
+                    // The estimate is the weighted mean before resampling: resampling adds noise
+                    // and leaves uniform weights, not information.
+                    if resample_rate.fire(now) {
+                        fe.filter.resample();
+                    }
+                    estimate_due.then(|| fe.estimate(&truth))
                 }
             });
+            // Scoring the estimate is the harness's work, outside the estimator's timer.
+            if let Some(e) = produced {
+                let p = truth.state.pose;
+                // The verdict's terms are the track's: its width here, and whether the estimate
+                // is on its surface while the car is.
+                let c = track.centreline();
+                let width = |s: f64| c.width_at(s);
+                let on = c.project([e.pose.x, e.pose.y]);
+                errors.record(
+                    now.as_secs_f64(),
+                    truth.s,
+                    [e.pose.x, e.pose.y, e.pose.yaw],
+                    [p.x, p.y, p.yaw],
+                    TrackContext {
+                        width_m: width(truth.s),
+                        estimate_on_track: on.lateral.abs() <= 0.5 * width(on.s),
+                        truth_on_track: truth.lateral.abs() <= 0.5 * width(truth.s),
+                    },
+                );
+                estimates.push(now, e);
+            }
+            if let Some(e) = estimates.pop_latest(now) {
+                estimate = Some(e);
+            }
             // plan
             if plan_rate.fire(now) {
                 // Direct mode plans from the true velocities and the true motion since the

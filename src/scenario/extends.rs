@@ -128,19 +128,13 @@ pub fn layer_of<'a>(layers: &'a [Layer], field: &str) -> &'a Layer {
 
 /// The node at the dotted `field` of `value`, with `[i]` indexing sequences.
 fn value_at<'a>(value: &'a Value, field: &str) -> Option<&'a Value> {
-    let mut node = value;
-    for part in field.split('.').filter(|p| !p.is_empty()) {
-        let (key, mut rest) = part.split_at(part.find('[').unwrap_or(part.len()));
-        if !key.is_empty() {
-            node = node.get(key)?;
-        }
-        while let Some(r) = rest.strip_prefix('[') {
-            let (index, tail) = r.split_once(']')?;
-            node = node.get(index.parse::<usize>().ok()?)?;
-            rest = tail;
-        }
-    }
-    Some(node)
+    use tracks::yaml::PathStep;
+    tracks::yaml::parse_path(field)
+        .into_iter()
+        .try_fold(value, |node, step| match step {
+            PathStep::Key(k) => node.get(k),
+            PathStep::Index(i) => node.get(i),
+        })
 }
 
 #[cfg(test)]

@@ -311,7 +311,8 @@ impl Default for EstimationFile {
     fn default() -> Self {
         EstimationFile {
             mode: EstimationMode::GroundTruth,
-            // The controller's rate: the estimate is computed when the controller reads it.
+            // The default controller rate (50 Hz, 1 / mppi.dt): the estimate is computed when
+            // the controller reads it; a scenario with another plan step sets both.
             rate_hz: 50.0,
             latency_ms: 0.0,
             position_noise_m: 0.0,

@@ -50,17 +50,15 @@ impl Scenario {
         let (merged, layers) = super::extends::resolve(text, path)?;
         // Every schema error names the dotted path of its field; it is reported in the file of
         // the chain that writes that field (the top file for a field nobody sets).
-        let file: ScenarioFile = super::located::from_value(merged).map_err(|message| {
-            let (field, rest) = super::located::split(&message);
-            let field = field.unwrap_or_default();
-            let l = super::extends::layer_of(&layers, &field);
-            RallyError::invalid(&l.path, &l.text, &field, rest)
-        })?;
-        let base = path.parent().unwrap_or(Path::new("."));
         let invalid = |field: &str, msg: String| {
             let l = super::extends::layer_of(&layers, field);
             RallyError::invalid(&l.path, &l.text, field, msg)
         };
+        let file: ScenarioFile = super::located::from_value(merged).map_err(|message| {
+            let (field, rest) = super::located::split(&message);
+            invalid(&field.unwrap_or_default(), rest)
+        })?;
+        let base = path.parent().unwrap_or(Path::new("."));
 
         let track_path = base.join(&file.track);
         if !track_path.exists() {
@@ -96,7 +94,15 @@ impl Scenario {
                 ))
             }
             (Some(d), _) => d,
-            (None, Some(l)) => (60.0 * l as f64).clamp(30.0, MAX_DURATION_S),
+            (None, Some(l)) if 60.0 * l as f64 > MAX_DURATION_S => {
+                return Err(invalid(
+                    "laps",
+                    format!(
+                        "{l} laps at 60 s a lap exceed the limit of {MAX_DURATION_S} s of simulated time a run; give `duration_s` (at most {MAX_DURATION_S} s) with them"
+                    ),
+                ))
+            }
+            (None, Some(l)) => (60.0 * l as f64).max(30.0),
             (None, None) => {
                 return Err(invalid("laps", "give `laps`, `duration_s` or both".into()))
             }
@@ -357,9 +363,10 @@ impl Scenario {
                 format!("{n} seeds exceed the limit of {MAX_SEEDS}"),
             ));
         }
+        // The runs use seeds `seed` to `seed + seeds - 1` (`seeds` is at least 1 here).
         if file
             .seed
-            .checked_add(file.seeds.unwrap_or(1) as u64)
+            .checked_add(file.seeds.unwrap_or(1) as u64 - 1)
             .is_none()
         {
             return Err(invalid(

@@ -33,14 +33,12 @@ pub fn from_value<T: DeserializeOwned>(value: Value) -> Result<T, String> {
         }
         let message = e.into_inner().to_string();
         let (inner, rest) = split(&message);
+        // An error from a nested reader that located itself (a fault entry) adds its own path.
+        // (An unknown key is already the path's last segment: the path records each key
+        // before its field is read.)
         let field = match inner {
-            // An error from a nested reader that located itself (a fault entry).
             Some(inner) => join(&path, &inner),
-            None => match unknown_field(&rest) {
-                // serde reports an unknown key at its mapping: the key is the field.
-                Some(key) if !path.ends_with(key) => join(&path, key),
-                _ => path,
-            },
+            None => path,
         };
         if field.is_empty() {
             rest
@@ -65,14 +63,6 @@ pub fn split(message: &str) -> (Option<String>, String) {
         }
     }
     (None, message.to_owned())
-}
-
-/// The key of serde's "unknown field `KEY`, expected ..." message.
-fn unknown_field(message: &str) -> Option<&str> {
-    message
-        .strip_prefix("unknown field `")
-        .and_then(|r| r.split_once('`'))
-        .map(|(k, _)| k)
 }
 
 fn join(prefix: &str, field: &str) -> String {

@@ -96,6 +96,16 @@ impl Baseline {
     }
 }
 
+/// The standard error of the difference of two means, each given as (sd, samples).
+fn standard_error_of_difference(base: (f64, usize), now: (f64, usize)) -> f64 {
+    (base.0.powi(2) / base.1.max(1) as f64 + now.0.powi(2) / now.1.max(1) as f64).sqrt()
+}
+
+/// How far a figure may rise before it regresses: the larger of [`SIGMAS`] standard errors of
+/// the difference, an absolute floor and a share of the baseline's value.
+fn tolerance(se: f64, floor: f64, relative: f64, base: f64) -> f64 {
+    (SIGMAS * se).max(floor).max(relative * base)
+}
 /// How a scenario compares with its baseline.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -148,12 +158,11 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
         };
         match (st.lap_time_mean_s, b.lap_time_mean_s) {
             (Some(now), Some(base)) => {
-                let se = (b.lap_time_sd_s.unwrap_or(0.0).powi(2) / b.laps.max(1) as f64
-                    + st.lap_time_sd_s.unwrap_or(0.0).powi(2) / st.laps.max(1) as f64)
-                    .sqrt();
-                let tol = (SIGMAS * se)
-                    .max(LAP_ABS_TOLERANCE_S)
-                    .max(LAP_REL_TOLERANCE * base);
+                let se = standard_error_of_difference(
+                    (b.lap_time_sd_s.unwrap_or(0.0), b.laps),
+                    (st.lap_time_sd_s.unwrap_or(0.0), st.laps),
+                );
+                let tol = tolerance(se, LAP_ABS_TOLERANCE_S, LAP_REL_TOLERANCE, base);
                 let d = now - base;
                 compare(
                     d > tol,
@@ -176,9 +185,10 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
             format!("{laps_now:.2} laps per run vs {laps_base:.2}"),
         );
         // Position error, mean and p95: an increase beyond the runs' spread and a small floor.
-        let se = (b.position_error_sd_m.powi(2) / b.runs.max(1) as f64
-            + s.position_error_sd_m.powi(2) / st.runs.max(1) as f64)
-            .sqrt();
+        let se = standard_error_of_difference(
+            (b.position_error_sd_m, b.runs),
+            (s.position_error_sd_m, st.runs),
+        );
         for (what, now, base) in [
             (
                 "position error mean",
@@ -191,18 +201,17 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
                 b.position_error_p95_m,
             ),
         ] {
-            let tol = (SIGMAS * se)
-                .max(ERROR_ABS_TOLERANCE_M)
-                .max(ERROR_REL_TOLERANCE * base);
+            let tol = tolerance(se, ERROR_ABS_TOLERANCE_M, ERROR_REL_TOLERANCE, base);
             let d = now - base;
             compare(
                 d > tol || !now.is_finite(),
                 format!("{what} {now:.3} m vs {base:.3} m ({d:+.3} m, tolerance {tol:.3} m)"),
             );
         }
-        // Every run whose estimator is lost that was not lost before fails.
+        // A larger share of runs whose estimator is lost fails (shares, as laps and crashes
+        // are compared per run: the suite may run another number of seeds than the baseline).
         compare(
-            s.lost_runs > b.lost_runs,
+            s.lost_runs * b.runs > b.lost_runs * st.runs,
             format!(
                 "estimator lost in {} of {} runs vs {} of {}",
                 s.lost_runs, st.runs, b.lost_runs, b.runs
@@ -417,6 +426,34 @@ mod tests {
             vec![scenario("t", 0.0, 0.0, 0)],
         );
         assert_eq!(truth[0].1, Verdict::Ok);
+    }
+
+    /// With no spread between runs, the error's tolerance is the larger of the 3 cm floor and
+    /// 15% of the baseline: each term decides one of these cases.
+    #[test]
+    fn the_error_floor_and_share_each_bound_the_tolerance() {
+        let exact = |e: f64| {
+            let mut s = scenario("e", e, e, 0);
+            s.position_error_sd_m = 0.0;
+            s
+        };
+        assert_eq!(verdict(exact(0.02), exact(0.0)), Verdict::Ok);
+        assert_eq!(verdict(exact(0.04), exact(0.0)), Verdict::Regressed);
+        assert_eq!(verdict(exact(1.14), exact(1.0)), Verdict::Ok);
+        assert_eq!(verdict(exact(1.16), exact(1.0)), Verdict::Regressed);
+    }
+
+    /// Lost runs are compared as shares: the one run of a single-seed suite lost against one
+    /// of four in the baseline regresses; one of four against one of two does not.
+    #[test]
+    fn lost_runs_are_compared_as_shares_of_the_runs() {
+        let lost = |runs: usize, lost: usize| {
+            let mut s = laps_of(runs, 2 * runs, Some(20.0), 0.1);
+            s.lost_runs = lost;
+            s
+        };
+        assert_eq!(verdict(lost(1, 1), lost(4, 1)), Verdict::Regressed);
+        assert_eq!(verdict(lost(4, 1), lost(2, 1)), Verdict::Ok);
     }
 
     #[test]

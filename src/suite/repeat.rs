@@ -128,7 +128,7 @@ impl ScenarioReport {
             .collect();
         let means: Vec<f64> = briefs.iter().map(|b| b.position_error_mean_m).collect();
         let p95s: Vec<f64> = briefs.iter().map(|b| b.position_error_p95_m).collect();
-        let (mean, sd) = mean_sd(&means);
+        let (mean, sd) = (crate::sweep::mean(&means), crate::sweep::sd(&means));
         ScenarioReport {
             scenario: scenario.name.clone(),
             file: scenario.path.display().to_string(),
@@ -136,7 +136,7 @@ impl ScenarioReport {
             stats,
             position_error_mean_m: mean,
             position_error_sd_m: sd,
-            position_error_p95_m: mean_sd(&p95s).0,
+            position_error_p95_m: crate::sweep::mean(&p95s),
             lost_runs: briefs
                 .iter()
                 .filter(|b| b.estimator_outcome != crate::scoring_errors::EstimatorOutcome::Tracked)
@@ -146,19 +146,4 @@ impl ScenarioReport {
             wall_s,
         }
     }
-}
-
-/// Mean and sample standard deviation (0 for fewer than two values; both 0 for none).
-fn mean_sd(v: &[f64]) -> (f64, f64) {
-    if v.is_empty() {
-        return (0.0, 0.0);
-    }
-    let n = v.len() as f64;
-    let mean = v.iter().sum::<f64>() / n;
-    let sd = if v.len() < 2 {
-        0.0
-    } else {
-        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-    };
-    (mean, sd)
 }

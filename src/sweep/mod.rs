@@ -14,4 +14,5 @@ pub use grid::{GridPoint, Shard};
 pub use overrides::set_field;
 pub use record::{RunMetrics, RunRecord};
 pub use report::{aggregate, wilson, write_reports, GroupRow};
+pub(crate) use report::{mean, sd};
 pub use run::{load_records, merge_records, run_sweep, SweepProgress};

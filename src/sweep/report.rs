@@ -55,7 +55,8 @@ pub fn wilson(k: usize, n: usize) -> [f64; 2] {
     [(centre - half).max(0.0), (centre + half).min(1.0)]
 }
 
-fn mean(v: &[f64]) -> f64 {
+/// The mean (0 for no values).
+pub(crate) fn mean(v: &[f64]) -> f64 {
     if v.is_empty() {
         0.0
     } else {
@@ -63,7 +64,8 @@ fn mean(v: &[f64]) -> f64 {
     }
 }
 
-fn sd(v: &[f64]) -> f64 {
+/// The sample standard deviation (0 for fewer than two values).
+pub(crate) fn sd(v: &[f64]) -> f64 {
     if v.len() < 2 {
         return 0.0;
     }

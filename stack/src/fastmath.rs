@@ -33,9 +33,7 @@ pub fn sin(x: f32) -> f32 {
     } else {
         x
     };
-    let x2 = x * x;
-    x * (1.0
-        + x2 * (-0.166_666_67 + x2 * (0.008_333_331 + x2 * (-0.000_198_409 + x2 * 2.752_6e-6))))
+    sin_core(x)
 }
 
 /// sin(x) for |x| <= pi, without the range reduction of [`sin`].
@@ -127,7 +125,8 @@ mod tests {
                     (s - x.sin()).abs() < 2e-5 && (c - x.cos()).abs() < 2e-5,
                     "sin_cos_pi {x}"
                 );
-                assert_eq!(sin_pi(x), s);
+                // The same polynomial on the same folded argument as `sin`: the same bits.
+                assert_eq!(sin_pi(x).to_bits(), sin(x).to_bits(), "sin_pi {x}");
             }
         }
     }

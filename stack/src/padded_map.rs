@@ -22,8 +22,17 @@ pub(crate) struct PaddedMap {
 
 impl PaddedMap {
     /// Copies `map` inside a border `pad` pixels wide.
+    ///
+    /// # Panics
+    /// If the padded map has 2^31 pixels or more: the hot loops index it with 32-bit integers
+    /// and unchecked reads, which this bound keeps sound. (Track files are limited to 2^26
+    /// cells, tracks/README.md.)
     pub fn new(map: &GlobalCostMap, pad: usize) -> Self {
         let (w, h) = (map.width + 2 * pad, map.height + 2 * pad);
+        assert!(
+            w.checked_mul(h).is_some_and(|n| n < i32::MAX as usize),
+            "the padded map must index with 32 bits"
+        );
         let mut data = vec![1.0f32; w * h];
         for r in 0..map.height {
             data[(r + pad) * w + pad..(r + pad) * w + pad + map.width]

@@ -72,9 +72,7 @@ impl GaussianSampler {
     /// Irwin-Hall of its four bytes.
     #[inline(always)]
     fn draw(key: u64, t: usize, c: usize) -> f32 {
-        let counter = (2 * t + c) as u32;
-        let bits = hash32((key as u32).wrapping_add(hash32(counter ^ (key >> 32) as u32)));
-        irwin_hall_normal32(bits)
+        irwin_hall_normal32(keyed_hash32(key, (2 * t + c) as u32))
     }
 }
 
@@ -118,6 +116,12 @@ impl Sampler for GaussianSampler {
             }
         }
     }
+}
+
+/// Two rounds of [`hash32`]: the bits of `counter` in the stream `key`.
+#[inline(always)]
+pub(crate) fn keyed_hash32(key: u64, counter: u32) -> u32 {
+    hash32((key as u32).wrapping_add(hash32(counter ^ (key >> 32) as u32)))
 }
 
 /// A 32-bit integer hash with full avalanche (Wellons' lowbias32).
@@ -177,6 +181,19 @@ mod tests {
             let h = 37;
             let mut lanes = vec![0.0f32; 2 * h * LANES];
             s.fill_lanes(9, 2, 3 * LANES, &mut lanes);
+            // The trait's default layout, for samplers that write only `fill`, is the same.
+            struct FillOnly<'a>(&'a GaussianSampler);
+            impl Sampler for FillOnly<'_> {
+                fn fill(&self, seed: u64, iteration: u64, rollout: usize, out: &mut [f32]) {
+                    self.0.fill(seed, iteration, rollout, out)
+                }
+            }
+            let mut by_default = vec![0.0f32; 2 * h * LANES];
+            FillOnly(&s).fill_lanes(9, 2, 3 * LANES, &mut by_default);
+            assert!(by_default
+                .iter()
+                .zip(&lanes)
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
             let mut one = vec![0.0f32; 2 * h];
             for lane in 0..LANES {
                 s.fill(9, 2, 3 * LANES + lane, &mut one);

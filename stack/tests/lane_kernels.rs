@@ -1,6 +1,6 @@
 //! The lane kernels against their scalar references, bit for bit, on every vector instruction set
-//! this CPU has: the single-track model's step and the paper's running cost over LANES states,
-//! and the sampler's lane layout.
+//! this CPU has: the single-track model's step and the paper's running cost (both speed
+//! objectives) over LANES states. (The sampler's lane layout is checked in its unit tests.)
 use stack::cost::MapView;
 use stack::simd::{available, run_on, Kernel};
 use stack::{
@@ -73,14 +73,15 @@ impl Kernel for Rollout<'_> {
 fn the_lane_step_and_cost_equal_the_scalar_ones_bit_for_bit() {
     let track = Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../tracks/gtarf.yaml")).unwrap();
     let m = model();
-    let cost = PaperCost::new(
-        MapView::new(&GlobalCostMap::from_track(&track)),
-        CostWeights::default(),
-        SpeedObjective::Race(25.0),
-        100,
-    );
+    let map = MapView::new(&GlobalCostMap::from_track(&track));
     let all = cases(&track);
-    for isa in available() {
+    // On a CPU with the baseline set only, this compares the scalar code with itself.
+    eprintln!("vector sets compared: {:?}", available());
+    for (objective, isa) in [SpeedObjective::Target(6.0), SpeedObjective::Race(25.0)]
+        .into_iter()
+        .flat_map(|o| available().into_iter().map(move |isa| (o, isa)))
+    {
+        let cost = PaperCost::new(map.clone(), CostWeights::default(), objective, 100);
         for group in all.chunks_exact(LANES) {
             let mut lanes = LaneState::default();
             let mut u = LaneControl::default();
@@ -116,8 +117,13 @@ fn the_lane_step_and_cost_equal_the_scalar_ones_bit_for_bit() {
                     (l.vy, s.vy),
                     (l.yaw_rate, s.yaw_rate),
                     (l.steer, s.steer),
+                    (l.roll, s.roll),
                 ] {
-                    assert_eq!(a.to_bits(), b.to_bits(), "{isa:?} lane {i}: {a} vs {b}");
+                    assert_eq!(
+                        a.to_bits(),
+                        b.to_bits(),
+                        "{objective:?} {isa:?} lane {i}: {a} vs {b}"
+                    );
                 }
                 assert_eq!(
                     totals[i].to_bits(),

@@ -2,6 +2,10 @@ use crate::padded_map::PaddedMap;
 use tracks::GlobalCostMap;
 
 /// The global cost map as the rollout loops read it: bilinear, with a one-pixel border of 1s.
+///
+/// A point off the map reads the nearest point of the map's edge, border included: 1 beyond its
+/// first row and column, its last row or column beyond the others. A track's cost map is 1 along
+/// all its edges (off the track), so every point off it reads 1.
 #[derive(Debug, Clone)]
 pub struct MapView {
     map: PaddedMap,
@@ -9,6 +13,9 @@ pub struct MapView {
 
 impl MapView {
     /// Copies `map` with a border.
+    ///
+    /// # Panics
+    /// If the map has 2^31 pixels or more (see `PaddedMap::new`).
     pub fn new(map: &GlobalCostMap) -> Self {
         MapView {
             map: PaddedMap::new(map, 1),
@@ -79,5 +86,54 @@ impl MapReader<'_> {
         let top = a + (b - a) * tx;
         let bottom = cc + (d - cc) * tx;
         top + (bottom - top) * ty
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 3 x 3 map as a track's: 1 along its edges, 0 inside.
+    fn track_like() -> MapView {
+        let mut data = vec![1.0; 9];
+        data[4] = 0.0;
+        MapView::new(&GlobalCostMap {
+            origin_x: -1.0,
+            origin_y: -1.0,
+            px_per_m: 1.0,
+            width: 3,
+            height: 3,
+            data,
+        })
+    }
+
+    #[test]
+    fn reads_on_the_map_are_bilinear() {
+        let m = track_like();
+        assert_eq!(m.value(0.0, 0.0), 0.0);
+        assert_eq!(m.value(0.5, 0.0), 0.5);
+        assert_eq!(m.value(0.0, -0.25), 0.25);
+    }
+
+    #[test]
+    fn every_point_off_a_track_map_reads_1_nan_and_infinity_included() {
+        let m = track_like();
+        for (x, y) in [
+            (f32::NAN, 0.0),
+            (0.0, f32::NAN),
+            (f32::NAN, f32::NAN),
+            (f32::INFINITY, 0.0),
+            (f32::NEG_INFINITY, 0.0),
+            (0.0, f32::INFINITY),
+            (0.0, f32::NEG_INFINITY),
+            (1e30, -1e30),
+            (-1e30, 1e30),
+            (10.0, 0.0),
+            (-10.0, 0.0),
+            (0.0, 10.0),
+            (0.0, -10.0),
+        ] {
+            assert_eq!(m.value(x, y), 1.0, "at ({x}, {y})");
+        }
     }
 }

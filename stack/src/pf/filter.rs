@@ -1,7 +1,7 @@
 use super::image_likelihood::PARTICLE_LANES;
 use super::{InitMode, MapPatch, ParticleFilterConfig};
 use crate::fastmath;
-use crate::sampling::{hash32, irwin_hall_normal32};
+use crate::sampling::{hash32, irwin_hall_normal32, keyed_hash32};
 use crate::simd::Kernel;
 use msgs::{ImuSample, SplitMix64, WheelSpeeds};
 use rayon::prelude::*;
@@ -50,6 +50,16 @@ pub struct ParticleFilter {
     /// the log weights change (a wheel update at 70 Hz need not normalise; the estimate at the
     /// controller's rate and the resampling read them).
     normalised: std::cell::OnceCell<(Vec<f64>, f64)>,
+    updates: UpdateCounts,
+}
+
+/// How many measurement updates a filter has applied since it was made.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct UpdateCounts {
+    /// Wheel-speed updates.
+    pub wheels: u64,
+    /// Image (local cost map) updates.
+    pub images: u64,
 }
 
 impl ParticleFilter {
@@ -76,6 +86,7 @@ impl ParticleFilter {
             last_gyro_z: 0.0,
             scratch: vec![0.0; n],
             normalised: std::cell::OnceCell::new(),
+            updates: UpdateCounts::default(),
             config,
         };
         f.initialise(track, start);
@@ -183,6 +194,7 @@ impl ParticleFilter {
     /// Weights the particles by the front wheels' mean speed (Gaussian in |v_x| - W).
     pub fn update_wheels(&mut self, wheels: &WheelSpeeds) {
         self.normalised.take();
+        self.updates.wheels += 1;
         let w = wheels.front_mean() as f32;
         let inv = 1.0 / (self.config.wheel_sigma * self.config.wheel_sigma);
         self.log_w
@@ -198,6 +210,7 @@ impl ParticleFilter {
     /// log p = ln(lambda) - (lambda / N) sum |M_local - I| over the N pixels of the window.
     pub fn update_image(&mut self, observed: &[f32]) {
         self.normalised.take();
+        self.updates.images += 1;
         let spec = self.patch.spec();
         assert_eq!(
             observed.len(),
@@ -249,18 +262,26 @@ impl ParticleFilter {
     /// Normalised weights (in a fixed order) and their effective sample size, cached until the
     /// log weights change.
     fn weights(&self) -> &(Vec<f64>, f64) {
-        self.normalised.get_or_init(|| {
-            let max = self.log_w.iter().cloned().fold(f32::NEG_INFINITY, f32::max);
-            let mut w: Vec<f64> = self
-                .log_w
-                .iter()
-                .map(|l| ((l - max) as f64).exp())
-                .collect();
-            let sum: f64 = w.iter().sum();
-            w.iter_mut().for_each(|v| *v /= sum);
-            let ess = 1.0 / w.iter().map(|v| v * v).sum::<f64>();
-            (w, ess)
-        })
+        self.normalised.get_or_init(|| self.normalise())
+    }
+
+    /// The normalised weights and their effective sample size, computed from the log weights.
+    fn normalise(&self) -> (Vec<f64>, f64) {
+        let max = self.log_w.iter().cloned().fold(f32::NEG_INFINITY, f32::max);
+        let mut w: Vec<f64> = self
+            .log_w
+            .iter()
+            .map(|l| ((l - max) as f64).exp())
+            .collect();
+        let sum: f64 = w.iter().sum();
+        w.iter_mut().for_each(|v| *v /= sum);
+        let ess = 1.0 / w.iter().map(|v| v * v).sum::<f64>();
+        (w, ess)
+    }
+
+    /// The measurement updates applied so far.
+    pub fn update_counts(&self) -> UpdateCounts {
+        self.updates
     }
 
     /// Low-variance (systematic) resampling; weights return to uniform.
@@ -324,17 +345,6 @@ impl ParticleFilter {
         }
     }
 
-    /// The weighted standard deviation of the particles' positions about their mean, m (the
-    /// filter's own spread).
-    pub fn position_spread(&self) -> f64 {
-        let (w, _) = self.weights();
-        let e = self.estimate();
-        (0..w.len())
-            .map(|i| w[i] * ((self.px[i] as f64 - e.x).powi(2) + (self.py[i] as f64 - e.y).powi(2)))
-            .sum::<f64>()
-            .sqrt()
-    }
-
     /// The log weights (unnormalised), one per particle.
     pub fn log_weights(&self) -> &[f32] {
         &self.log_w
@@ -394,12 +404,11 @@ impl Kernel for Propagate<'_> {
     fn run(self) {
         let [ax, ay, wz, dt] = self.motion;
         let [s_psi, s_v] = self.sigma;
-        let (lo, hi) = (self.key as u32, (self.key >> 32) as u32);
         let n = self.px.len();
         let (px, py, psi) = (&mut self.px[..n], &mut self.py[..n], &mut self.psi[..n]);
         let (vx, vy) = (&mut self.vx[..n], &mut self.vy[..n]);
         for j in 0..n {
-            let base = hash32(lo.wrapping_add(hash32((self.first + j as u32) ^ hi)));
+            let base = keyed_hash32(self.key, self.first + j as u32);
             let draw = |c: u32| {
                 irwin_hall_normal32(hash32(base.wrapping_add(c.wrapping_mul(0x9e37_79b9))))
             };

@@ -30,10 +30,6 @@ impl MapPatch {
         .sqrt();
         let pad = (reach_m * map.px_per_m).ceil() as usize + 2;
         let map = PaddedMap::new(map, pad);
-        assert!(
-            map.width * map.height < i32::MAX as usize,
-            "the padded map must index with 32 bits"
-        );
         let window = WindowBounds {
             row0: 0,
             rows: spec.rows,

@@ -7,5 +7,5 @@ mod filter;
 mod image_likelihood;
 
 pub use config::{ImageWindow, InitMode, InitSpec, ParticleFilterConfig, WindowBounds};
-pub use filter::{Estimate, ParticleFilter};
+pub use filter::{Estimate, ParticleFilter, UpdateCounts};
 pub use image_likelihood::{mean_abs_difference, MapPatch};
