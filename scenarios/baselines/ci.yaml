@@ -5,13 +5,13 @@ scenarios:
   gtarf-6ms-pf-oracle:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.3675
-    lap_time_sd_s: 0.01060660171779359
+    lap_time_mean_s: 31.3075
+    lap_time_sd_s: 0.420728534805995
     crashed_runs: 0
     crash_rate: 0.0
-    position_error_mean_m: 0.08081264760327339
-    position_error_sd_m: 0.021476656689605505
-    position_error_p95_m: 0.2197281962330036
+    position_error_mean_m: 0.1315553086125072
+    position_error_sd_m: 0.03490402562937342
+    position_error_p95_m: 0.399301731511568
     lost_runs: 0
   gtarf-6ms-truth:
     runs: 2
@@ -27,13 +27,13 @@ scenarios:
   gtarf-blackout:
     runs: 1
     laps: 1
-    lap_time_mean_s: 31.1125
+    lap_time_mean_s: 31.455
     lap_time_sd_s: 0.0
     crashed_runs: 0
     crash_rate: 0.0
-    position_error_mean_m: 0.11531563641752342
+    position_error_mean_m: 0.12837075662728842
     position_error_sd_m: 0.0
-    position_error_p95_m: 0.27226421800926776
+    position_error_p95_m: 0.4948749307802293
     lost_runs: 0
   gtarf-cw-6ms-truth:
     runs: 1
@@ -49,13 +49,13 @@ scenarios:
   gtarf-kidnap-estimate:
     runs: 1
     laps: 1
-    lap_time_mean_s: 31.285
+    lap_time_mean_s: 31.832500000000003
     lap_time_sd_s: 0.0
     crashed_runs: 0
     crash_rate: 0.0
-    position_error_mean_m: 0.0990079687796657
+    position_error_mean_m: 0.17784217785119344
     position_error_sd_m: 0.0
-    position_error_p95_m: 0.2822471985876129
+    position_error_p95_m: 0.7893234185170599
     lost_runs: 0
   oval-6ms-truth:
     runs: 3

@@ -154,6 +154,8 @@ fn resampling_copies_the_heavy_particles() {
     pf.resample();
     let e = pf.estimate();
     assert!(e.x.abs() < 1e-9 && (e.vx - 5.5).abs() < 1e-6, "{e:?}");
+    // Uniform weights after resampling: the estimate must not read the weights from before.
+    assert_eq!(e.effective_samples, 2.0, "{e:?}");
 }
 
 #[test]

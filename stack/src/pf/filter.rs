@@ -287,11 +287,9 @@ impl ParticleFilter {
     /// Low-variance (systematic) resampling; weights return to uniform.
     pub fn resample(&mut self) {
         let ev = self.next_event();
-        let w = self
-            .normalised
-            .take()
-            .unwrap_or_else(|| self.weights().clone())
-            .0;
+        // Computed here when nothing cached them: through `weights()`, they would stay cached
+        // after the log weights are reset below.
+        let w = self.normalised.take().unwrap_or_else(|| self.normalise()).0;
         let n = self.px.len();
         let u0 = self.stream(ev, 0).next_f64() / n as f64;
         let mut idx = Vec::with_capacity(n);
@@ -318,6 +316,8 @@ impl ParticleFilter {
             }
         }
         self.log_w.iter_mut().for_each(|l| *l = 0.0);
+        // The weights are uniform now: nothing cached from before may survive.
+        self.normalised.take();
     }
 
     /// The weighted mean state (circular mean for the heading).
