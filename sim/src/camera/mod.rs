@@ -5,6 +5,7 @@
 //! llvmpipe (or Vulkan on lavapipe). The same pose and settings give identical bytes on one
 //! backend.
 
+mod bake;
 mod effects;
 mod mesh;
 mod params;

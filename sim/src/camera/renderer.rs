@@ -5,10 +5,11 @@ use msgs::{CameraFrame, SimTime};
 use thiserror::Error;
 use tracks::Track;
 
+use super::bake::{bake_ground, BakeInputs, BakeRegion, BAKE_MAX_SIDE};
 use super::mesh::{chunk, Chunk, Mesh, Vertex};
 use super::params::{CameraParams, GraphicsBackend, Lighting};
 use super::pose::CameraPose;
-use super::scene::{build_scene, SceneParams};
+use super::scene::{bake_scene, build_scene, ground_bounds, SceneParams};
 
 /// What a user needs to install when no graphics adapter exists.
 pub const INSTALL_HINT: &str = "install a GPU driver, or Mesa's software renderer: \
@@ -57,6 +58,7 @@ struct FrameUniform {
     gain: [f32; 4],
     haze: [f32; 4],
     seed: [f32; 4],
+    bake: [f32; 4],
 }
 
 /// A headless renderer of one track's scene at one resolution.
@@ -77,6 +79,7 @@ pub struct Renderer {
     padded_row: u32,
     params: CameraParams,
     seed_offset: [f32; 2],
+    bake: [f32; 4],
     adapter: String,
 }
 
@@ -201,6 +204,22 @@ impl Renderer {
                     ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
                     count: None,
                 },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 3,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 4,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
             ],
         });
         let noise_view = noise_texture(&device, &queue, scene.seed);
@@ -211,24 +230,6 @@ impl Renderer {
             mag_filter: wgpu::FilterMode::Linear,
             min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
-        });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("frame"),
-            layout: &layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: uniform.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&noise_view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::Sampler(&sampler),
-                },
-            ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("scene"),
@@ -257,6 +258,70 @@ impl Renderer {
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &attributes,
         };
+        let mut rng = msgs::SplitMix64::new(msgs::derive_seed(scene.seed, "camera.texture"));
+        let seed_offset = [
+            (rng.next_f64() * 1000.0) as f32,
+            (rng.next_f64() * 1000.0) as f32,
+        ];
+        let region = BakeRegion::covering(
+            ground_bounds(track),
+            BAKE_MAX_SIDE.min(device.limits().max_texture_dimension_2d),
+        );
+        let bake_uniform = FrameUniform {
+            view_proj: region.projection(),
+            seed: [seed_offset[0], seed_offset[1], 0.0, 0.0],
+            bake: region.uniform(),
+            ..Zeroable::zeroed()
+        };
+        let ground_view = bake_ground(
+            &BakeInputs {
+                device: &device,
+                queue: &queue,
+                shader: &shader,
+                vertex_layout: vertex_layout.clone(),
+                noise: (&noise_view, &sampler),
+                uniform: bytemuck::bytes_of(&bake_uniform),
+            },
+            &bake_scene(track, scene),
+            &region,
+        )
+        .map_err(CameraError::Readback)?;
+        // Trilinear: near ground magnified, far ground from the averaged mip levels.
+        let ground_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("baked ground"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Nearest,
+            ..Default::default()
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: uniform.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&noise_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&sampler),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(&ground_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: wgpu::BindingResource::Sampler(&ground_sampler),
+                },
+            ],
+        });
         let target = [Some(wgpu::ColorTargetState {
             format: COLOUR_FORMAT,
             blend: None,
@@ -340,11 +405,6 @@ impl Renderer {
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let mut rng = msgs::SplitMix64::new(msgs::derive_seed(scene.seed, "camera.texture"));
-        let seed_offset = [
-            (rng.next_f64() * 1000.0) as f32,
-            (rng.next_f64() * 1000.0) as f32,
-        ];
         Ok(Renderer {
             colour_view: colour.create_view(&Default::default()),
             depth_view: depth.create_view(&Default::default()),
@@ -362,6 +422,7 @@ impl Renderer {
             padded_row,
             params: *params,
             seed_offset,
+            bake: region.uniform(),
             adapter: adapter_name,
         })
     }
@@ -507,6 +568,7 @@ impl Renderer {
             gain: v4([e * wb[0], e * wb[1], e * wb[2]], 0.0),
             haze: [0.62, 0.72, 0.85, 0.0],
             seed: [self.seed_offset[0], self.seed_offset[1], 0.0, 0.0],
+            bake: self.bake,
         }
     }
 }

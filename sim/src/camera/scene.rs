@@ -25,8 +25,12 @@ const TRACK_LATERAL_VERTICES: usize = 5;
 const TRACK_OVERLAP_M: f64 = 0.3;
 /// Length of one barrier piece, m (as in the physics world).
 const BARRIER_PIECE_M: f64 = 0.5;
-/// Half-size of the flat horizon plane under everything, m.
+/// Radius of the flat horizon disc under everything, m.
 const HORIZON_PLANE_M: f64 = 1500.0;
+/// Radius of the horizon disc's first ring, m (the rings' radii double out to the edge).
+const HORIZON_FIRST_RING_M: f64 = 16.0;
+/// Sectors of the horizon disc.
+const HORIZON_SECTORS: usize = 32;
 
 /// What the scene contains beyond the track itself.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -70,6 +74,35 @@ pub fn build_scene(track: &Track, params: &SceneParams) -> Mesh {
     mesh
 }
 
+/// The ground's baked texture covers this rectangle, [x0, y0, x1, y1], m: the ground grid.
+pub fn ground_bounds(track: &Track) -> [f64; 4] {
+    let (x0, y0, nx, ny) = ground_grid_layout(track);
+    [
+        x0,
+        y0,
+        x0 + (nx - 1) as f64 * GROUND_CELL_M,
+        y0 + (ny - 1) as f64 * GROUND_CELL_M,
+    ]
+}
+
+/// The surfaces whose albedo is baked (bake.rs), in the order the bake draws them: the ground
+/// grid, then the track surface over it.
+pub fn bake_scene(track: &Track, params: &SceneParams) -> Mesh {
+    let mut mesh = Mesh::default();
+    ground_grid(track, &mut mesh);
+    track_surface(track, params, &mut mesh);
+    mesh
+}
+
+/// The ground grid's first node and its node counts along x and y.
+fn ground_grid_layout(track: &Track) -> (f64, f64, usize, usize) {
+    let b = track.centreline().bounds();
+    let pad = GROUND_MARGIN_M;
+    let nx = ((b[2] - b[0] + 2.0 * pad) / GROUND_CELL_M).ceil() as usize + 1;
+    let ny = ((b[3] - b[1] + 2.0 * pad) / GROUND_CELL_M).ceil() as usize + 1;
+    (b[0] - pad, b[1] - pad, nx, ny)
+}
+
 fn terrain_normal(track: &Track, x: f64, y: f64) -> [f64; 3] {
     let t = track.terrain();
     let e = 0.05;
@@ -78,31 +111,49 @@ fn terrain_normal(track: &Track, x: f64, y: f64) -> [f64; 3] {
     normalise([-dx, -dy, 1.0])
 }
 
-/// A flat plane far beyond the terrain so that the ground meets the sky at the true horizon.
+/// A flat disc far beyond the terrain so that the ground meets the sky at the true horizon. It is
+/// cut into rings whose radii double, so that the haze the shader computes per vertex
+/// interpolates across it within a few per cent.
 fn horizon_plane(track: &Track, mesh: &mut Mesh) {
     let b = track.centreline().bounds();
     let (cx, cy) = ((b[0] + b[2]) / 2.0, (b[1] + b[3]) / 2.0);
     let z = -track.spec().terrain.amplitude.abs() - 2.0 * GROUND_DROP_M;
-    let r = HORIZON_PLANE_M;
-    mesh.quad(
-        [
-            [cx - r, cy - r, z],
-            [cx + r, cy - r, z],
-            [cx + r, cy + r, z],
-            [cx - r, cy + r, z],
-        ],
-        Material::Ground,
-        [0.0; 3],
-    );
+    let up = [0.0, 0.0, 1.0];
+    let mut radii = vec![0.0];
+    let mut r = HORIZON_FIRST_RING_M;
+    while r < HORIZON_PLANE_M {
+        radii.push(r);
+        r *= 2.0;
+    }
+    radii.push(HORIZON_PLANE_M);
+    let first = mesh.vertices.len() as u32;
+    let n = HORIZON_SECTORS;
+    for &r in &radii {
+        for k in 0..n {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            mesh.vertex(
+                [cx + r * a.cos(), cy + r * a.sin(), z],
+                up,
+                Material::Ground,
+                [0.0; 3],
+                [0.0; 4],
+            );
+        }
+    }
+    for ring in 0..radii.len() - 1 {
+        for k in 0..n {
+            let i = |ring: usize, k: usize| first + (ring * n + k % n) as u32;
+            let (a, b1) = (i(ring, k), i(ring, k + 1));
+            let (c, d) = (i(ring + 1, k + 1), i(ring + 1, k));
+            mesh.triangle(a, d, c);
+            mesh.triangle(a, c, b1);
+        }
+    }
 }
 
 /// The terrain around the track as a grid that follows the heightfield.
 fn ground_grid(track: &Track, mesh: &mut Mesh) {
-    let b = track.centreline().bounds();
-    let pad = GROUND_MARGIN_M;
-    let (x0, y0) = (b[0] - pad, b[1] - pad);
-    let nx = ((b[2] - b[0] + 2.0 * pad) / GROUND_CELL_M).ceil() as usize + 1;
-    let ny = ((b[3] - b[1] + 2.0 * pad) / GROUND_CELL_M).ceil() as usize + 1;
+    let (x0, y0, nx, ny) = ground_grid_layout(track);
     let first = mesh.vertices.len() as u32;
     for j in 0..ny {
         for i in 0..nx {

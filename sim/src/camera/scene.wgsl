@@ -1,6 +1,10 @@
 // The rally camera's scene shader: procedural dirt, grass, black barriers, landmarks and a sky,
 // lit by the sun and an ambient sky term, then exposed and white-balanced. Output is linear RGB
 // into an sRGB target.
+//
+// The ground's albedo (dirt, tyre marks, loose edges, verge, grass) does not change during a run:
+// `fs_bake` draws it once, top down, into a mipmapped texture (bake.rs), and `fs_scene` reads
+// that texture and adds only the finest grain.
 
 struct Frame {
     view_proj: mat4x4<f32>,
@@ -21,11 +25,16 @@ struct Frame {
     haze: vec4<f32>,
     // x, y: texture offset of the seed.
     seed: vec4<f32>,
+    // The baked ground: x0, y1 (world x of its left edge, y of its top edge), 1 / width,
+    // 1 / height, m.
+    bake: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(0) @binding(1) var noise_tex: texture_2d<f32>;
 @group(0) @binding(2) var noise_smp: sampler;
+@group(0) @binding(3) var ground_tex: texture_2d<f32>;
+@group(0) @binding(4) var ground_smp: sampler;
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
@@ -39,9 +48,16 @@ struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) world: vec3<f32>,
     @location(1) @interpolate(flat) material: u32,
-    @location(2) normal: vec3<f32>,
-    @location(3) albedo: vec3<f32>,
-    @location(4) attr: vec4<f32>,
+    @location(2) albedo: vec3<f32>,
+    @location(3) attr: vec4<f32>,
+    // Light reaching the surface (ambient plus the sun's diffuse term), its specular highlight
+    // and the haze towards the horizon colour. They vary slowly over a surface, so they are
+    // computed per vertex: per pixel, their square roots, exponentials and powers were a third
+    // of a frame's time on a software rasteriser. (The horizon plane is cut into rings so that
+    // its haze interpolates well.)
+    @location(4) light: vec3<f32>,
+    @location(5) spec: f32,
+    @location(6) haze: f32,
 };
 
 @vertex
@@ -50,9 +66,21 @@ fn vs_scene(v: VertexIn) -> VertexOut {
     out.clip = frame.view_proj * vec4<f32>(v.position, 1.0);
     out.world = v.position;
     out.material = u32(v.material + 0.5);
-    out.normal = v.normal;
     out.albedo = v.albedo.rgb;
     out.attr = v.attr;
+    let n = normalize(v.normal);
+    let l = frame.sun_dir.xyz;
+    let diffuse = max(dot(n, l), 0.0) * frame.sun_dir.w;
+    out.light = frame.ambient.rgb + frame.sun_colour.rgb * diffuse;
+    let to_cam = frame.cam_pos.xyz - v.position;
+    let dist = length(to_cam);
+    var shine = 0.0;
+    if (out.material == 3u) {
+        shine = 0.25;
+    }
+    let half_vec = normalize(l + to_cam / max(dist, 1e-3));
+    out.spec = shine * pow(max(dot(n, half_vec), 0.0), 24.0) * frame.sun_dir.w;
+    out.haze = 1.0 - exp(-dist / frame.ambient.w);
     return out;
 }
 
@@ -84,7 +112,8 @@ fn track_albedo(w: vec2<f32>, attr: vec4<f32>) -> vec3<f32> {
     let phase = attr.w;
     // Packed dirt with large-scale colour variation and fine grain.
     var dirt = mix(vec3<f32>(0.20, 0.13, 0.075), vec3<f32>(0.30, 0.21, 0.13), fbm(w * 0.35));
-    dirt = dirt * (0.82 + 0.36 * value_noise(w * 9.0)) * (0.9 + 0.2 * value_noise(w * 31.0));
+    // The finest grain (`dirt_grain`) is left to the frame's shader: baked, it would blur.
+    dirt = dirt * (0.82 + 0.36 * value_noise(w * 9.0));
     // Tyre marks: two darker bands (one car's wheel tracks) along a racing line that wanders
     // across the track, faded where they were driven over.
     let line = 0.45 * half * sin(s * 0.11 + phase) * cos(s * 0.037 + 1.3 * phase);
@@ -103,6 +132,21 @@ fn track_albedo(w: vec2<f32>, attr: vec4<f32>) -> vec3<f32> {
     }
     let verge = smoothstep(0.05, 0.3, edge + 0.15 * (value_noise(w * 1.7) - 0.5));
     return mix(dirt, ground_albedo(w), verge);
+}
+
+// The dirt's finest grain, a factor about 1.
+fn dirt_grain(w: vec2<f32>) -> f32 {
+    return 0.9 + 0.2 * value_noise(w * 31.0);
+}
+
+// The bake: the ground's albedo seen from above, into the baked texture (linear RGB into sRGB).
+@fragment
+fn fs_bake(v: VertexOut) -> @location(0) vec4<f32> {
+    let w = v.world.xy + frame.seed.xy;
+    if (v.material == 2u) {
+        return vec4<f32>(track_albedo(w, v.attr), 1.0);
+    }
+    return vec4<f32>(ground_albedo(w), 1.0);
 }
 
 fn sky(dir: vec3<f32>) -> vec3<f32> {
@@ -124,28 +168,27 @@ fn sky(dir: vec3<f32>) -> vec3<f32> {
 @fragment
 fn fs_scene(v: VertexOut) -> @location(0) vec4<f32> {
     let w = v.world.xy + frame.seed.xy;
+    // Texture coordinates of the baked ground.
+    let uv = vec2<f32>((v.world.x - frame.bake.x) * frame.bake.z,
+        (frame.bake.y - v.world.y) * frame.bake.w);
+    // Read once, here in uniform control flow (a mipmapped read needs it). The ground is seen at
+    // grazing angles, where one mip level for both directions blurs along the view: the bias
+    // keeps the distant tyre marks about as sharp as the procedural shading had them.
+    let ground = textureSampleBias(ground_tex, ground_smp, uv, -1.0).rgb;
     var albedo = v.albedo;
-    var shine = 0.0;
     switch v.material {
-        case 1u: { albedo = ground_albedo(w); }
-        case 2u: { albedo = track_albedo(w, v.attr); }
+        case 1u: {
+            albedo = ground;
+        }
+        case 2u: {
+            albedo = ground * dirt_grain(w);
+        }
         case 3u: {
             albedo = albedo * (0.8 + 0.4 * value_noise(vec2<f32>(w.x + w.y, v.world.z) * 6.0));
-            shine = 0.25;
         }
         default: { albedo = albedo * (0.9 + 0.2 * value_noise(w * 5.0 + v.world.z)); }
     }
-    let n = normalize(v.normal);
-    let l = frame.sun_dir.xyz;
-    let diffuse = max(dot(n, l), 0.0) * frame.sun_dir.w;
-    let view = normalize(frame.cam_pos.xyz - v.world);
-    let half_vec = normalize(l + view);
-    let spec = shine * pow(max(dot(n, half_vec), 0.0), 24.0) * frame.sun_dir.w;
-    var c = albedo * (frame.ambient.rgb + frame.sun_colour.rgb * diffuse) + frame.sun_colour.rgb * spec;
-    // Haze towards the horizon colour with distance.
-    let dist = length(frame.cam_pos.xyz - v.world);
-    let haze = 1.0 - exp(-dist / frame.ambient.w);
-    c = mix(c, frame.haze.rgb, haze);
+    let c = mix(albedo * v.light + frame.sun_colour.rgb * v.spec, frame.haze.rgb, v.haze);
     return vec4<f32>(clamp(c * frame.gain.rgb, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
 }
 
