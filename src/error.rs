@@ -54,6 +54,12 @@ pub enum RallyError {
         /// What went wrong.
         message: String,
     },
+    /// Sweep shards that cannot be merged as they are.
+    #[error("{0}")]
+    Merge(String),
+    /// A run's thread pool could not be started.
+    #[error("cannot start the run's threads: {0}")]
+    Threads(String),
 }
 
 impl RallyError {

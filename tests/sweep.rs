@@ -102,8 +102,12 @@ fn merged_shards_equal_the_unsharded_sweep_and_resume_skips_finished_runs() {
         merged.iter().map(deterministic).collect::<Vec<_>>(),
         unsharded.iter().map(deterministic).collect::<Vec<_>>()
     );
-    // One shard alone is not the whole grid.
-    assert!(merge_records(&shards[..1], false).is_err());
+    // One shard alone is not the whole grid: the error says what each directory holds.
+    let e = merge_records(&shards[..1], false).unwrap_err().to_string();
+    assert!(
+        e.contains("2 of the 4 runs") && e.contains(&format!("{}: 2", shards[0].display())),
+        "{e}"
+    );
     assert_eq!(merge_records(&shards[..1], true).unwrap().len(), 2);
 
     // Resume: shard 0's directory already holds two runs; the whole sweep there runs only two.
@@ -120,6 +124,9 @@ fn merged_shards_equal_the_unsharded_sweep_and_resume_skips_finished_runs() {
     changed.name = sweep.name.clone();
     let p = run_sweep(&changed, &shards[0], Shard::ALL, 2, &|_| {}).unwrap();
     assert_eq!((p.skipped, p.ran), (0, 4));
+    // Shards of two versions of the sweep file do not merge.
+    let e = merge_records(&shards, false).unwrap_err().to_string();
+    assert!(e.contains("another version of the sweep file"), "{e}");
     // The combined outputs are written.
     let files = rally::sweep::write_reports(&whole, &unsharded).unwrap();
     for f in [

@@ -95,10 +95,21 @@ pub struct RunRecord {
     /// FNV-1a hash of the resolved scenario: a resumed sweep reruns a record whose scenario
     /// changed.
     pub scenario_hash: String,
+    /// Hash of every run's resolved scenario in the whole grid: the same for every record of one
+    /// version of the sweep, so shards of an edited sweep file do not merge (empty in records
+    /// written before it existed).
+    #[serde(default)]
+    pub sweep_hash: String,
     /// The aggregated figures.
     pub metrics: RunMetrics,
     /// The run's whole `summary.json`.
     pub summary: serde_json::Value,
+}
+
+/// The hash of a whole sweep: of its runs' resolved scenarios, in grid order.
+pub fn sweep_hash<'a>(scenarios: impl IntoIterator<Item = &'a str>) -> String {
+    let joined: Vec<String> = scenarios.into_iter().map(scenario_hash).collect();
+    scenario_hash(&joined.join("\n"))
 }
 
 /// FNV-1a 64 of `text`, as 16 hex digits.

@@ -2,7 +2,7 @@
 
 use super::file::Sweep;
 use super::grid::{GridPoint, Shard};
-use super::record::{scenario_hash, RunMetrics, RunRecord};
+use super::record::{scenario_hash, sweep_hash, RunMetrics, RunRecord};
 use crate::report::{write_atomic, Summary};
 use crate::runner::ClosedLoop;
 use crate::RallyError;
@@ -49,11 +49,20 @@ pub fn run_sweep(
         .iter()
         .filter(|p| shard.contains(p.index))
         .collect();
-    let todo: Vec<&GridPoint> = mine
-        .iter()
-        .copied()
-        .filter(|p| existing(dir, p).is_none())
-        .collect();
+    let fingerprint = sweep_hash(sweep.points.iter().map(|p| p.scenario_yaml.as_str()));
+    let mut todo = Vec::new();
+    for p in &mine {
+        match existing(dir, p) {
+            None => todo.push(*p),
+            // The same run in an edited sweep (its own scenario unchanged): its result stands,
+            // and its record joins the sweep's new version.
+            Some(mut r) if r.sweep_hash != fingerprint => {
+                r.sweep_hash = fingerprint.clone();
+                write_record(dir, &r)?;
+            }
+            Some(_) => {}
+        }
+    }
     let progress = SweepProgress {
         in_shard: mine.len(),
         skipped: mine.len() - todo.len(),
@@ -62,18 +71,24 @@ pub fn run_sweep(
     let pool = crate::jobs::pool(jobs, dir)?;
     pool.install(|| {
         todo.par_iter().with_max_len(1).try_for_each(|point| {
-            let record = run_one(sweep, point)?;
-            let path = record_path(dir, point.index);
-            let json = serde_json::to_vec_pretty(&record).map_err(|e| RallyError::Output {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
-            write_atomic(&path, &json)?;
+            let mut record = run_one(sweep, point)?;
+            record.sweep_hash = fingerprint.clone();
+            write_record(dir, &record)?;
             done(&record);
             Ok::<(), RallyError>(())
         })
     })?;
     Ok(progress)
+}
+
+/// Writes `record` whole to its file under `dir/runs/`.
+fn write_record(dir: &Path, record: &RunRecord) -> Result<(), RallyError> {
+    let path = record_path(dir, record.index);
+    let json = serde_json::to_vec_pretty(record).map_err(|e| RallyError::Output {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
+    write_atomic(&path, &json)
 }
 
 fn run_one(sweep: &Sweep, point: &GridPoint) -> Result<RunRecord, RallyError> {
@@ -93,6 +108,7 @@ fn run_one(sweep: &Sweep, point: &GridPoint) -> Result<RunRecord, RallyError> {
         values: point.values.clone(),
         seed: point.seed,
         scenario_hash: scenario_hash(&point.scenario_yaml),
+        sweep_hash: String::new(),
         metrics: RunMetrics::of(&summary, &scenario),
         summary: json,
     })
@@ -128,6 +144,16 @@ pub fn merge_records(dirs: &[PathBuf], allow_partial: bool) -> Result<Vec<RunRec
     for d in dirs {
         for r in load_records(d)? {
             if let Some((first, from)) = by_index.values().next() {
+                if first.sweep_hash != r.sweep_hash {
+                    return Err(RallyError::Output {
+                        path: d.clone(),
+                        message: format!(
+                            "records of sweep `{}` come from another version of the sweep file than those in {} (the grid's scenarios differ); run every shard of one version, or resume the edited sweep in every shard",
+                            r.sweep,
+                            from.display()
+                        ),
+                    });
+                }
                 if first.sweep != r.sweep || first.grid_size != r.grid_size || first.keys != r.keys
                 {
                     return Err(RallyError::Output {
@@ -155,6 +181,14 @@ pub fn merge_records(dirs: &[PathBuf], allow_partial: bool) -> Result<Vec<RunRec
             by_index.insert(r.index, (r, d.clone()));
         }
     }
+    let mut per_dir: BTreeMap<&PathBuf, usize> = dirs.iter().map(|d| (d, 0)).collect();
+    for (_, d) in by_index.values() {
+        *per_dir.entry(d).or_default() += 1;
+    }
+    let holdings: Vec<String> = dirs
+        .iter()
+        .map(|d| format!("{}: {}", d.display(), per_dir.get(d).copied().unwrap_or(0)))
+        .collect();
     let records: Vec<RunRecord> = by_index.into_values().map(|(r, _)| r).collect();
     if let Some(first) = records.first() {
         if !allow_partial && records.len() < first.grid_size {
@@ -164,15 +198,15 @@ pub fn merge_records(dirs: &[PathBuf], allow_partial: bool) -> Result<Vec<RunRec
                 .take(10)
                 .map(|i| format!("r{i:05}"))
                 .collect();
-            return Err(RallyError::Output {
-                path: dirs.first().cloned().unwrap_or_default(),
-                message: format!(
-                    "{} of {} runs are missing (first: {}); run the missing shards or pass --allow-partial",
-                    first.grid_size - records.len(),
-                    first.grid_size,
-                    missing.join(", ")
-                ),
-            });
+            // No one directory is at fault: the message says what each one holds.
+            return Err(RallyError::Merge(format!(
+                "{} of the {} runs of sweep `{}` are missing (first: {}); runs per directory: {}; run the missing shards or pass --allow-partial",
+                first.grid_size - records.len(),
+                first.grid_size,
+                first.sweep,
+                missing.join(", "),
+                holdings.join(", ")
+            )));
         }
     }
     Ok(records)
