@@ -304,6 +304,7 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     if let Some(n) = cli.threads {
+        rally::runner::set_run_threads(n);
         rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build_global()
@@ -817,7 +818,7 @@ fn run_sweep_command(
     ));
     let progress = rally::sweep::run_sweep(&sweep, &dir, shard, jobs, &|r| {
         bar.inc(1);
-        bar.println(format!(
+        let line = format!(
             "  {} {:?} seed {}: error {:.3} m, laps {}, crashes {}",
             r.id,
             r.values
@@ -828,7 +829,14 @@ fn run_sweep_command(
             r.metrics.position_error_mean_m,
             r.metrics.laps_completed,
             r.metrics.crashes
-        ));
+        );
+        // Without a terminal (a batch job's log) the bar is hidden and prints nothing: the
+        // line per finished run still belongs in the log.
+        if bar.is_hidden() && !quiet {
+            println!("{line}");
+        } else {
+            bar.println(line);
+        }
     });
     bar.finish_and_clear();
     let progress = progress?;
