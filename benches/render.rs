@@ -1,8 +1,11 @@
 //! Camera frame time (render and readback) on gtarf at 160x128 and 320x256, with the adapter
-//! the machine offers (Mesa llvmpipe on a machine without a GPU).
+//! the machine offers (Mesa llvmpipe on a machine without a GPU), and a whole camera frame as a
+//! run takes it (render, sensor noise and vibration: `capture_160x128`).
 use criterion::{criterion_group, criterion_main, Criterion};
 use msgs::SimTime;
-use sim::camera::{CameraParams, CameraPose, ChassisPose, Lighting, Renderer, SceneParams};
+use sim::camera::{
+    Camera, CameraEffects, CameraParams, CameraPose, ChassisPose, Lighting, Renderer, SceneParams,
+};
 use tracks::Track;
 
 fn bench(c: &mut Criterion) {
@@ -34,6 +37,26 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    let params = CameraParams::default();
+    let mut camera = Camera::new(
+        &track,
+        &SceneParams::default(),
+        &params,
+        Lighting::default(),
+        CameraEffects::default(),
+        1,
+    )
+    .unwrap();
+    let mut k = 0usize;
+    g.bench_function(format!("capture_{}x{}", params.width, params.height), |b| {
+        b.iter(|| {
+            k += 1;
+            let s = (k as f64 * 0.37) % cl.length();
+            let p = cl.point_at(s);
+            let chassis = ChassisPose::resting(&track, p[0], p[1], cl.heading_at(s), 0.14);
+            camera.capture(SimTime(0), &[chassis]).unwrap()
+        })
+    });
     g.finish();
 }
 

@@ -924,7 +924,8 @@ fn run_repeated(
     );
     bar.set_message(scenario.name.clone());
     let t0 = std::time::Instant::now();
-    let runs = rally::suite::run_seeds(scenario, &|| bar.inc(1));
+    let jobs = rally::runner::run_threads();
+    let runs = rally::suite::run_seeds(scenario, jobs, &|| bar.inc(1));
     bar.finish_and_clear();
     let runs = runs?;
     for r in &runs {

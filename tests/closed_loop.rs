@@ -46,11 +46,7 @@ fn a_run_that_cannot_finish_times_out_and_fails() {
 /// and the trace.
 fn deterministic_bytes(threads: usize, extra: &str) -> (String, Vec<u8>) {
     let s = scenario(&format!("duration_s: 6\n{extra}"));
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap();
-    let r = pool.install(|| common::run(&s));
+    let r = common::run_with_threads(&s, threads);
     let mut json = serde_json::to_value(Summary::new(&s, &r)).unwrap();
     json.as_object_mut().unwrap().remove("compute");
     let mut w = csv::Writer::from_writer(Vec::new());

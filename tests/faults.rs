@@ -206,7 +206,13 @@ fn kidnaps_move_the_car_or_the_estimate_at_the_trigger() {
 
 #[test]
 fn latency_faults_age_the_stage_they_name() {
-    for (stage, column) in [("controller", 0), ("estimation", 1), ("perception", 2)] {
+    // Each stage's own latency (the defaults: controller 20 ms, estimate 5 ms, camera and
+    // perception 17 + 17 ms) comes first; the fault adds 80 ms to it.
+    for (stage, column, base) in [
+        ("controller", 0, 20.0),
+        ("estimation", 1, 5.0),
+        ("perception", 2, 34.0),
+    ] {
         let (_, r) = run_with(
             &format!("  - {{ kind: latency, stage: {stage}, latency_ms: 80.0, at: {{ time_s: 1.0 }}, duration_s: 1.0 }}"),
             "",
@@ -222,12 +228,12 @@ fn latency_faults_age_the_stage_they_name() {
             .map(|r| age(r))
             .fold(0.0, f64::max);
         assert!(
-            inside.iter().all(|row| age(row) >= 80.0),
+            inside.iter().all(|row| age(row) >= base + 79.9),
             "{stage}: ages inside {:?}",
             inside.iter().map(|r| age(r)).take(5).collect::<Vec<_>>()
         );
         assert!(
-            worst_outside < 60.0,
+            worst_outside < base + 60.0,
             "{stage}: age before the fault {worst_outside}"
         );
     }
@@ -357,9 +363,9 @@ fn a_wheel_dropout_removes_the_wheel_speeds_and_a_blackout_leaves_them() {
 #[test]
 fn the_trace_has_no_estimate_before_the_estimator_gives_one() {
     let (_, r) = run_on(
-        "{ mode: particle_filter, latency_ms: 200, particle_filter: { particles: 800 } }",
+        "{ mode: particle_filter, particle_filter: { particles: 800 } }",
         "  []",
-        "",
+        "latency: { estimation_ms: 200 }",
     );
     let early: Vec<&TraceRow> = r.trace.iter().filter(|row| row.t < 0.195).collect();
     assert!(!early.is_empty());

@@ -32,11 +32,13 @@ fn fenced(section: &str) -> String {
     body[..body.find("```").unwrap()].to_owned()
 }
 
-/// The backticked `rally merge ...` command of `section`.
+/// The first `rally merge ...` command of `section`, inline (backticked) or on a line of its
+/// own in a fenced block.
 fn merge_command(section: &str) -> String {
-    let at = section.find("`rally merge").unwrap();
-    let cmd = &section[at + 1..];
-    cmd[..cmd.find('`').unwrap()].to_owned()
+    let at = section.find("rally merge").expect("a rally merge command");
+    let cmd = &section[at..];
+    let end = cmd.find(['`', '\n']).unwrap_or(cmd.len());
+    cmd[..end].trim().to_owned()
 }
 
 /// A fresh working directory holding `scenarios/sweeps/particles.yaml`: a two-run sweep named
@@ -98,25 +100,53 @@ fn assert_merged(dir: &Path) {
 
 #[test]
 fn the_slurm_recipe_runs_as_written() {
+    // The real cluster run is sweeps/slurm/run-local.sh (in `.ci/run`); this checks the
+    // README's submission against the job script without a cluster: each array task of the
+    // `sbatch` line runs the script with the variables Slurm and `--export` set.
     let text = readme();
     let slurm = section(&text, "### Slurm job array");
     let root = workdir("slurm");
     let shared = root.join("shared");
-    let script = fenced(&slurm).replace("/shared/", &format!("{}/", shared.display()));
-    // `#SBATCH --array=0-15`: every array task, with the variables Slurm sets.
-    let tasks: usize = script
-        .lines()
-        .find_map(|l| l.strip_prefix("#SBATCH --array=0-"))
-        .and_then(|n| n.trim().parse::<usize>().ok())
-        .expect("an --array line")
+    let submit = fenced(&slurm);
+    let tasks: usize = submit
+        .split_whitespace()
+        .find_map(|w| w.strip_prefix("--array=0-"))
+        .and_then(|n| n.parse::<usize>().ok())
+        .expect("an --array=0-N option")
         + 1;
+    let export = submit
+        .split_whitespace()
+        .find_map(|w| w.strip_prefix("--export=ALL,"))
+        .expect("an --export=ALL,... option");
+    let var = |name: &str| {
+        export
+            .split(',')
+            .find_map(|kv| kv.strip_prefix(&format!("{name}=")))
+            .unwrap_or_else(|| panic!("--export sets {name}"))
+            .to_owned()
+    };
+    assert_eq!(
+        var("SHARDS"),
+        tasks.to_string(),
+        "SHARDS is the array's size"
+    );
+    let results = var("RESULTS").replace("/shared/", &format!("{}/", shared.display()));
+    let job = Path::new(env!("CARGO_MANIFEST_DIR")).join(
+        submit
+            .split_whitespace()
+            .last()
+            .expect("the job script ends the command"),
+    );
+    assert!(job.exists(), "{} missing", job.display());
     for task in 0..tasks {
         bash(
             &root,
-            &script,
+            &format!("bash {}", job.display()),
             &[
                 ("SLURM_ARRAY_TASK_ID", task.to_string()),
                 ("SLURM_CPUS_PER_TASK", "1".to_string()),
+                ("SHARDS", var("SHARDS")),
+                ("RESULTS", results.clone()),
             ],
         );
     }

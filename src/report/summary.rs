@@ -89,8 +89,10 @@ pub struct Compute {
     pub stage_ms: BTreeMap<Stage, f64>,
     /// Calls of each stage.
     pub stage_calls: BTreeMap<Stage, u64>,
-    /// Threads in the worker pool.
+    /// Threads of the run's parallel work (its own pool).
     pub threads: usize,
+    /// Whether MPPI and the camera and perception ran on their own threads.
+    pub pipelined: bool,
     /// The camera's graphics adapter (name, backend, device type), when the run had a camera.
     pub camera_adapter: Option<String>,
 }
@@ -168,7 +170,8 @@ impl Summary {
                 real_time_factor: r.sim_time_s / r.wall_s.max(1e-9),
                 stage_ms: r.timer.mean_ms(),
                 stage_calls: r.timer.calls(),
-                threads: rayon::current_num_threads(),
+                threads: r.threads,
+                pipelined: r.pipelined,
                 camera_adapter: r.camera_adapter.clone(),
             },
         }

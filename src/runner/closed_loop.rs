@@ -1,6 +1,7 @@
 use super::fault_state::Instant as FaultInstant;
 use super::{
-    DelayLine, FaultState, FilterEstimator, GroundTruthEstimator, Rate, Stage, StageTimer,
+    Controller, DelayLine, FaultState, FilterEstimator, GroundTruthEstimator, PerceiveJob,
+    PipelinedStage, PlanJob, PlannerTask, Rate, Stage, StageTimer, VisionJob, VisionTask,
 };
 use crate::perception::{OraclePerception, PerceptionSource};
 use crate::scenario::{CrashPolicy, EstimationMode, Scenario};
@@ -14,8 +15,9 @@ use sim::{Simulator, TrueState};
 use stack::cost::MapView;
 use stack::perception::OnnxPerception;
 use stack::pf::{MapPatch, ParticleFilter};
-use stack::{GaussianSampler, ModelState, Mppi, MppiStats, PaperCost, SingleTrack};
+use stack::{GaussianSampler, ImuForward, ModelState, Mppi, MppiStats, PaperCost, SingleTrack};
 use std::collections::VecDeque;
+use std::sync::Arc;
 use std::time::Instant;
 use tracks::{GlobalCostMap, LocalMapSpec};
 
@@ -140,6 +142,10 @@ pub struct RunResult {
     pub camera_adapter: Option<String>,
     /// When each fault started and ended.
     pub fault_events: Vec<crate::faults::FaultEvent>,
+    /// Threads of the run's parallel work.
+    pub threads: usize,
+    /// Whether MPPI and the camera and perception ran on their own threads.
+    pub pipelined: bool,
 }
 
 /// Where camera frames go as they are taken (for example PNG files); an error ends the run.
@@ -156,13 +162,16 @@ enum Estimation {
 pub struct ClosedLoop {
     scenario: Scenario,
     sim: Simulator,
-    mppi: Mppi<SingleTrack, PaperCost, GaussianSampler>,
+    mppi: Option<Controller>,
     estimator: Estimation,
+    perception: Option<PerceptionSource>,
     scorer: LapScorer,
     errors: ErrorTracker,
     camera: Option<Camera>,
     frame_sink: Option<FrameSink>,
     faults: FaultState,
+    threads: Option<usize>,
+    shared: bool,
 }
 
 impl ClosedLoop {
@@ -223,13 +232,16 @@ impl ClosedLoop {
             error,
         })?;
         let e = &f.estimation;
-        let estimator = match e.mode {
-            EstimationMode::GroundTruth => Estimation::Truth(GroundTruthEstimator::new(
-                f.seed,
-                e.position_noise_m,
-                e.heading_noise_rad,
-                e.velocity_noise_mps,
-            )),
+        let (estimator, perception) = match e.mode {
+            EstimationMode::GroundTruth => (
+                Estimation::Truth(GroundTruthEstimator::new(
+                    f.seed,
+                    e.position_noise_m,
+                    e.heading_noise_rad,
+                    e.velocity_noise_mps,
+                )),
+                None,
+            ),
             EstimationMode::ParticleFilter => {
                 let spec = LocalMapSpec::SMALL;
                 let patch = MapPatch::new(&global_map, spec).with_window(scenario.pf_window);
@@ -256,11 +268,13 @@ impl ClosedLoop {
                         f.seed,
                     )),
                 };
-                Estimation::Filter(Box::new(FilterEstimator {
-                    filter,
-                    perception,
-                    last_imu: None,
-                }))
+                (
+                    Estimation::Filter(Box::new(FilterEstimator {
+                        filter,
+                        last_imu: None,
+                    })),
+                    Some(perception),
+                )
             }
         };
         let scorer = LapScorer::new(&track, s0, sign);
@@ -273,8 +287,7 @@ impl ClosedLoop {
             recovered_m: e.recovered_m,
             recovered_for_s: e.recovered_for_s,
         });
-        let needs_camera =
-            matches!(&estimator, Estimation::Filter(fe) if fe.perception.needs_camera());
+        let needs_camera = perception.as_ref().is_some_and(|p| p.needs_camera());
         let camera = if f.output.save_frames || needs_camera {
             let c = &f.camera;
             Some(
@@ -297,14 +310,35 @@ impl ClosedLoop {
         Ok(ClosedLoop {
             scenario: scenario.clone(),
             sim,
-            mppi,
+            mppi: Some(mppi),
             estimator,
+            perception,
             scorer,
             errors,
             camera,
             frame_sink: None,
+            threads: None,
+            shared: false,
             faults: FaultState::new(scenario.faults.clone(), f.seed),
         })
+    }
+
+    /// Runs the filter's and the controller's parallel work on `threads` threads (default:
+    /// [`run_threads`](super::run_threads)). Results never depend on it.
+    pub fn with_threads(mut self, threads: usize) -> Self {
+        self.threads = Some(threads.max(1));
+        self
+    }
+
+    /// Declares that `jobs` runs share the machine (a suite, a sweep, the seeds of `rally run`):
+    /// the run takes its share of the cores ([`threads_per_run`](super::threads_per_run)) and,
+    /// with other runs about, runs its stages in turn, as the other runs keep the cores busy.
+    /// (Pipelined runs side by side on two cores ran at about half the throughput of
+    /// sequential ones.) Results never depend on it.
+    pub fn sharing_the_machine(mut self, jobs: usize) -> Self {
+        self.threads = Some(super::threads_per_run(jobs));
+        self.shared = jobs > 1;
+        self
     }
 
     /// Sends every camera frame to `sink` as it is taken.
@@ -313,75 +347,75 @@ impl ClosedLoop {
         self
     }
 
-    /// Renders a frame if the camera is due, from the poses of the last physics steps.
-    fn take_frame(
-        &mut self,
-        now: SimTime,
-        poses: &VecDeque<ChassisPose>,
-        truth: &TrueState,
-        frames: &mut u64,
-        timer: &mut StageTimer,
-    ) -> Result<Option<CameraFrame>, RallyError> {
-        let Some(camera) = &mut self.camera else {
-            return Ok(None);
-        };
-        // Motion blur: the requested number of poses spread evenly over the exposure.
-        let fx = camera.effects();
-        let n = fx.motion_blur_samples.max(1);
-        let span = ((fx.exposure_s / self.sim.dt()).round() as usize).min(poses.len() - 1);
-        let exposure: Vec<ChassisPose> = (0..n)
-            .map(|k| {
-                let back = if n == 1 {
-                    0
-                } else {
-                    span * (n - 1 - k) / (n - 1)
-                };
-                poses[poses.len() - 1 - back]
-            })
-            .collect();
-        let t0 = Instant::now();
-        let frame = camera.capture(now, &exposure);
-        timer.add(Stage::Camera, t0.elapsed());
-        let frame = frame.map_err(|error| RallyError::Camera {
-            path: self.scenario.path.clone(),
-            error,
-        })?;
-        *frames += 1;
-        if let Some(sink) = &mut self.frame_sink {
-            sink(&frame, truth)?;
-        }
-        Ok(Some(frame))
-    }
-
     /// Runs to the end; `progress(sim_time_s, laps)` is called about ten times a simulated second.
     ///
-    /// Fails only when the camera cannot render or the frame sink fails.
+    /// Fails only when the camera cannot render, perception fails or the frame sink fails.
     pub fn run(mut self, mut progress: impl FnMut(f64, usize)) -> Result<RunResult, RallyError> {
         let f = self.scenario.file.clone();
         let wall0 = Instant::now();
         let mut timer = StageTimer::default();
+        // This run's own thread pool: the filter's and the controller's parallel work, and
+        // nothing of another run of a suite or a sweep, so the compute figures are this run's.
+        let threads = self.threads.unwrap_or_else(super::run_threads);
+        let pool = Arc::new(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .thread_name(|i| format!("rally-run-{i}"))
+                .build()
+                .map_err(|e| RallyError::Threads(e.to_string()))?,
+        );
+        let pipelined = f.execution.pipelined && !self.shared;
+        let camera_adapter = self
+            .camera
+            .as_ref()
+            .map(|c| c.renderer().adapter().to_string());
+        let has_camera = self.camera.is_some();
+        let exposure_of = self.camera.as_ref().map(|c| {
+            let fx = *c.effects();
+            (fx.motion_blur_samples, fx.exposure_s)
+        });
+        let mut vision = PipelinedStage::new(
+            VisionTask::new(
+                self.camera.take(),
+                self.perception.take(),
+                self.frame_sink.take(),
+                self.scenario.path.clone(),
+            ),
+            pipelined,
+            "rally-vision",
+        );
+        let mut planner = PipelinedStage::new(
+            PlannerTask::new(self.mppi.take().expect("a loop runs once"), pool.clone()),
+            pipelined,
+            "rally-planner",
+        );
+        let latency = f.latency.clone();
         let mut imu_rate = Rate::new(200.0);
-        let mut wheel_rate = Rate::new(70.0);
+        const WHEEL_HZ: f64 = 70.0;
+        let mut wheel_rate = Rate::new(WHEEL_HZ);
         let mut estimate_rate = Rate::new(f.estimation.rate_hz);
         let mut plan_rate = Rate::new(f.controller.rate_hz);
         let mut trace_rate = Rate::new(f.output.trace_hz);
         let mut progress_rate = Rate::new(10.0);
-        let mut estimates: DelayLine<VehicleState> = DelayLine::new(f.estimation.latency_ms);
-        let mut commands: DelayLine<(SimTime, Control)> = DelayLine::new(f.controller.latency_ms);
-        let mut maps: DelayLine<(SimTime, Pose2, Vec<f32>)> = DelayLine::new(0.0);
+        let mut estimates: DelayLine<VehicleState> = DelayLine::new(latency.estimation_ms);
+        // Added latency from faults, ms: perception, estimation, controller.
+        let mut added = [0.0f64; 3];
+        // `now` plus a latency of `v` ms.
+        let after = |now: SimTime, v: f64| SimTime(now.0 + (v * 1e6).round() as u64);
         let direct = f.controller.planning_map == crate::scenario::PlanningMap::Direct;
         let mut direct_origin: Option<Pose2> = None;
+        let mut direct_map: Option<tracks::GlobalCostMap> = None;
         let mut last_map: Option<Vec<f32>> = None;
         let mut command_stamp = SimTime(0);
         let mut map_stamp: Option<SimTime> = None;
         let sign = self.scenario.track.progress_sign(self.scenario.direction);
         let mut tap = SensorTap::default();
-        let mut latest_frame: Option<CameraFrame> = None;
         let dither_std = f.controller.steering_dither;
         let mut dither = 0.0;
         let mut dither_rng =
             msgs::SplitMix64::new(derive_seed(f.seed, "controller.steering_dither"));
         let mut estimate: Option<VehicleState> = None;
+        let mut imu_forward = ImuForward::new(400);
         let mut applied = Control::default();
         let mut stats = MppiStats::default();
         let mut trace = Vec::new();
@@ -389,287 +423,336 @@ impl ClosedLoop {
         let laps = f.laps.map(|l| l as usize);
         let mut measure_rate = Rate::new(f.estimation.measurement_hz);
         let mut resample_rate = Rate::new(f.estimation.resample_hz);
+        let mut measurements = 0u64;
+        let mut camera_faults: Option<Vec<sim::camera::CameraFault>> = None;
         // The true state after each physics step serves the scorer and the next tick's sensors.
         let mut truth = self.sim.true_state();
         let mut camera_rate = Rate::new(f.camera.rate_hz);
-        let mut frames = 0u64;
         let blur_span = (f.camera.effects.exposure_s / self.sim.dt()).round() as usize + 1;
         let mut poses: VecDeque<ChassisPose> = VecDeque::with_capacity(blur_span + 1);
-        if self.camera.is_some() {
+        if has_camera {
             poses.push_back(self.sim.chassis_pose());
         }
-        let outcome = loop {
-            let now = self.sim.time();
-            // faults: start and end them, then apply what changed.
-            let (lap, in_lap) = self.scorer.lap_position();
-            let (instants, changed) = self.faults.update(
-                now.as_secs_f64(),
-                lap,
-                in_lap,
-                truth.state.pose,
-                &self.scenario.track,
-                sign,
-            );
-            if changed {
-                if let Some(cam) = &mut self.camera {
-                    cam.set_faults(&self.faults.camera);
-                }
-                self.sim.set_mud(self.faults.mud.clone());
-                let l = self.faults.latency_ms;
-                maps.set_delay_ms(l[0]);
-                estimates.set_delay_ms(f.estimation.latency_ms + l[1]);
-                commands.set_delay_ms(f.controller.latency_ms + l[2]);
-            }
-            for i in instants {
-                match i {
-                    FaultInstant::MoveVehicle(pose) => {
-                        self.sim.relocate(pose);
-                        truth = self.sim.true_state();
+        let outcome = (|| -> Result<Outcome, RallyError> {
+            Ok(loop {
+                let now = self.sim.time();
+                // faults: start and end them, then apply what changed.
+                let (lap, in_lap) = self.scorer.lap_position();
+                let (instants, changed) = self.faults.update(
+                    now.as_secs_f64(),
+                    lap,
+                    in_lap,
+                    truth.state.pose,
+                    &self.scenario.track,
+                    sign,
+                );
+                if changed {
+                    if has_camera {
+                        camera_faults = Some(self.faults.camera.clone());
                     }
-                    FaultInstant::ShiftEstimate(d) => {
-                        if let Estimation::Filter(fe) = &mut self.estimator {
-                            let shifted: Vec<[f32; 5]> = (0..fe.filter.len())
-                                .map(|k| {
-                                    let mut p = fe.filter.particle(k);
-                                    p[0] += d[0] as f32;
-                                    p[1] += d[1] as f32;
-                                    p[2] += d[2] as f32;
-                                    p
-                                })
-                                .collect();
-                            fe.filter.set_particles(&shifted);
+                    self.sim.set_mud(self.faults.mud.clone());
+                    added = self.faults.latency_ms;
+                    estimates.set_delay_ms(latency.estimation_ms + added[1]);
+                }
+                for i in instants {
+                    match i {
+                        FaultInstant::MoveVehicle(pose) => {
+                            self.sim.relocate(pose);
+                            truth = self.sim.true_state();
+                        }
+                        FaultInstant::ShiftEstimate(d) => {
+                            if let Estimation::Filter(fe) = &mut self.estimator {
+                                let shifted: Vec<[f32; 5]> = (0..fe.filter.len())
+                                    .map(|k| {
+                                        let mut p = fe.filter.particle(k);
+                                        p[0] += d[0] as f32;
+                                        p[1] += d[1] as f32;
+                                        p[2] += d[2] as f32;
+                                        p
+                                    })
+                                    .collect();
+                                fe.filter.set_particles(&shifted);
+                            }
                         }
                     }
                 }
-            }
-            // camera: a frame at the camera rate from the pose of this tick.
-            if self.camera.is_some() && camera_rate.fire(now) {
-                latest_frame = self.take_frame(now, &poses, &truth, &mut frames, &mut timer)?;
-            }
-            // sense: sensors at their rates.
-            let injector = &mut self.faults.sensors;
-            let (imu, wheels) = timer.time(Stage::Sense, || {
-                let imu = imu_rate
-                    .fire(now)
-                    .then(|| self.sim.imu_sample())
-                    .and_then(|s| injector.imu(s));
-                let wheels = wheel_rate
-                    .fire(now)
-                    .then(|| self.sim.wheel_speeds())
-                    .and_then(|w| injector.wheels(w));
-                (imu, wheels)
-            });
-            if let Some(s) = &imu {
-                tap.imu = Some((s.accel[0], s.gyro[2]));
-            }
-            if let Some(w) = &wheels {
-                tap.wheel = Some(w.front_mean());
-            }
-            // perceive: a camera frame becomes a local cost map.
-            let measure_due = measure_rate.fire(now);
-            let mut network = false;
-            let perceived = match &mut self.estimator {
-                Estimation::Filter(fe) if measure_due => {
-                    network = fe.perception.needs_camera();
-                    // A network sees each camera frame once.
-                    let image = if network { latest_frame.take() } else { None };
-                    timer
-                        .time(Stage::Perceive, || {
-                            fe.perception.perceive(&truth, image.as_ref())
-                        })
-                        .map_err(|error| RallyError::Perception {
-                            path: self.scenario.path.clone(),
-                            error,
-                        })?
-                }
-                _ => None,
-            };
-            // Camera faults as oracle perception sees them: a blacked-out camera gives no map,
-            // a frozen one the last map again (a network sees the faulty frames themselves);
-            // then corruption and the perception latency.
-            if measure_due {
-                let delivered = if !network && self.faults.blackout() {
-                    None
-                } else if !network && self.faults.frozen() && last_map.is_some() {
-                    last_map.clone()
-                } else {
-                    perceived.map(|mut m| {
-                        self.faults
-                            .corrupt_map(&mut m, tracks::LocalMapSpec::SMALL.cols);
-                        m
-                    })
-                };
-                if let Some(m) = delivered {
-                    last_map = Some(m.clone());
-                    maps.push(now, (now, truth.state.pose, m));
-                }
-            }
-            let map = maps.pop_latest(now).map(|(stamp, origin, m)| {
-                if direct {
-                    // Direct mode: plan on this map, in the car's frame at the frame's time.
-                    let local = super::egocentric_map(&m, &tracks::LocalMapSpec::SMALL);
-                    self.mppi.cost_mut().set_map(MapView::new(&local));
-                    direct_origin = Some(origin);
-                }
-                map_stamp = Some(stamp);
-                tap.map_mean = Some(m.iter().sum::<f32>() as f64 / m.len().max(1) as f64);
-                m
-            });
-            // estimate
-            let errors = &mut self.errors;
-            let track = &self.scenario.track;
-            let estimate_due = estimate_rate.fire(now);
-            let produced = timer.time(Stage::Estimate, || match &mut self.estimator {
-                Estimation::Truth(gt) => estimate_due.then(|| gt.estimate(&truth)),
-                Estimation::Filter(fe) => {
-                    if let Some(imu) = &imu {
-                        fe.on_imu(imu);
-                    }
-                    // Counted by the filter itself: what it applied, not what it was given.
-                    let before = fe.filter.update_counts();
-                    if let Some(w) = &wheels {
-                        fe.on_wheels(w);
-                    }
-                    if let Some(m) = &map {
-                        fe.on_map(m);
-                    }
-                    let after = fe.filter.update_counts();
-                    tap.filter_wheel_updates += (after.wheels - before.wheels) as u32;
-                    tap.filter_image_updates += (after.images - before.images) as u32;
-                    // The estimate is the weighted mean before resampling: resampling adds noise
-                    // and leaves uniform weights, not information.
-                    if resample_rate.fire(now) {
-                        fe.filter.resample();
-                    }
-                    estimate_due.then(|| fe.estimate(&truth))
-                }
-            });
-            // Scoring the estimate is the harness's work, outside the estimator's timer.
-            if let Some(e) = produced {
-                let p = truth.state.pose;
-                // The verdict's terms are the track's: its width here, and whether the estimate
-                // is on its surface while the car is.
-                let c = track.centreline();
-                let width = |s: f64| c.width_at(s);
-                let on = c.project([e.pose.x, e.pose.y]);
-                errors.record(
-                    now.as_secs_f64(),
-                    truth.s,
-                    [e.pose.x, e.pose.y, e.pose.yaw],
-                    [p.x, p.y, p.yaw],
-                    TrackContext {
-                        width_m: width(truth.s),
-                        estimate_on_track: on.lateral.abs() <= 0.5 * width(on.s),
-                        truth_on_track: truth.lateral.abs() <= 0.5 * width(truth.s),
-                    },
-                );
-                estimates.push(now, e);
-            }
-            if let Some(e) = estimates.pop_latest(now) {
-                estimate = Some(e);
-            }
-            // plan
-            if plan_rate.fire(now) {
-                // Direct mode plans from the true velocities and the true motion since the
-                // frame (as the paper did); otherwise from the estimate on the schematic map.
-                let from = if direct {
-                    direct_origin.map(|o| VehicleState {
-                        pose: super::relative_pose(o, truth.state.pose),
-                        ..truth.state
-                    })
-                } else {
-                    estimate
-                };
-                if let Some(e) = from {
-                    let (u, s) =
-                        timer.time(Stage::Plan, || self.mppi.compute(&ModelState::from(&e)));
-                    stats = s;
-                    commands.push(
-                        now,
-                        (
-                            now,
-                            Control {
-                                steering: u.steering as f64,
-                                throttle: u.throttle as f64,
+                // camera and perception: a frame at the camera rate from the poses of this tick, a
+                // measurement at the filter's rate; their map is due after the camera's and the
+                // perception's latency and is scored at this tick's particle poses.
+                let render_due = has_camera && camera_rate.fire(now);
+                let measure_due =
+                    matches!(self.estimator, Estimation::Filter(_)) && measure_rate.fire(now);
+                let mut marked = None;
+                if render_due || measure_due {
+                    let render = render_due.then(|| {
+                        let (n, exposure_s) = exposure_of.expect("a camera");
+                        (exposure(&poses, n, exposure_s, self.sim.dt()), truth)
+                    });
+                    let perceive = measure_due.then(|| {
+                        measurements += 1;
+                        marked = Some(measurements);
+                        PerceiveJob {
+                            id: measurements,
+                            truth,
+                            faults: self.faults.map_faults(),
+                        }
+                    });
+                    // A frame no measurement reads (saved frames only) is due when the camera's
+                    // latency has passed.
+                    let due = if perceive.is_some() {
+                        after(now, latency.camera_ms + latency.perception_ms + added[0])
+                    } else {
+                        after(now, latency.camera_ms)
+                    };
+                    vision.submit(
+                        due,
+                        VisionJob {
+                            t: now,
+                            camera_faults: if render_due {
+                                camera_faults.take()
+                            } else {
+                                None
                             },
-                        ),
+                            render,
+                            perceive,
+                        },
                     );
                 }
-            }
-            // actuate
-            timer.time(Stage::Actuate, || {
-                if let Some((stamp, c)) = commands.pop_latest(now) {
-                    applied = c;
-                    command_stamp = stamp;
+                // sense: sensors at their rates.
+                let injector = &mut self.faults.sensors;
+                let (imu, wheels) = timer.time(Stage::Sense, || {
+                    let imu = imu_rate
+                        .fire(now)
+                        .then(|| self.sim.imu_sample())
+                        .and_then(|s| injector.imu(s));
+                    let wheels = wheel_rate
+                        .fire(now)
+                        .then(|| self.sim.wheel_speeds())
+                        .and_then(|w| injector.wheels(w));
+                    (imu, wheels)
+                });
+                if let Some(s) = &imu {
+                    tap.imu = Some((s.accel[0], s.gyro[2]));
+                    imu_forward.push(*s);
                 }
-            });
-            if dither_std > 0.0 {
-                // A slowly wandering steering offset (Ornstein-Uhlenbeck, 1 s time constant):
-                // off-centre driving for data collection.
-                let dt = self.sim.dt();
-                dither += -dither * dt + dither_std * (2.0 * dt).sqrt() * dither_rng.next_normal();
-                applied.steering = (applied.steering + dither).clamp(-1.0, 1.0);
-            }
-            // physics
-            let crashes = timer.time(Stage::Physics, || self.sim.step(applied));
-            // score
-            let t = self.sim.time();
-            truth = self.sim.true_state();
-            if self.camera.is_some() {
-                if poses.len() >= blur_span {
-                    poses.pop_front();
+                if let Some(w) = &wheels {
+                    tap.wheel = Some(w.front_mean());
                 }
-                poses.push_back(self.sim.chassis_pose());
-            }
-            let crashed = timer.time(Stage::Score, || {
-                self.scorer.update(t.as_secs_f64(), &truth);
-                let any = !crashes.is_empty();
-                for c in crashes {
-                    self.scorer.crash(c);
+                // The maps due now, with the faults of their frames' time: a blacked-out camera
+                // gives oracle perception no map, a frozen one the last map again (a network sees
+                // the faulty frames themselves); then corruption.
+                let mut map: Option<(u64, Vec<f32>)> = None;
+                for out in vision.take_due(now) {
+                    let out = out?;
+                    if let Some(d) = out.camera_wall {
+                        timer.add(Stage::Camera, d);
+                    }
+                    if let Some(d) = out.perceive_wall {
+                        timer.add(Stage::Perceive, d);
+                    }
+                    let Some(super::Measurement {
+                        id,
+                        faults,
+                        map: perceived,
+                        pose,
+                    }) = out.measurement
+                    else {
+                        continue;
+                    };
+                    let delivered = if !out.network && faults.blackout {
+                        None
+                    } else if !out.network && faults.frozen && last_map.is_some() {
+                        last_map.clone()
+                    } else {
+                        perceived.map(|mut m| {
+                            self.faults.corrupt_map(
+                                &faults.corrupt,
+                                &mut m,
+                                tracks::LocalMapSpec::SMALL.cols,
+                            );
+                            m
+                        })
+                    };
+                    if let Some(m) = delivered {
+                        last_map = Some(m.clone());
+                        if direct {
+                            // Direct mode: plan on this map, in the car's frame at the frame's time.
+                            direct_map =
+                                Some(super::egocentric_map(&m, &tracks::LocalMapSpec::SMALL));
+                            direct_origin = Some(pose);
+                        }
+                        map_stamp = Some(out.t);
+                        tap.map_mean = Some(m.iter().sum::<f32>() as f64 / m.len().max(1) as f64);
+                        map = Some((id, m));
+                    }
                 }
-                if f.output.trace && trace_rate.fire(t) {
-                    let mut row = trace_row(
-                        t,
-                        &truth,
-                        &applied,
-                        estimate.as_ref(),
-                        self.scorer.laps(),
-                        &stats,
+                // estimate
+                let errors = &mut self.errors;
+                let track = &self.scenario.track;
+                let estimate_due = estimate_rate.fire(now);
+                let produced = timer.time(Stage::Estimate, || match &mut self.estimator {
+                    Estimation::Truth(gt) => estimate_due.then(|| gt.estimate(&truth)),
+                    Estimation::Filter(fe) => {
+                        if let Some(imu) = &imu {
+                            fe.on_imu(imu);
+                        }
+                        // The particles' poses at the frame's time, for its map when it arrives.
+                        if let Some(id) = marked {
+                            fe.filter.mark_frame(id);
+                        }
+                        // Counted by the filter itself: what it applied, not what it was given.
+                        let before = fe.filter.update_counts();
+                        if let Some(w) = &wheels {
+                            fe.on_wheels(w, WHEEL_HZ as f32);
+                        }
+                        if let Some((id, m)) = &map {
+                            // The one part of the filter's work worth a hand-over to the pool
+                            // (milliseconds, 20 times a second); the rest runs here.
+                            pool.install(|| fe.on_map(m, *id));
+                        }
+                        let after = fe.filter.update_counts();
+                        tap.filter_wheel_updates += (after.wheels - before.wheels) as u32;
+                        tap.filter_image_updates += (after.images - before.images) as u32;
+                        if resample_rate.fire(now) {
+                            fe.filter.resample();
+                        }
+                        estimate_due.then(|| fe.estimate(&truth))
+                    }
+                });
+                // Scoring the estimate is the harness's work, outside the estimator's timer.
+                if let Some(e) = produced {
+                    let p = truth.state.pose;
+                    // The verdict's terms are the track's: its width here, and whether the estimate
+                    // is on its surface while the car is.
+                    let c = track.centreline();
+                    let width = |s: f64| c.width_at(s);
+                    let on = c.project([e.pose.x, e.pose.y]);
+                    errors.record(
+                        now.as_secs_f64(),
+                        truth.s,
+                        [e.pose.x, e.pose.y, e.pose.yaw],
+                        [p.x, p.y, p.yaw],
+                        TrackContext {
+                            width_m: width(truth.s),
+                            estimate_on_track: on.lateral.abs() <= 0.5 * width(on.s),
+                            truth_on_track: truth.lateral.abs() <= 0.5 * width(truth.s),
+                        },
                     );
-                    let age = |s: SimTime| (t.0.saturating_sub(s.0)) as f64 * 1e-6;
-                    row.faults = self.faults.timeline.active_names();
-                    row.imu_accel_x = tap.imu.map_or(f64::NAN, |v| v.0);
-                    row.imu_gyro_z = tap.imu.map_or(f64::NAN, |v| v.1);
-                    row.wheel_front = tap.wheel.unwrap_or(f64::NAN);
-                    row.map_mean = tap.map_mean.unwrap_or(f64::NAN);
-                    row.filter_wheel_updates = tap.filter_wheel_updates;
-                    row.filter_image_updates = tap.filter_image_updates;
-                    row.friction = self.sim.friction_under_car();
-                    row.estimate_age_ms = estimate.map_or(f64::NAN, |e| age(e.stamp));
-                    row.command_age_ms = age(command_stamp);
-                    row.map_age_ms = map_stamp.map_or(f64::NAN, age);
-                    tap = SensorTap::default();
-                    trace.push(row);
+                    estimates.push(now, e);
                 }
-                any
-            });
-            if progress_rate.fire(t) {
-                progress(t.as_secs_f64(), self.scorer.laps());
-            }
-            if crashed && f.crash_policy == CrashPolicy::End {
-                break Outcome::Crashed;
-            }
-            if laps.is_some_and(|l| self.scorer.laps() >= l) {
-                break Outcome::Completed;
-            }
-            if t >= limit {
-                break if laps.is_some() {
-                    Outcome::TimedOut
-                } else {
-                    Outcome::Completed
-                };
-            }
-        };
+                if let Some(e) = estimates.pop_latest(now) {
+                    estimate = Some(e);
+                }
+                // plan: from the newest state, carried forward with the IMU to when the command
+                // takes effect (the paper's lesson A); the command is due after MPPI's latency.
+                if plan_rate.fire(now) {
+                    // Direct mode plans from the true velocities and the true motion since the
+                    // frame (as the paper did); otherwise from the estimate on the schematic map.
+                    let from = if direct {
+                        direct_origin.map(|o| VehicleState {
+                            pose: super::relative_pose(o, truth.state.pose),
+                            ..truth.state
+                        })
+                    } else {
+                        estimate
+                    };
+                    if let Some(e) = from {
+                        let effect = after(now, latency.controller_ms + added[2]);
+                        imu_forward.forget_before(e.stamp);
+                        let state = if f.controller.predict_to_effect {
+                            imu_forward.predict(&e, effect)
+                        } else {
+                            e
+                        };
+                        planner.submit(
+                            effect,
+                            PlanJob {
+                                stamp: now,
+                                state: ModelState::from(&state),
+                                direct_map: direct_map.take(),
+                            },
+                        );
+                    }
+                }
+                // actuate: the newest command due.
+                for out in planner.take_due(now) {
+                    timer.add(Stage::Plan, out.wall);
+                    applied = out.control;
+                    stats = out.stats;
+                    command_stamp = out.stamp;
+                }
+                if dither_std > 0.0 {
+                    // A slowly wandering steering offset (Ornstein-Uhlenbeck, 1 s time constant):
+                    // off-centre driving for data collection.
+                    let dt = self.sim.dt();
+                    dither +=
+                        -dither * dt + dither_std * (2.0 * dt).sqrt() * dither_rng.next_normal();
+                    applied.steering = (applied.steering + dither).clamp(-1.0, 1.0);
+                }
+                // physics
+                let crashes = timer.time(Stage::Physics, || self.sim.step(applied));
+                // score
+                let t = self.sim.time();
+                truth = self.sim.true_state();
+                if has_camera {
+                    if poses.len() >= blur_span {
+                        poses.pop_front();
+                    }
+                    poses.push_back(self.sim.chassis_pose());
+                }
+                let crashed = timer.time(Stage::Score, || {
+                    self.scorer.update(t.as_secs_f64(), &truth);
+                    let any = !crashes.is_empty();
+                    for c in crashes {
+                        self.scorer.crash(c);
+                    }
+                    if f.output.trace && trace_rate.fire(t) {
+                        let mut row = trace_row(
+                            t,
+                            &truth,
+                            &applied,
+                            estimate.as_ref(),
+                            self.scorer.laps(),
+                            &stats,
+                        );
+                        let age = |s: SimTime| (t.0.saturating_sub(s.0)) as f64 * 1e-6;
+                        row.faults = self.faults.timeline.active_names();
+                        row.imu_accel_x = tap.imu.map_or(f64::NAN, |v| v.0);
+                        row.imu_gyro_z = tap.imu.map_or(f64::NAN, |v| v.1);
+                        row.wheel_front = tap.wheel.unwrap_or(f64::NAN);
+                        row.map_mean = tap.map_mean.unwrap_or(f64::NAN);
+                        row.filter_wheel_updates = tap.filter_wheel_updates;
+                        row.filter_image_updates = tap.filter_image_updates;
+                        row.friction = self.sim.friction_under_car();
+                        row.estimate_age_ms = estimate.map_or(f64::NAN, |e| age(e.stamp));
+                        row.command_age_ms = age(command_stamp);
+                        row.map_age_ms = map_stamp.map_or(f64::NAN, age);
+                        tap = SensorTap::default();
+                        trace.push(row);
+                    }
+                    any
+                });
+                if progress_rate.fire(t) {
+                    progress(t.as_secs_f64(), self.scorer.laps());
+                }
+                if crashed && f.crash_policy == CrashPolicy::End {
+                    break Outcome::Crashed;
+                }
+                if laps.is_some_and(|l| self.scorer.laps() >= l) {
+                    break Outcome::Completed;
+                }
+                if t >= limit {
+                    break if laps.is_some() {
+                        Outcome::TimedOut
+                    } else {
+                        Outcome::Completed
+                    };
+                }
+            })
+        })()?;
+        // The work in flight when the run ended is done and dropped.
+        drop(planner.finish());
+        let frames = vision.finish().frames;
         Ok(RunResult {
             outcome,
             scores: self.scorer.scores(),
@@ -680,13 +763,34 @@ impl ClosedLoop {
             errors: self.errors,
             estimation: f.estimation.mode,
             frames,
-            camera_adapter: self
-                .camera
-                .as_ref()
-                .map(|c| c.renderer().adapter().to_string()),
+            camera_adapter,
             fault_events: self.faults.timeline.events().to_vec(),
+            threads,
+            pipelined,
         })
     }
+}
+
+/// The chassis poses a frame taken now is exposed over: `samples` poses spread evenly over
+/// `exposure_s`, oldest first, from the poses of the last physics steps of `dt` seconds.
+fn exposure(
+    poses: &VecDeque<ChassisPose>,
+    samples: usize,
+    exposure_s: f64,
+    dt: f64,
+) -> Vec<ChassisPose> {
+    let n = samples.max(1);
+    let span = ((exposure_s / dt).round() as usize).min(poses.len() - 1);
+    (0..n)
+        .map(|k| {
+            let back = if n == 1 {
+                0
+            } else {
+                span * (n - 1 - k) / (n - 1)
+            };
+            poses[poses.len() - 1 - back]
+        })
+        .collect()
 }
 
 fn trace_row(

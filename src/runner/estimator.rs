@@ -40,12 +40,11 @@ impl GroundTruthEstimator {
     }
 }
 
-/// The particle-filter estimator: the filter plus its perception source and its rates.
+/// The particle-filter estimator: the filter fed with the sensors' samples (its maps come from
+/// the vision stage).
 pub struct FilterEstimator {
     /// The filter.
     pub filter: stack::pf::ParticleFilter,
-    /// Where its local maps come from.
-    pub perception: crate::perception::PerceptionSource,
     /// Time of the previous IMU sample.
     pub last_imu: Option<msgs::SimTime>,
 }
@@ -63,15 +62,16 @@ impl FilterEstimator {
         }
     }
 
-    /// A wheel-speed update, once per sample as it arrives (a dropped sample never reaches the
-    /// filter).
-    pub fn on_wheels(&mut self, wheels: &msgs::WheelSpeeds) {
-        self.filter.update_wheels(wheels);
+    /// A wheel-speed update, once per sample as it arrives from a sensor at `rate_hz` (a
+    /// dropped sample never reaches the filter).
+    pub fn on_wheels(&mut self, wheels: &msgs::WheelSpeeds, rate_hz: f32) {
+        self.filter.update_wheels_at(wheels, rate_hz);
     }
 
-    /// An image update: the perceived local map, when one arrives.
-    pub fn on_map(&mut self, map: &[f32]) {
-        self.filter.update_image(map);
+    /// An image update: the local map of measurement `id`, scored at the particles' poses of
+    /// its frame's time.
+    pub fn on_map(&mut self, map: &[f32], id: u64) {
+        self.filter.update_image_at(map, id);
     }
 
     /// The estimate as the controller's state (steering from the servo's feedback, roll unknown).

@@ -153,9 +153,19 @@ impl FaultState {
         self.camera.contains(&CameraFault::Frozen)
     }
 
-    /// Applies the active corruptions to a local cost map of `cols` columns.
-    pub fn corrupt_map(&mut self, map: &mut [f32], cols: usize) {
-        for &(mode, amount) in &self.corrupt {
+    /// What the camera faults active now do to a map perception hands over.
+    pub fn map_faults(&self) -> super::vision_task::MapFaults {
+        super::vision_task::MapFaults {
+            blackout: self.blackout(),
+            frozen: self.frozen(),
+            corrupt: self.corrupt.clone(),
+        }
+    }
+
+    /// Applies `corrupt` (the corruptions active when the map's frame was taken) to a local
+    /// cost map of `cols` columns; the noise is drawn as the map arrives, in arrival order.
+    pub fn corrupt_map(&mut self, corrupt: &[(CorruptMode, f64)], map: &mut [f32], cols: usize) {
+        for &(mode, amount) in corrupt {
             match mode {
                 CorruptMode::Noise => {
                     for v in map.iter_mut() {

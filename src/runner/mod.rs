@@ -1,6 +1,8 @@
 //! The closed loop: one deterministic scheduler on integer physics ticks that runs
 //! `sense -> estimate -> plan -> actuate -> physics`, with modelled latencies in simulated time
-//! and the wall-clock cost of every stage measured apart from the simulation.
+//! and the wall-clock cost of every stage measured apart from the simulation. The stages whose
+//! output is due later than their input (MPPI; the camera and perception) are tasks that may run
+//! on their own threads meanwhile ([`PipelinedStage`]): what they compute never depends on it.
 
 mod clock;
 mod closed_loop;
@@ -8,7 +10,11 @@ mod delay;
 mod egocentric;
 mod estimator;
 mod fault_state;
+mod pipeline;
+mod planner_task;
 mod stage_timer;
+mod threads;
+mod vision_task;
 
 pub use clock::Rate;
 pub use closed_loop::{ClosedLoop, Outcome, RunResult, TraceRow};
@@ -16,4 +22,8 @@ pub use delay::DelayLine;
 pub use egocentric::{egocentric_map, relative_pose};
 pub use estimator::{FilterEstimator, GroundTruthEstimator};
 pub use fault_state::FaultState;
+pub use pipeline::{PipelinedStage, Task};
+pub use planner_task::{Controller, PlanJob, PlanOutput, PlannerTask};
 pub use stage_timer::{Stage, StageTimer};
+pub use threads::{run_threads, set_run_threads, threads_per_run};
+pub use vision_task::{MapFaults, Measurement, PerceiveJob, VisionJob, VisionOutput, VisionTask};

@@ -67,6 +67,71 @@ pub struct ScenarioFile {
     /// What the run writes.
     #[serde(default)]
     pub output: OutputFile,
+    /// Each stage's latency in simulated time.
+    #[serde(default)]
+    pub latency: LatencyFile,
+    /// How the loop runs its stages (never what it computes).
+    #[serde(default)]
+    pub execution: ExecutionFile,
+}
+
+/// Each stage's latency, in simulated milliseconds: the time from the instant a stage's input
+/// is valid to the instant its output is used. The defaults are what the paper's car had, or one
+/// period of the stage where the paper gives only its rate.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LatencyFile {
+    /// Camera exposure, readout and transfer: a frame reaches the computer this long after the
+    /// instant it shows. Default 17 ms: one frame period of the paper's Flea3 at its 60 Hz.
+    pub camera_ms: f64,
+    /// The network's inference on a frame. Default 17 ms: the paper ran its networks at the
+    /// camera's full 60 Hz, so inference took at most one 60 Hz period.
+    pub perception_ms: f64,
+    /// The filter's update and estimate: an estimate of time t reaches the controller at
+    /// t + this. Default 5 ms: one period of the filter's 200 Hz propagation.
+    pub estimation_ms: f64,
+    /// MPPI's optimisation: a command computed from the state at t takes effect at t + this.
+    /// Default 20 ms: one period of the 50 Hz controller (the command of one control step is
+    /// applied at the next).
+    pub controller_ms: f64,
+}
+
+impl Default for LatencyFile {
+    fn default() -> Self {
+        LatencyFile {
+            camera_ms: 17.0,
+            perception_ms: 17.0,
+            estimation_ms: 5.0,
+            controller_ms: 20.0,
+        }
+    }
+}
+
+impl LatencyFile {
+    /// No latency anywhere: every stage's output is used in the tick its input was valid.
+    pub fn zero() -> Self {
+        LatencyFile {
+            camera_ms: 0.0,
+            perception_ms: 0.0,
+            estimation_ms: 0.0,
+            controller_ms: 0.0,
+        }
+    }
+}
+
+/// How the loop runs its stages. Results never depend on it: same bytes either way.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExecutionFile {
+    /// Run MPPI and the camera and perception on their own threads while the simulation
+    /// advances to the time their output is due (`false`: every stage in turn on one thread).
+    pub pipelined: bool,
+}
+
+impl Default for ExecutionFile {
+    fn default() -> Self {
+        ExecutionFile { pipelined: true }
+    }
 }
 
 /// The camera section of a scenario.
@@ -169,8 +234,10 @@ impl Default for StartFile {
 pub struct ControllerFile {
     /// Control rate, Hz.
     pub rate_hz: f64,
-    /// Modelled compute latency: a command takes effect this long after the state it used, ms.
-    pub latency_ms: f64,
+    /// Whether the state handed to MPPI is carried forward with the IMU to the time its command
+    /// takes effect (the estimate's age plus `latency.controller_ms`), as the paper's stack did;
+    /// `false` plans from the state as it arrived.
+    pub predict_to_effect: bool,
     /// The sampler and optimiser.
     pub mppi: MppiConfig,
     /// Weights of the running cost.
@@ -201,7 +268,7 @@ impl Default for ControllerFile {
     fn default() -> Self {
         ControllerFile {
             rate_hz: 50.0,
-            latency_ms: 0.0,
+            predict_to_effect: true,
             mppi: MppiConfig::default(),
             costs: CostWeights::default(),
             model: None,
@@ -272,8 +339,6 @@ pub struct EstimationFile {
     pub mode: EstimationMode,
     /// Rate of the estimate, Hz.
     pub rate_hz: f64,
-    /// Modelled latency of the estimate, ms.
-    pub latency_ms: f64,
     /// Ground truth: white noise on position, m.
     pub position_noise_m: f64,
     /// Ground truth: white noise on heading, rad.
@@ -314,7 +379,6 @@ impl Default for EstimationFile {
             // The default controller rate (50 Hz, 1 / mppi.dt): the estimate is computed when
             // the controller reads it; a scenario with another plan step sets both.
             rate_hz: 50.0,
-            latency_ms: 0.0,
             position_noise_m: 0.0,
             heading_noise_rad: 0.0,
             velocity_noise_mps: 0.0,

@@ -122,7 +122,11 @@ impl Scenario {
             }
         };
         positive("controller.rate_hz", file.controller.rate_hz)?;
-        not_negative("controller.latency_ms", file.controller.latency_ms)?;
+        let l = &file.latency;
+        not_negative("latency.camera_ms", l.camera_ms)?;
+        not_negative("latency.perception_ms", l.perception_ms)?;
+        not_negative("latency.estimation_ms", l.estimation_ms)?;
+        not_negative("latency.controller_ms", l.controller_ms)?;
         not_negative(
             "controller.steering_dither",
             file.controller.steering_dither,
@@ -146,7 +150,6 @@ impl Scenario {
             ));
         }
         positive("estimation.rate_hz", file.estimation.rate_hz)?;
-        not_negative("estimation.latency_ms", file.estimation.latency_ms)?;
         not_negative(
             "estimation.position_noise_m",
             file.estimation.position_noise_m,
@@ -186,6 +189,10 @@ impl Scenario {
         positive(
             "estimation.particle_filter.wheel_sigma",
             pf.wheel_sigma as f64,
+        )?;
+        positive(
+            "estimation.particle_filter.wheel_sigma_rate_hz",
+            pf.wheel_sigma_rate_hz as f64,
         )?;
         positive("estimation.particle_filter.lambda", pf.lambda as f64)?;
         let pf_window = pf

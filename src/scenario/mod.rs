@@ -7,7 +7,7 @@ mod load;
 pub mod located;
 
 pub use file::{
-    CameraFile, ControllerFile, CrashPolicy, EstimationFile, EstimationMode, ObjectiveFile,
-    OutputFile, PerceptionMode, PlanningMap, ScenarioFile, StartFile,
+    CameraFile, ControllerFile, CrashPolicy, EstimationFile, EstimationMode, ExecutionFile,
+    LatencyFile, ObjectiveFile, OutputFile, PerceptionMode, PlanningMap, ScenarioFile, StartFile,
 };
 pub use load::Scenario;

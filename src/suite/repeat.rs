@@ -5,7 +5,6 @@ use crate::report::{run_figures, Summary};
 use crate::runner::{ClosedLoop, RunResult};
 use crate::scenario::Scenario;
 use crate::RallyError;
-use rayon::prelude::*;
 use serde::Serialize;
 
 /// One run of a repeated scenario.
@@ -74,27 +73,33 @@ pub fn seeds_of(scenario: &Scenario) -> Vec<u64> {
     (0..n).map(|k| scenario.file.seed + k).collect()
 }
 
-/// Runs `scenario` once per seed, in parallel in the current thread pool.
+/// Runs `scenario` once per seed, `jobs` at a time.
 pub fn run_seeds(
     scenario: &Scenario,
+    jobs: usize,
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<SeedRun>, RallyError> {
-    seeds_of(scenario)
-        .into_par_iter()
-        .with_max_len(1)
-        .map(|seed| {
-            let mut s = scenario.clone();
-            s.file.seed = seed;
-            let result = ClosedLoop::new(&s)?.run(|_, _| {})?;
-            let summary = Summary::new(&s, &result);
-            done();
-            Ok(SeedRun {
-                scenario: s,
-                result,
-                summary,
-            })
-        })
-        .collect()
+    let seeds = seeds_of(scenario);
+    crate::jobs::run_parallel(seeds.len(), jobs, |i| {
+        let run = run_seed(scenario, seeds[i], jobs)?;
+        done();
+        Ok(run)
+    })
+}
+
+/// One run of `scenario` with `seed`, while `jobs` runs share the machine.
+pub fn run_seed(scenario: &Scenario, seed: u64, jobs: usize) -> Result<SeedRun, RallyError> {
+    let mut s = scenario.clone();
+    s.file.seed = seed;
+    let result = ClosedLoop::new(&s)?
+        .sharing_the_machine(jobs)
+        .run(|_, _| {})?;
+    let summary = Summary::new(&s, &result);
+    Ok(SeedRun {
+        scenario: s,
+        result,
+        summary,
+    })
 }
 
 impl ScenarioReport {

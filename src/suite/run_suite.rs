@@ -1,11 +1,10 @@
 //! `rally suite`: every scenario of a directory, in parallel, with a table, a markdown report
 //! and JUnit XML.
 
-use super::repeat::{run_seeds, ScenarioReport};
+use super::repeat::{run_seed, seeds_of, ScenarioReport, SeedRun};
 use crate::report::write_run;
 use crate::scenario::Scenario;
 use crate::RallyError;
-use rayon::prelude::*;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -54,27 +53,37 @@ pub fn run_suite(
             .map(|s| s.file.seeds.unwrap_or(1) as usize)
             .sum(),
     );
-    let pool = crate::jobs::pool(jobs, out)?;
-    let reports: Vec<ScenarioReport> = pool.install(|| {
-        scenarios
-            .par_iter()
-            .with_max_len(1)
-            .map(|s| {
-                let t0 = Instant::now();
-                let runs = run_seeds(s, done)?;
-                let dir = out.join(&s.name);
-                for r in &runs {
-                    let d = if runs.len() > 1 {
-                        dir.join(format!("seed-{}", r.scenario.file.seed))
-                    } else {
-                        dir.clone()
-                    };
-                    write_run(&d, &r.scenario, &r.result, &r.summary)?;
-                }
-                Ok(ScenarioReport::of(s, &runs, t0.elapsed().as_secs_f64()))
-            })
-            .collect::<Result<Vec<_>, RallyError>>()
+    // Every run of every scenario in one queue, `jobs` at a time, then grouped back.
+    let runs: Vec<(usize, u64)> = scenarios
+        .iter()
+        .enumerate()
+        .flat_map(|(k, s)| seeds_of(s).into_iter().map(move |seed| (k, seed)))
+        .collect();
+    let done_runs = crate::jobs::run_parallel(runs.len(), jobs, |i| {
+        let (k, seed) = runs[i];
+        let run = run_seed(&scenarios[k], seed, jobs)?;
+        done();
+        Ok(run)
     })?;
+    let mut grouped: Vec<Vec<SeedRun>> = scenarios.iter().map(|_| Vec::new()).collect();
+    for ((k, _), run) in runs.iter().zip(done_runs) {
+        grouped[*k].push(run);
+    }
+    let mut reports = Vec::with_capacity(scenarios.len());
+    for (s, runs) in scenarios.iter().zip(&grouped) {
+        let dir = out.join(&s.name);
+        for r in runs {
+            let d = if runs.len() > 1 {
+                dir.join(format!("seed-{}", r.scenario.file.seed))
+            } else {
+                dir.clone()
+            };
+            write_run(&d, &r.scenario, &r.result, &r.summary)?;
+        }
+        // The scenario's wall time: its runs' wall times added (they ran among the others).
+        let wall: f64 = runs.iter().map(|r| r.result.wall_s).sum();
+        reports.push(ScenarioReport::of(s, runs, wall));
+    }
     Ok(SuiteReport {
         suite: dir.display().to_string(),
         passed: reports.iter().all(|r| r.passed),

@@ -6,7 +6,6 @@ use super::record::{scenario_hash, sweep_hash, RunMetrics, RunRecord};
 use crate::report::{write_atomic, Summary};
 use crate::runner::ClosedLoop;
 use crate::RallyError;
-use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -68,15 +67,13 @@ pub fn run_sweep(
         skipped: mine.len() - todo.len(),
         ran: todo.len(),
     };
-    let pool = crate::jobs::pool(jobs, dir)?;
-    pool.install(|| {
-        todo.par_iter().with_max_len(1).try_for_each(|point| {
-            let mut record = run_one(sweep, point)?;
-            record.sweep_hash = fingerprint.clone();
-            write_record(dir, &record)?;
-            done(&record);
-            Ok::<(), RallyError>(())
-        })
+    crate::jobs::run_parallel(todo.len(), jobs, |i| {
+        let point = todo[i];
+        let mut record = run_one(sweep, point, jobs)?;
+        record.sweep_hash = fingerprint.clone();
+        write_record(dir, &record)?;
+        done(&record);
+        Ok(())
     })?;
     Ok(progress)
 }
@@ -91,9 +88,12 @@ fn write_record(dir: &Path, record: &RunRecord) -> Result<(), RallyError> {
     write_atomic(&path, &json)
 }
 
-fn run_one(sweep: &Sweep, point: &GridPoint) -> Result<RunRecord, RallyError> {
+fn run_one(sweep: &Sweep, point: &GridPoint, jobs: usize) -> Result<RunRecord, RallyError> {
     let scenario = sweep.scenario(point)?;
-    let result = ClosedLoop::new(&scenario)?.run(|_, _| {})?;
+    // Runs share the machine `jobs` at a time.
+    let result = ClosedLoop::new(&scenario)?
+        .sharing_the_machine(jobs)
+        .run(|_, _| {})?;
     let summary = Summary::new(&scenario, &result);
     let json = serde_json::to_value(&summary).map_err(|e| RallyError::Output {
         path: scenario.path.clone(),

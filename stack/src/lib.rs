@@ -11,6 +11,7 @@ pub mod cornering_limit;
 pub mod cost;
 pub mod dynamics;
 mod fastmath;
+mod forward;
 pub mod identify;
 mod lanes;
 mod model_state;
@@ -23,6 +24,7 @@ pub mod simd;
 
 pub use cost::{Cost, CostWeights, PaperCost, SpeedObjective};
 pub use dynamics::{Dynamics, SingleTrack, SingleTrackParams};
+pub use forward::ImuForward;
 pub use lanes::{LaneControl, LaneState, LANES};
 pub use model_state::{ModelControl, ModelState};
 pub use mppi::{Mppi, MppiConfig, MppiError, MppiStats};

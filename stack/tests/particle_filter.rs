@@ -143,6 +143,43 @@ fn image_likelihood_is_the_papers_exponential() {
 }
 
 #[test]
+fn a_late_map_is_scored_at_the_poses_of_its_frame() {
+    let track = gtarf();
+    let spec = LocalMapSpec::SMALL;
+    let (mut pf, map) = filter(&track, still(), [0.0, 0.0, 0.0, 0.0]);
+    let c = track.centreline();
+    let at = |s: f64| {
+        let p = c.point_at(s);
+        [p[0] as f32, p[1] as f32, c.heading_at(s) as f32, 5.0, 0.0]
+    };
+    let (then, now) = (at(60.0), at(61.5));
+    let seen = map.local_slice(&spec, [then[0] as f64, then[1] as f64, then[2] as f64]);
+    // Now: the map of the frame's pose scored where the car was.
+    pf.set_particles(&[then]);
+    pf.update_image(&seen);
+    let on_time = pf.log_weights()[0];
+    // Late: marked at the frame's pose, scored after the particle moved 1.5 m on.
+    pf.set_particles(&[then]);
+    pf.mark_frame(7);
+    let (mut moved, _) = filter(&track, still(), [0.0, 0.0, 0.0, 0.0]);
+    moved.set_particles(&[now]);
+    moved.update_image(&seen);
+    let stale = moved.log_weights()[0];
+    pf.propagate(&imu([0.0, 0.0], 0.0), 0.3);
+    assert!(
+        (pf.particle(0)[0] - then[0]).abs() > 1.0,
+        "the particle moved"
+    );
+    pf.update_image_at(&seen, 7);
+    assert_eq!(pf.log_weights()[0], on_time, "scored at the frame's pose");
+    assert!(
+        stale < on_time - 1.0,
+        "at the current pose it scores worse: {stale} vs {on_time}"
+    );
+    assert_eq!(pf.pending_marks(), 0, "the mark is used up");
+}
+
+#[test]
 fn resampling_copies_the_heavy_particles() {
     let track = gtarf();
     let (mut pf, _) = filter(&track, still(), [0.0, 0.0, 0.0, 0.0]);

@@ -21,6 +21,16 @@ pub fn run(s: &Scenario) -> rally::runner::RunResult {
         .unwrap()
 }
 
+/// Runs `s` to its end with its parallel work on `threads` threads.
+#[allow(dead_code)]
+pub fn run_with_threads(s: &Scenario, threads: usize) -> rally::runner::RunResult {
+    rally::runner::ClosedLoop::new(s)
+        .unwrap()
+        .with_threads(threads)
+        .run(|_, _| {})
+        .unwrap()
+}
+
 /// Runs `s` and asserts that it completed, naming the crashes when it did not.
 #[allow(dead_code)]
 pub fn run_completed(s: &Scenario) -> rally::runner::RunResult {

@@ -165,9 +165,7 @@ pub fn bake_ground(
     region: &BakeRegion,
 ) -> Result<wgpu::TextureView, String> {
     use wgpu::util::DeviceExt;
-    let BakeInputs {
-        device, queue, ..
-    } = *inputs;
+    let BakeInputs { device, queue, .. } = *inputs;
     let format = wgpu::TextureFormat::Rgba8UnormSrgb;
     let [w, h] = region.texels;
     let levels = region.mip_levels();
@@ -370,7 +368,10 @@ mod tests {
         let big = BakeRegion::covering([0.0, 0.0, 1000.0, 10.0], 4096);
         assert_eq!(big.texels[0], 4096);
         assert!(big.size_m[0] >= 1000.0);
-        assert_eq!(BakeRegion::covering([0.0, 0.0, 1.0, 1.0], 4096).mip_levels(), 5);
+        assert_eq!(
+            BakeRegion::covering([0.0, 0.0, 1.0, 1.0], 4096).mip_levels(),
+            5
+        );
     }
 
     #[test]

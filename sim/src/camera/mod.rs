@@ -154,7 +154,7 @@ impl Camera {
             effects::add_glare(&mut rgb, w, h, centre, glare);
         }
         let rng = &mut self.rng;
-        effects::add_noise(&mut rgb, noise, || rng.next_normal());
+        effects::add_noise(&mut rgb, noise, || rng.next_u64());
         let frame = CameraFrame {
             stamp,
             width: w,

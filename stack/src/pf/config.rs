@@ -114,8 +114,16 @@ pub struct ParticleFilterConfig {
     pub sigma_psi: f32,
     /// Velocity diffusion, m/s per sqrt(s).
     pub sigma_v: f32,
-    /// Standard deviation of the front wheels' mean speed, m/s.
+    /// Standard deviation of the front wheels' mean speed, m/s, for updates at
+    /// `wheel_sigma_rate_hz`.
     pub wheel_sigma: f32,
+    /// The rate of wheel updates `wheel_sigma` is meant for, Hz: the paper processed its
+    /// measurements at 20 Hz. Samples applied at another rate (each wheel-speed sample as it
+    /// arrives, 70 Hz) are tempered by this rate over theirs, so the wheel term carries the same
+    /// information per second whatever the sensor's rate: treated as independent at 3.5 times
+    /// the rate, its errors (wheel slip under power and braking) would pin the particles'
+    /// speeds 3.5 times harder.
+    pub wheel_sigma_rate_hz: f32,
     /// Sharpness lambda of the image likelihood lambda exp(-(lambda/N) sum |M - I|).
     pub lambda: f32,
     /// Start.
@@ -131,6 +139,7 @@ impl Default for ParticleFilterConfig {
             sigma_psi: 0.275,
             sigma_v: 0.75,
             wheel_sigma: 2.5,
+            wheel_sigma_rate_hz: 20.0,
             lambda: 30.0,
             init: InitSpec::default(),
             window: ImageWindow::default(),

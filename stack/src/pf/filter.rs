@@ -51,6 +51,17 @@ pub struct ParticleFilter {
     /// controller's rate and the resampling read them).
     normalised: std::cell::OnceCell<(Vec<f64>, f64)>,
     updates: UpdateCounts,
+    /// The particles' poses at the times of frames whose maps have not arrived yet, so that a
+    /// late map is scored where each particle was when the frame was taken.
+    marks: Vec<FrameMark>,
+}
+
+/// Every particle's pose at one frame's time, kept until that frame's map arrives.
+struct FrameMark {
+    id: u64,
+    px: Vec<f32>,
+    py: Vec<f32>,
+    psi: Vec<f32>,
 }
 
 /// How many measurement updates a filter has applied since it was made.
@@ -87,6 +98,7 @@ impl ParticleFilter {
             scratch: vec![0.0; n],
             normalised: std::cell::OnceCell::new(),
             updates: UpdateCounts::default(),
+            marks: Vec::new(),
             config,
         };
         f.initialise(track, start);
@@ -124,6 +136,7 @@ impl ParticleFilter {
     pub fn initialise(&mut self, track: &Track, start: [f64; 4]) {
         let ev = self.next_event();
         self.normalised.take();
+        self.marks.clear();
         let c = track.centreline();
         for i in 0..self.px.len() {
             let mut g = self.stream(ev, i);
@@ -167,13 +180,15 @@ impl ParticleFilter {
         let (s_psi, s_v) = (self.config.sigma_psi * sq, self.config.sigma_v * sq);
         let key =
             SplitMix64::mix(self.seed ^ SplitMix64::mix(ev.wrapping_mul(0x9e37_79b9_7f4a_7c15)));
+        // On the calling thread: at 200 Hz the work (tens of microseconds) is smaller than
+        // handing it to a pool and back. Chunk by chunk as the vector kernel takes it.
         let chunks = self
             .px
-            .par_chunks_mut(CHUNK)
-            .zip(self.py.par_chunks_mut(CHUNK))
-            .zip(self.psi.par_chunks_mut(CHUNK))
-            .zip(self.vx.par_chunks_mut(CHUNK))
-            .zip(self.vy.par_chunks_mut(CHUNK));
+            .chunks_mut(CHUNK)
+            .zip(self.py.chunks_mut(CHUNK))
+            .zip(self.psi.chunks_mut(CHUNK))
+            .zip(self.vx.chunks_mut(CHUNK))
+            .zip(self.vy.chunks_mut(CHUNK));
         chunks
             .enumerate()
             .for_each(|(k, ((((px, py), psi), vx), vy))| {
@@ -191,15 +206,29 @@ impl ParticleFilter {
             });
     }
 
-    /// Weights the particles by the front wheels' mean speed (Gaussian in |v_x| - W).
+    /// Weights the particles by the front wheels' mean speed (Gaussian in |v_x| - W), for one
+    /// update at the rate `wheel_sigma` is meant for.
     pub fn update_wheels(&mut self, wheels: &WheelSpeeds) {
+        let rate = self.config.wheel_sigma_rate_hz;
+        self.update_wheels_at(wheels, rate);
+    }
+
+    /// The wheel update of a sample from a sensor that delivers `rate_hz` samples a second:
+    /// the log-likelihood is tempered by `wheel_sigma_rate_hz / rate_hz` (see the setting).
+    pub fn update_wheels_at(&mut self, wheels: &WheelSpeeds, rate_hz: f32) {
         self.normalised.take();
         self.updates.wheels += 1;
         let w = wheels.front_mean() as f32;
-        let inv = 1.0 / (self.config.wheel_sigma * self.config.wheel_sigma);
+        let temper = if rate_hz > 0.0 {
+            self.config.wheel_sigma_rate_hz / rate_hz
+        } else {
+            1.0
+        };
+        let inv = temper / (self.config.wheel_sigma * self.config.wheel_sigma);
+        // On the calling thread, as the propagation (a multiply-add a particle).
         self.log_w
-            .par_iter_mut()
-            .zip(self.vx.par_iter())
+            .iter_mut()
+            .zip(self.vx.iter())
             .for_each(|(lw, vx)| {
                 let e = vx.abs() - w;
                 *lw += -0.5 * e * e * inv;
@@ -209,6 +238,42 @@ impl ParticleFilter {
     /// Weights the particles by the local cost map `observed` (row-major, the patch's layout):
     /// log p = ln(lambda) - (lambda / N) sum |M_local - I| over the N pixels of the window.
     pub fn update_image(&mut self, observed: &[f32]) {
+        self.update_image_from(observed, None);
+    }
+
+    /// Keeps every particle's pose now under `id`: the map of a frame taken now that arrives
+    /// later is then scored with [`update_image_at`](Self::update_image_at) against these poses.
+    /// Marks follow their particles through resampling.
+    pub fn mark_frame(&mut self, id: u64) {
+        self.marks.retain(|m| m.id != id);
+        self.marks.push(FrameMark {
+            id,
+            px: self.px.clone(),
+            py: self.py.clone(),
+            psi: self.psi.clone(),
+        });
+    }
+
+    /// Frames marked whose maps have not arrived.
+    pub fn pending_marks(&self) -> usize {
+        self.marks.len()
+    }
+
+    /// The image update for the frame marked `id`: the map is compared at each particle's pose
+    /// of the frame's time and weights the particle as it is now. Without that mark (the
+    /// particles were replaced since), the current poses are used. The mark is used up, and
+    /// marks older than it are dropped (their maps will not come: a map is never reordered).
+    pub fn update_image_at(&mut self, observed: &[f32], id: u64) {
+        let k = self.marks.iter().position(|m| m.id == id);
+        let mark = k.map(|k| {
+            let m = self.marks.remove(k);
+            self.marks.retain(|o| o.id > id);
+            m
+        });
+        self.update_image_from(observed, mark.as_ref());
+    }
+
+    fn update_image_from(&mut self, observed: &[f32], mark: Option<&FrameMark>) {
         self.normalised.take();
         self.updates.images += 1;
         let spec = self.patch.spec();
@@ -222,7 +287,10 @@ impl ParticleFilter {
         let lambda = self.config.lambda;
         let scale = lambda / n;
         let patch = &self.patch;
-        let (px, py, psi) = (&self.px, &self.py, &self.psi);
+        let (px, py, psi) = match mark {
+            Some(m) => (&m.px, &m.py, &m.psi),
+            None => (&self.px, &self.py, &self.psi),
+        };
         self.scratch
             .par_chunks_mut(CHUNK)
             .enumerate()
@@ -315,6 +383,15 @@ impl ParticleFilter {
                 *dst = old[j];
             }
         }
+        // A pending frame's poses belong to the particles' ancestors: they are resampled alike.
+        for m in &mut self.marks {
+            for v in [&mut m.px, &mut m.py, &mut m.psi] {
+                let old = v.clone();
+                for (dst, &j) in v.iter_mut().zip(&idx) {
+                    *dst = old[j];
+                }
+            }
+        }
         self.log_w.iter_mut().for_each(|l| *l = 0.0);
         // The weights are uniform now: nothing cached from before may survive.
         self.normalised.take();
@@ -376,6 +453,8 @@ impl ParticleFilter {
         }
         self.log_w.iter_mut().for_each(|l| *l = 0.0);
         self.normalised.take();
+        // Poses kept for the old particles mean nothing for the new ones.
+        self.marks.clear();
     }
 }
 

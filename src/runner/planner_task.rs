@@ -1,0 +1,70 @@
+//! MPPI as a stage of the loop: a state in, a command out.
+
+use super::pipeline::Task;
+use msgs::Control;
+use stack::cost::MapView;
+use stack::{GaussianSampler, ModelState, Mppi, MppiStats, PaperCost, SingleTrack};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// The controller the loop runs.
+pub type Controller = Mppi<SingleTrack, PaperCost, GaussianSampler>;
+
+/// One optimisation: the state to plan from and, in direct mode, a new egocentric map to plan on
+/// from now on.
+pub struct PlanJob {
+    /// When the state was read (the command's age counts from here).
+    pub stamp: msgs::SimTime,
+    /// The state (already carried forward to when the command takes effect, when asked).
+    pub state: ModelState,
+    /// A local map in the car's frame that replaces the cost's map before this optimisation.
+    pub direct_map: Option<tracks::GlobalCostMap>,
+}
+
+/// The command and what the optimisation saw.
+pub struct PlanOutput {
+    /// The job's stamp.
+    pub stamp: msgs::SimTime,
+    /// The command.
+    pub control: Control,
+    /// The optimiser's figures.
+    pub stats: MppiStats,
+    /// Wall time of the optimisation (measured only).
+    pub wall: Duration,
+}
+
+/// MPPI with the thread pool its rollouts run on.
+pub struct PlannerTask {
+    mppi: Controller,
+    pool: Arc<rayon::ThreadPool>,
+}
+
+impl PlannerTask {
+    /// The controller, its rollouts on `pool`.
+    pub fn new(mppi: Controller, pool: Arc<rayon::ThreadPool>) -> Self {
+        PlannerTask { mppi, pool }
+    }
+}
+
+impl Task for PlannerTask {
+    type Job = PlanJob;
+    type Output = PlanOutput;
+
+    fn run(&mut self, job: PlanJob) -> PlanOutput {
+        if let Some(map) = &job.direct_map {
+            self.mppi.cost_mut().set_map(MapView::new(map));
+        }
+        let t0 = Instant::now();
+        let mppi = &mut self.mppi;
+        let (u, stats) = self.pool.install(|| mppi.compute(&job.state));
+        PlanOutput {
+            stamp: job.stamp,
+            control: Control {
+                steering: u.steering as f64,
+                throttle: u.throttle as f64,
+            },
+            stats,
+            wall: t0.elapsed(),
+        }
+    }
+}

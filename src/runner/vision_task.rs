@@ -1,0 +1,166 @@
+//! The camera and perception as a stage of the loop: poses in, a frame rendered, a local cost
+//! map out.
+
+use super::closed_loop::FrameSink;
+use super::pipeline::Task;
+use crate::faults::CorruptMode;
+use crate::perception::PerceptionSource;
+use crate::RallyError;
+use msgs::{CameraFrame, SimTime};
+use sim::camera::{Camera, CameraFault, ChassisPose};
+use sim::TrueState;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// What the camera faults of the moment do to the map that perception hands over (decided
+/// when the frame is taken; applied by the loop when the map arrives).
+#[derive(Debug, Clone, Default)]
+pub struct MapFaults {
+    /// The camera is blacked out (oracle perception: no map).
+    pub blackout: bool,
+    /// The camera is frozen (oracle perception: the last map again).
+    pub frozen: bool,
+    /// Corruptions of the perception output.
+    pub corrupt: Vec<(CorruptMode, f64)>,
+}
+
+/// A measurement asked of perception: the frame's (or the truth's) map.
+pub struct PerceiveJob {
+    /// The measurement's number (the filter keeps the particles' poses under it).
+    pub id: u64,
+    /// The truth at the frame's time (oracle perception reads it).
+    pub truth: TrueState,
+    /// The faults of the frame's time.
+    pub faults: MapFaults,
+}
+
+/// One tick's work of the camera and perception.
+pub struct VisionJob {
+    /// The frame's time.
+    pub t: SimTime,
+    /// New camera faults, from this frame on.
+    pub camera_faults: Option<Vec<CameraFault>>,
+    /// A frame to render: the chassis poses over the exposure (oldest first) and the truth (for
+    /// the frame sink).
+    pub render: Option<(Vec<ChassisPose>, TrueState)>,
+    /// A measurement to make (a network reads the newest frame it has not seen).
+    pub perceive: Option<PerceiveJob>,
+}
+
+/// One measurement's result.
+pub struct Measurement {
+    /// Its number.
+    pub id: u64,
+    /// The faults of its frame's time.
+    pub faults: MapFaults,
+    /// The map perception gave (none: no frame, or the oracle dropped it).
+    pub map: Option<Vec<f32>>,
+    /// The car's true pose at the frame's time (direct mode plans from it).
+    pub pose: msgs::Pose2,
+}
+
+/// The map of a measurement, or nothing when the job made none.
+pub struct VisionOutput {
+    /// The frame's time.
+    pub t: SimTime,
+    /// The measurement, when the job asked for one.
+    pub measurement: Option<Measurement>,
+    /// Whether the map came from a network (camera faults reach it through the frames).
+    pub network: bool,
+    /// Wall time of the render, when there was one (measured only).
+    pub camera_wall: Option<Duration>,
+    /// Wall time of perception, when it ran (measured only).
+    pub perceive_wall: Option<Duration>,
+}
+
+/// The camera (when the run has one), the perception source (when an estimator needs maps) and
+/// the frame sink.
+pub struct VisionTask {
+    /// The camera.
+    pub camera: Option<Camera>,
+    /// The perception source.
+    pub perception: Option<PerceptionSource>,
+    /// Where frames go as they are taken.
+    pub sink: Option<FrameSink>,
+    /// Frames taken.
+    pub frames: u64,
+    /// The scenario (errors name it).
+    pub path: PathBuf,
+    latest: Option<CameraFrame>,
+}
+
+impl VisionTask {
+    /// The stage's parts.
+    pub fn new(
+        camera: Option<Camera>,
+        perception: Option<PerceptionSource>,
+        sink: Option<FrameSink>,
+        path: PathBuf,
+    ) -> Self {
+        VisionTask {
+            camera,
+            perception,
+            sink,
+            frames: 0,
+            path,
+            latest: None,
+        }
+    }
+
+    fn step(&mut self, job: VisionJob) -> Result<VisionOutput, RallyError> {
+        let mut out = VisionOutput {
+            t: job.t,
+            measurement: None,
+            network: false,
+            camera_wall: None,
+            perceive_wall: None,
+        };
+        if let (Some(camera), Some(faults)) = (&mut self.camera, &job.camera_faults) {
+            camera.set_faults(faults);
+        }
+        if let (Some(camera), Some((exposure, truth))) = (&mut self.camera, &job.render) {
+            let t0 = Instant::now();
+            let frame = camera.capture(job.t, exposure);
+            out.camera_wall = Some(t0.elapsed());
+            let frame = frame.map_err(|error| RallyError::Camera {
+                path: self.path.clone(),
+                error,
+            })?;
+            self.frames += 1;
+            if let Some(sink) = &mut self.sink {
+                sink(&frame, truth)?;
+            }
+            self.latest = Some(frame);
+        }
+        if let (Some(source), Some(p)) = (&mut self.perception, job.perceive) {
+            let network = source.needs_camera();
+            // A network sees each camera frame once.
+            let image = if network { self.latest.take() } else { None };
+            let t0 = Instant::now();
+            let map = source.perceive(&p.truth, image.as_ref()).map_err(|error| {
+                RallyError::Perception {
+                    path: self.path.clone(),
+                    error,
+                }
+            })?;
+            out.perceive_wall = Some(t0.elapsed());
+            out.network = network;
+            out.measurement = Some(Measurement {
+                id: p.id,
+                faults: p.faults,
+                map,
+                pose: p.truth.state.pose,
+            });
+        }
+        Ok(out)
+    }
+}
+
+impl Task for VisionTask {
+    type Job = VisionJob;
+    type Output = Result<VisionOutput, RallyError>;
+
+    fn run(&mut self, job: VisionJob) -> Self::Output {
+        self.step(job)
+    }
+}
