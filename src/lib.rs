@@ -7,6 +7,7 @@
 pub mod assertions;
 pub mod dataset;
 pub mod error;
+pub mod fault_table;
 pub mod faults;
 pub mod identify;
 pub mod jobs;

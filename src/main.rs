@@ -129,6 +129,18 @@ enum Command {
         #[command(flatten)]
         parallel: Parallel,
     },
+    /// The fault library's finding table: each fault scenario given (default: those of
+    /// scenarios/faults/ that touch the camera or perception) on oracle perception, ED-S, ED-R-S
+    /// and ED-R-S with the image guard; prints the markdown table and writes it to --out.
+    FaultTable {
+        /// Fault scenario files (oracle perception, as in scenarios/faults/).
+        files: Vec<PathBuf>,
+        /// Where to write the table (markdown).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[command(flatten)]
+        parallel: Parallel,
+    },
     /// Runs a suite and records its figures (lap times, crash rates, errors) to a baseline file
     /// to commit.
     Baseline {
@@ -283,6 +295,17 @@ fn bounded_seconds(text: &str) -> Result<f64, String> {
         Err(format!("must be in 0..{max} s, got {v}"))
     }
 }
+
+/// The faults of scenarios/faults/ that reach the camera or perception, for `rally fault-table`.
+const CAMERA_FAULTS: [&str; 7] = [
+    "camera-blackout-straight.yaml",
+    "camera-frozen.yaml",
+    "camera-image-faults.yaml",
+    "corrupt-map.yaml",
+    "latency-perception.yaml",
+    "kidnap-estimate.yaml",
+    "kidnap-vehicle.yaml",
+];
 
 fn main() -> ExitCode {
     // Mesa's llvmpipe renders the camera with its own worker threads by default, which then
@@ -444,6 +467,44 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             } else {
                 ExitCode::from(1)
             })
+        }
+        Some(Command::FaultTable {
+            files,
+            out,
+            parallel,
+        }) => {
+            let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+            let files = if files.is_empty() {
+                CAMERA_FAULTS
+                    .iter()
+                    .map(|f| root.join("scenarios/faults").join(f))
+                    .collect()
+            } else {
+                files
+            };
+            let sources = rally::fault_table::sources(&root.join("models"));
+            let jobs = parallel.jobs.unwrap_or_else(rally::runner::run_threads);
+            let bar = progress_bar(
+                (files.len() * sources.len()) as u64,
+                parallel.quiet,
+                "{spinner} fault table [{bar:40}] {pos}/{len} runs, {elapsed_precise}",
+            );
+            let rows = rally::fault_table::run(&files, &sources, jobs, &|| bar.inc(1))?;
+            bar.finish_and_clear();
+            let table = rally::fault_table::markdown(
+                &rows,
+                &sources,
+                "cargo run --release -- fault-table --out docs/faults/table.md",
+            );
+            print!("{table}");
+            if let Some(out) = out {
+                if let Some(d) = out.parent() {
+                    std::fs::create_dir_all(d)?;
+                }
+                write_atomic(&out, table.as_bytes())?;
+                println!("wrote {}", out.display());
+            }
+            Ok(ExitCode::SUCCESS)
         }
         Some(Command::Baseline { dir, out, parallel }) => {
             let report = suite_cli(&dir, None, parallel)?;

@@ -85,3 +85,77 @@ fn a_missing_or_unfit_model_is_a_clear_error() {
         "{e}"
     );
 }
+
+/// A short vision run on gtarf with a camera blackout from 1 to 2 s and `guard` under
+/// `estimation.image_guard`.
+fn blackout_run(guard: &str) -> (rally::scenario::Scenario, rally::runner::RunResult) {
+    let s = common::scenario_on(
+        "gtarf",
+        2,
+        &format!("duration_s: 3.0\nestimation: {{ mode: particle_filter, particle_filter: {{ particles: 1000 }}, perception: {{ mode: onnx, onnx: {{ model: ../models/ed-r-s.onnx }} }}, image_guard: {guard} }}\nfaults:\n  - {{ kind: camera_blackout, at: {{ time_s: 1.0 }}, duration_s: 1.0 }}\n"),
+    );
+    let r = common::run(&s);
+    (s, r)
+}
+
+#[test]
+fn the_image_guard_off_changes_nothing_and_on_keeps_black_frames_out() {
+    let bytes = |r: &rally::runner::RunResult| {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        for row in &r.trace {
+            w.serialize(row).unwrap();
+        }
+        w.into_inner().unwrap()
+    };
+    let images_in = |r: &rally::runner::RunResult, from: f64, to: f64| -> u32 {
+        r.trace
+            .iter()
+            .filter(|row| row.t > from && row.t < to)
+            .map(|row| row.filter_image_updates)
+            .sum()
+    };
+    // Off, with thresholds that would reject every frame: the paper's filter, bit for bit.
+    let (_, default) = blackout_run("{}");
+    let (_, off) = blackout_run("{ enabled: false, black_level: 1.0, max_best_difference: 0.001 }");
+    assert!(
+        bytes(&default) == bytes(&off),
+        "the guard off changed the run"
+    );
+    assert!(
+        images_in(&default, 1.1, 1.95) > 10,
+        "without the guard the black frames' maps reach the filter"
+    );
+    // On: no image update from a black frame; updates before and after it.
+    let (_, on) = blackout_run("{ enabled: true }");
+    assert_eq!(images_in(&on, 1.1, 1.95), 0);
+    assert!(images_in(&on, 0.1, 0.95) > 10 && images_in(&on, 2.2, 3.0) > 5);
+}
+
+#[test]
+fn with_the_guard_a_blackout_on_the_vision_stack_is_survived_on_seeds_1_to_5() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios/faults/known-failures/vision-camera-blackout-straight.yaml");
+    let text = format!(
+        "extends: {}\nseed: 1\nseeds: 5\noutput: {{ trace: false, plot: false }}\nestimation: {{ image_guard: {{ enabled: true }} }}\n",
+        path.display()
+    );
+    let s =
+        rally::scenario::Scenario::from_yaml_str(&text, &path.with_file_name("guard-test.yaml"))
+            .unwrap();
+    let runs = rally::suite::run_seeds(&s, rally::runner::run_threads(), &|| {}).unwrap();
+    assert_eq!(runs.len(), 5);
+    for r in &runs {
+        // The file's own assertions: a lap, no crash, never lost, back within 1 m at once.
+        assert!(
+            r.summary.passed,
+            "seed {}: {:?}",
+            r.scenario.file.seed,
+            r.summary
+                .assertions
+                .iter()
+                .filter(|a| !a.passed)
+                .map(|a| a.describe())
+                .collect::<Vec<_>>()
+        );
+    }
+}

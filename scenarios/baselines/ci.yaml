@@ -46,6 +46,17 @@ scenarios:
     position_error_sd_m: 0.04397015354695486
     position_error_p95_m: 0.6634442757172865
     lost_runs: 0
+  gtarf-blackout-vision-guard:
+    runs: 2
+    laps: 2
+    lap_time_mean_s: 31.8675
+    lap_time_sd_s: 0.10960155108391315
+    crashed_runs: 0
+    crash_rate: 0.0
+    position_error_mean_m: 0.23457487904126606
+    position_error_sd_m: 0.00790901871829837
+    position_error_p95_m: 0.6132441393572042
+    lost_runs: 0
   gtarf-cw-6ms-truth:
     runs: 2
     laps: 2

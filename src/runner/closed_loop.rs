@@ -390,6 +390,7 @@ impl ClosedLoop {
             "rally-planner",
         );
         let latency = f.latency.clone();
+        let guard = f.estimation.image_guard.clone();
         let mut imu_rate = Rate::new(200.0);
         const WHEEL_HZ: f64 = 70.0;
         let mut wheel_rate = Rate::new(WHEEL_HZ);
@@ -555,24 +556,32 @@ impl ClosedLoop {
                         faults,
                         map: perceived,
                         pose,
+                        frame,
                     }) = out.measurement
                     else {
                         continue;
                     };
-                    let delivered = if !out.network && faults.blackout {
-                        None
-                    } else if !out.network && faults.frozen && last_map.is_some() {
-                        last_map.clone()
-                    } else {
-                        perceived.map(|mut m| {
-                            self.faults.corrupt_map(
-                                &faults.corrupt,
-                                &mut m,
-                                tracks::LocalMapSpec::SMALL.cols,
-                            );
-                            m
-                        })
-                    };
+                    // The guard, when on: a black, saturated or frozen frame carries nothing.
+                    let unreadable = frame.is_some_and(|l| {
+                        l.mean < guard.black_level
+                            || l.saturated > guard.saturated_fraction
+                            || l.frozen
+                    });
+                    let delivered =
+                        if (!out.network && faults.blackout) || (guard.enabled && unreadable) {
+                            None
+                        } else if !out.network && faults.frozen && last_map.is_some() {
+                            last_map.clone()
+                        } else {
+                            perceived.map(|mut m| {
+                                self.faults.corrupt_map(
+                                    &faults.corrupt,
+                                    &mut m,
+                                    tracks::LocalMapSpec::SMALL.cols,
+                                );
+                                m
+                            })
+                        };
                     if let Some(m) = delivered {
                         last_map = Some(m.clone());
                         if direct {
@@ -608,7 +617,8 @@ impl ClosedLoop {
                         if let Some((id, m)) = &map {
                             // The one part of the filter's work worth a hand-over to the pool
                             // (milliseconds, 20 times a second); the rest runs here.
-                            pool.install(|| fe.on_map(m, *id));
+                            let limit = guard.enabled.then_some(guard.max_best_difference as f32);
+                            pool.install(|| fe.on_map(m, *id, limit));
                         }
                         let after = fe.filter.update_counts();
                         tap.filter_wheel_updates += (after.wheels - before.wheels) as u32;

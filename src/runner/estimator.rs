@@ -69,9 +69,10 @@ impl FilterEstimator {
     }
 
     /// An image update: the local map of measurement `id`, scored at the particles' poses of
-    /// its frame's time.
-    pub fn on_map(&mut self, map: &[f32], id: u64) {
-        self.filter.update_image_at(map, id);
+    /// its frame's time; with `max_best_difference`, skipped when it fits no particle.
+    pub fn on_map(&mut self, map: &[f32], id: u64, max_best_difference: Option<f32>) {
+        self.filter
+            .update_image_guarded(map, id, max_best_difference);
     }
 
     /// The estimate as the controller's state (steering from the servo's feedback, roll unknown).

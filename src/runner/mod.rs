@@ -26,4 +26,6 @@ pub use pipeline::{PipelinedStage, Task};
 pub use planner_task::{Controller, PlanJob, PlanOutput, PlannerTask};
 pub use stage_timer::{Stage, StageTimer};
 pub use threads::{run_threads, set_run_threads, threads_per_run};
-pub use vision_task::{MapFaults, Measurement, PerceiveJob, VisionJob, VisionOutput, VisionTask};
+pub use vision_task::{
+    FrameLook, MapFaults, Measurement, PerceiveJob, VisionJob, VisionOutput, VisionTask,
+};

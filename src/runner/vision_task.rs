@@ -57,6 +57,32 @@ pub struct Measurement {
     pub map: Option<Vec<f32>>,
     /// The car's true pose at the frame's time (direct mode plans from it).
     pub pose: msgs::Pose2,
+    /// What the network's frame looked like (none for oracle perception or without a frame).
+    pub frame: Option<FrameLook>,
+}
+
+/// What a frame shows at a glance: whether it can carry information at all.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameLook {
+    /// Mean value, 0 to 1.
+    pub mean: f64,
+    /// Fraction of values at full scale.
+    pub saturated: f64,
+    /// The very bytes of the frame before.
+    pub frozen: bool,
+}
+
+impl FrameLook {
+    fn of(frame: &CameraFrame, previous: Option<&[u8]>) -> FrameLook {
+        let n = frame.rgb.len().max(1) as f64;
+        let sum: u64 = frame.rgb.iter().map(|&v| v as u64).sum();
+        let full = frame.rgb.iter().filter(|&&v| v == 255).count();
+        FrameLook {
+            mean: sum as f64 / (255.0 * n),
+            saturated: full as f64 / n,
+            frozen: previous.is_some_and(|p| p == frame.rgb.as_slice()),
+        }
+    }
 }
 
 /// The map of a measurement, or nothing when the job made none.
@@ -87,6 +113,8 @@ pub struct VisionTask {
     /// The scenario (errors name it).
     pub path: PathBuf,
     latest: Option<CameraFrame>,
+    /// The bytes of the frame the network saw last.
+    seen: Option<Vec<u8>>,
 }
 
 impl VisionTask {
@@ -104,6 +132,7 @@ impl VisionTask {
             frames: 0,
             path,
             latest: None,
+            seen: None,
         }
     }
 
@@ -136,6 +165,12 @@ impl VisionTask {
             let network = source.needs_camera();
             // A network sees each camera frame once.
             let image = if network { self.latest.take() } else { None };
+            let look = image
+                .as_ref()
+                .map(|f| FrameLook::of(f, self.seen.as_deref()));
+            if let Some(f) = &image {
+                self.seen = Some(f.rgb.clone());
+            }
             let t0 = Instant::now();
             let map = source.perceive(&p.truth, image.as_ref()).map_err(|error| {
                 RallyError::Perception {
@@ -150,6 +185,7 @@ impl VisionTask {
                 faults: p.faults,
                 map,
                 pose: p.truth.state.pose,
+                frame: look,
             });
         }
         Ok(out)

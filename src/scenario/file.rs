@@ -331,6 +331,36 @@ pub struct PerceptionFile {
     pub onnx: OnnxFile,
 }
 
+/// A guard (off by default, so the paper's filter is what is tested) that keeps image updates
+/// carrying no information out of the filter: the map of a frame that is black, frozen (the very
+/// bytes of the frame before) or saturated, and a map that fits none of the particles (a
+/// network's confident answer to a frame it cannot read). The filter goes on with the IMU and
+/// the wheel speeds meanwhile.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ImageGuardFile {
+    /// Whether the guard acts.
+    pub enabled: bool,
+    /// A frame whose mean value is below this fraction of full scale is black.
+    pub black_level: f64,
+    /// A frame with more than this fraction of its values at full scale is saturated.
+    pub saturated_fraction: f64,
+    /// A map whose best particle differs from it by more than this mean absolute difference
+    /// (cost units, 0 to 1) fits no pose the filter holds.
+    pub max_best_difference: f64,
+}
+
+impl Default for ImageGuardFile {
+    fn default() -> Self {
+        ImageGuardFile {
+            enabled: false,
+            black_level: 0.05,
+            saturated_fraction: 0.5,
+            max_best_difference: 0.25,
+        }
+    }
+}
+
 /// Settings of the estimator.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -353,6 +383,8 @@ pub struct EstimationFile {
     pub resample_hz: f64,
     /// Particle filter: where its local cost maps come from.
     pub perception: PerceptionFile,
+    /// Particle filter: the optional guard against image updates that carry no information.
+    pub image_guard: ImageGuardFile,
     /// Scoring: the estimate counts as initialised once its error stays below this ...
     pub converged_m: f64,
     /// Scoring: ... for this long, s.
@@ -386,6 +418,7 @@ impl Default for EstimationFile {
             measurement_hz: 20.0,
             resample_hz: 5.0,
             perception: PerceptionFile::default(),
+            image_guard: ImageGuardFile::default(),
             converged_m: 1.0,
             converged_for_s: 1.0,
             init_window_s: 10.0,

@@ -195,6 +195,23 @@ impl Scenario {
             pf.wheel_sigma_rate_hz as f64,
         )?;
         positive("estimation.particle_filter.lambda", pf.lambda as f64)?;
+        let g = &file.estimation.image_guard;
+        let fraction = |field: &str, v: f64| {
+            if (0.0..=1.0).contains(&v) {
+                Ok(())
+            } else {
+                Err(invalid(field, format!("must be in 0..1, got {v}")))
+            }
+        };
+        fraction("estimation.image_guard.black_level", g.black_level)?;
+        fraction(
+            "estimation.image_guard.saturated_fraction",
+            g.saturated_fraction,
+        )?;
+        positive(
+            "estimation.image_guard.max_best_difference",
+            g.max_best_difference,
+        )?;
         let pf_window = pf
             .window
             .resolve(tracks::LocalMapSpec::SMALL)

@@ -54,6 +54,7 @@ pub struct ParticleFilter {
     /// The particles' poses at the times of frames whose maps have not arrived yet, so that a
     /// late map is scored where each particle was when the frame was taken.
     marks: Vec<FrameMark>,
+    last_best_difference: f32,
 }
 
 /// Every particle's pose at one frame's time, kept until that frame's map arrives.
@@ -99,6 +100,7 @@ impl ParticleFilter {
             normalised: std::cell::OnceCell::new(),
             updates: UpdateCounts::default(),
             marks: Vec::new(),
+            last_best_difference: f32::NAN,
             config,
         };
         f.initialise(track, start);
@@ -238,7 +240,7 @@ impl ParticleFilter {
     /// Weights the particles by the local cost map `observed` (row-major, the patch's layout):
     /// log p = ln(lambda) - (lambda / N) sum |M_local - I| over the N pixels of the window.
     pub fn update_image(&mut self, observed: &[f32]) {
-        self.update_image_from(observed, None);
+        self.update_image_from(observed, None, None);
     }
 
     /// Keeps every particle's pose now under `id`: the map of a frame taken now that arrives
@@ -264,18 +266,40 @@ impl ParticleFilter {
     /// particles were replaced since), the current poses are used. The mark is used up, and
     /// marks older than it are dropped (their maps will not come: a map is never reordered).
     pub fn update_image_at(&mut self, observed: &[f32], id: u64) {
+        self.update_image_guarded(observed, id, None);
+    }
+
+    /// [`update_image_at`](Self::update_image_at), unless the map fits no particle: when even
+    /// the best particle's mean absolute difference to it exceeds `max_best_difference`, the
+    /// map is no view of the track near any pose the filter holds (a network's confident
+    /// answer to a black or blinded frame), and the weights are left as they were. Returns
+    /// whether the update was applied.
+    pub fn update_image_guarded(
+        &mut self,
+        observed: &[f32],
+        id: u64,
+        max_best_difference: Option<f32>,
+    ) -> bool {
         let k = self.marks.iter().position(|m| m.id == id);
         let mark = k.map(|k| {
             let m = self.marks.remove(k);
             self.marks.retain(|o| o.id > id);
             m
         });
-        self.update_image_from(observed, mark.as_ref());
+        self.update_image_from(observed, mark.as_ref(), max_best_difference)
     }
 
-    fn update_image_from(&mut self, observed: &[f32], mark: Option<&FrameMark>) {
-        self.normalised.take();
-        self.updates.images += 1;
+    /// The best particle's mean absolute difference to the last map scored (NaN before any).
+    pub fn last_best_difference(&self) -> f32 {
+        self.last_best_difference
+    }
+
+    fn update_image_from(
+        &mut self,
+        observed: &[f32],
+        mark: Option<&FrameMark>,
+        max_best_difference: Option<f32>,
+    ) -> bool {
         let spec = self.patch.spec();
         assert_eq!(
             observed.len(),
@@ -321,10 +345,18 @@ impl ParticleFilter {
                     rest.copy_from_slice(&sums[..rest.len()]);
                 }
             });
+        let best = self.scratch.iter().cloned().fold(f32::INFINITY, f32::min) / n;
+        self.last_best_difference = best;
+        if max_best_difference.is_some_and(|limit| best.is_nan() || best > limit) {
+            return false;
+        }
+        self.normalised.take();
+        self.updates.images += 1;
         let ln_lambda = lambda.ln();
         for (lw, sum) in self.log_w.iter_mut().zip(&self.scratch) {
             *lw += ln_lambda - scale * sum;
         }
+        true
     }
 
     /// Normalised weights (in a fixed order) and their effective sample size, cached until the

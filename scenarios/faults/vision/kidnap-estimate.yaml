@@ -1,0 +1,9 @@
+# The fault of ../kidnap-estimate.yaml on the vision stack: camera frames through the ED-R-S network into the
+# particle filter (the guard off: the paper's stack), with the same assertions.
+extends: ../kidnap-estimate.yaml
+name: vision-kidnap-estimate
+description: ../kidnap-estimate.yaml on the vision stack (ED-R-S).
+estimation:
+  perception:
+    mode: onnx
+    onnx: { model: ../../../models/ed-r-s.onnx }
