@@ -1,6 +1,5 @@
 //! Short closed loops on the oval: MPPI on the true state completes laps without crashing, in
 //! both directions, and the result does not depend on the thread count.
-use rally::report::Summary;
 use rally::runner::Outcome;
 use rally::scenario::Scenario;
 
@@ -47,13 +46,7 @@ fn a_run_that_cannot_finish_times_out_and_fails() {
 fn deterministic_bytes(threads: usize, extra: &str) -> (String, Vec<u8>) {
     let s = scenario(&format!("duration_s: 6\n{extra}"));
     let r = common::run_with_threads(&s, threads);
-    let mut json = serde_json::to_value(Summary::new(&s, &r)).unwrap();
-    json.as_object_mut().unwrap().remove("compute");
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for row in &r.trace {
-        w.serialize(row).unwrap();
-    }
-    (json.to_string(), w.into_inner().unwrap())
+    common::deterministic_bytes(&s, &r)
 }
 
 #[test]

@@ -43,13 +43,7 @@ faults:
     let r = common::run_with_threads(&s, threads);
     assert_eq!(r.pipelined, pipelined);
     assert!(r.frames >= 59, "{} frames", r.frames);
-    let mut json = serde_json::to_value(rally::report::Summary::new(&s, &r)).unwrap();
-    json.as_object_mut().unwrap().remove("compute");
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for row in &r.trace {
-        w.serialize(row).unwrap();
-    }
-    (json.to_string(), w.into_inner().unwrap())
+    common::deterministic_bytes(&s, &r)
 }
 
 #[test]
@@ -100,13 +94,6 @@ fn blackout_run(guard: &str) -> (rally::scenario::Scenario, rally::runner::RunRe
 
 #[test]
 fn the_image_guard_off_changes_nothing_and_on_keeps_black_frames_out() {
-    let bytes = |r: &rally::runner::RunResult| {
-        let mut w = csv::Writer::from_writer(Vec::new());
-        for row in &r.trace {
-            w.serialize(row).unwrap();
-        }
-        w.into_inner().unwrap()
-    };
     let images_in = |r: &rally::runner::RunResult, from: f64, to: f64| -> u32 {
         r.trace
             .iter()
@@ -115,10 +102,10 @@ fn the_image_guard_off_changes_nothing_and_on_keeps_black_frames_out() {
             .sum()
     };
     // Off, with thresholds that would reject every frame: the paper's filter, bit for bit.
-    let (_, default) = blackout_run("{}");
+    let (s, default) = blackout_run("{}");
     let (_, off) = blackout_run("{ enabled: false, black_level: 1.0, max_best_difference: 0.001 }");
     assert!(
-        bytes(&default) == bytes(&off),
+        common::deterministic_bytes(&s, &default) == common::deterministic_bytes(&s, &off),
         "the guard off changed the run"
     );
     assert!(

@@ -52,3 +52,16 @@ pub fn widest_lateral(r: &rally::runner::RunResult) -> f64 {
         .map(|row| row.lateral.abs())
         .fold(0.0, f64::max)
 }
+
+/// Everything of a run that must not depend on the machine or on how the loop ran: the summary
+/// without `compute`, and the trace as CSV.
+#[allow(dead_code)]
+pub fn deterministic_bytes(s: &Scenario, r: &rally::runner::RunResult) -> (String, Vec<u8>) {
+    let mut json = serde_json::to_value(rally::report::Summary::new(s, r)).unwrap();
+    json.as_object_mut().unwrap().remove("compute");
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for row in &r.trace {
+        w.serialize(row).unwrap();
+    }
+    (json.to_string(), w.into_inner().unwrap())
+}
