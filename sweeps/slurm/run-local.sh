@@ -300,9 +300,10 @@ what the machine's speed and the number of concurrent runs decide."""
 import csv, json, sys
 
 merged, whole = sys.argv[1], sys.argv[2]
-# Wall-clock figures, and the thread count they were measured with (it follows --jobs).
+# Wall-clock figures, and how they were measured: the thread count and whether the loop
+# pipelined its stages (both follow --jobs; neither changes a result).
 METRICS_CLOCK = {"estimator_ms_per_update", "real_time_factor"}
-COMPUTE_CLOCK = {"wall_s", "stage_ms", "real_time_factor", "threads"}
+COMPUTE_CLOCK = {"wall_s", "stage_ms", "real_time_factor", "threads", "pipelined"}
 
 def strip(run):
     run = json.loads(json.dumps(run))
