@@ -210,106 +210,104 @@ pub fn collect(
     std::fs::create_dir_all(out).map_err(io(out))?;
     let map = GlobalCostMap::from_track(&track);
     let (small, large) = (LocalMapSpec::SMALL, LocalMapSpec::LARGE);
+    // Runs on plain threads, each with its share of the cores (crate::jobs::run_parallel).
+    let jobs = crate::runner::run_threads();
     let infos: Vec<RunInfo> = {
-        use rayon::prelude::*;
-        (0..plan.runs)
-            .into_par_iter()
-            .with_max_len(1)
-            .map(|k| {
-                let (scenario, text, mut info) = run_scenario(plan, &track, k)?;
-                let dir = out.join(&info.name);
-                // A run is kept only when it is complete and was driven from this very
-                // scenario; anything else (other seconds, seed, settings) is driven again.
-                let kept = std::fs::read_to_string(dir.join("scenario.yaml"))
-                    .ok()
-                    .filter(|old| *old == text)
-                    .and_then(|_| std::fs::read_to_string(dir.join("count.txt")).ok())
-                    .and_then(|n| n.trim().parse::<usize>().ok());
-                if let Some(n) = kept {
-                    info.frames = n;
-                    done(k);
-                    return Ok(info);
-                }
-                let tmp = out.join(format!("{}.partial", info.name));
-                let _ = std::fs::remove_dir_all(&tmp);
-                std::fs::create_dir_all(&tmp).map_err(io(&tmp))?;
-                let open = |f: &str| {
-                    let p = tmp.join(f);
-                    std::fs::File::create(&p)
-                        .map(std::io::BufWriter::new)
-                        .map_err(|e| RallyError::io(&p, e))
-                };
-                let writer = Arc::new(Mutex::new(RunWriter {
-                    frames: open("frames.u8")?,
-                    small: open("cost_small.u8")?,
-                    large: open("cost_large.u8")?,
-                    poses: String::from("index,t,x,y,yaw,vx,vy,yaw_rate,s,lateral\n"),
-                    count: 0,
-                    seen: 0,
-                    every: plan.frames_every.max(1) as u64,
-                    map: map.clone(),
-                    stall: StallWatch::default(),
-                }));
-                let w = writer.clone();
-                let tmp_path = tmp.clone();
-                // The sink sees every frame; it keeps every n-th.
-                ClosedLoop::new(&scenario)?
-                    .with_frame_sink(Box::new(move |frame, truth| {
-                        let mut w = w.lock().expect("writer");
-                        if w.stall.update(truth.state.speed()) {
-                            return Ok(());
-                        }
-                        w.seen += 1;
-                        if !(w.seen - 1).is_multiple_of(w.every) {
-                            return Ok(());
-                        }
-                        let p = truth.state.pose;
-                        let pose = [p.x, p.y, p.yaw];
-                        let q = |v: &[f32]| {
-                            v.iter()
-                                .map(|&c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
-                                .collect::<Vec<u8>>()
-                        };
-                        let s = q(&w.map.local_slice(&small, pose));
-                        let l = q(&w.map.local_slice(&large, pose));
-                        let path = tmp_path.clone();
-                        w.frames.write_all(&frame.rgb).map_err(io(&path))?;
-                        w.small.write_all(&s).map_err(io(&path))?;
-                        w.large.write_all(&l).map_err(io(&path))?;
-                        let st = &truth.state;
-                        let line = format!(
-                            "{},{:.4},{:.5},{:.5},{:.6},{:.5},{:.5},{:.5},{:.4},{:.4}\n",
-                            w.count,
-                            frame.stamp.as_secs_f64(),
-                            p.x,
-                            p.y,
-                            p.yaw,
-                            st.vx,
-                            st.vy,
-                            st.yaw_rate,
-                            truth.s,
-                            truth.lateral
-                        );
-                        w.poses.push_str(&line);
-                        w.count += 1;
-                        Ok(())
-                    }))
-                    .run(|_, _| {})?;
-                let mut guard = writer.lock().expect("writer");
-                let w = &mut *guard;
-                for f in [&mut w.frames, &mut w.small, &mut w.large] {
-                    f.flush().map_err(io(&tmp))?;
-                }
-                std::fs::write(tmp.join("poses.csv"), &w.poses).map_err(io(&tmp))?;
-                std::fs::write(tmp.join("scenario.yaml"), &text).map_err(io(&tmp))?;
-                std::fs::write(tmp.join("count.txt"), w.count.to_string()).map_err(io(&tmp))?;
-                info.frames = w.count;
-                let _ = std::fs::remove_dir_all(&dir);
-                std::fs::rename(&tmp, &dir).map_err(io(&dir))?;
+        crate::jobs::run_parallel(plan.runs, jobs, |k| {
+            let (scenario, text, mut info) = run_scenario(plan, &track, k)?;
+            let dir = out.join(&info.name);
+            // A run is kept only when it is complete and was driven from this very
+            // scenario; anything else (other seconds, seed, settings) is driven again.
+            let kept = std::fs::read_to_string(dir.join("scenario.yaml"))
+                .ok()
+                .filter(|old| *old == text)
+                .and_then(|_| std::fs::read_to_string(dir.join("count.txt")).ok())
+                .and_then(|n| n.trim().parse::<usize>().ok());
+            if let Some(n) = kept {
+                info.frames = n;
                 done(k);
-                Ok(info)
-            })
-            .collect::<Result<Vec<_>, RallyError>>()?
+                return Ok(info);
+            }
+            let tmp = out.join(format!("{}.partial", info.name));
+            let _ = std::fs::remove_dir_all(&tmp);
+            std::fs::create_dir_all(&tmp).map_err(io(&tmp))?;
+            let open = |f: &str| {
+                let p = tmp.join(f);
+                std::fs::File::create(&p)
+                    .map(std::io::BufWriter::new)
+                    .map_err(|e| RallyError::io(&p, e))
+            };
+            let writer = Arc::new(Mutex::new(RunWriter {
+                frames: open("frames.u8")?,
+                small: open("cost_small.u8")?,
+                large: open("cost_large.u8")?,
+                poses: String::from("index,t,x,y,yaw,vx,vy,yaw_rate,s,lateral\n"),
+                count: 0,
+                seen: 0,
+                every: plan.frames_every.max(1) as u64,
+                map: map.clone(),
+                stall: StallWatch::default(),
+            }));
+            let w = writer.clone();
+            let tmp_path = tmp.clone();
+            // The sink sees every frame; it keeps every n-th.
+            ClosedLoop::new(&scenario)?
+                .with_frame_sink(Box::new(move |frame, truth| {
+                    let mut w = w.lock().expect("writer");
+                    if w.stall.update(truth.state.speed()) {
+                        return Ok(());
+                    }
+                    w.seen += 1;
+                    if !(w.seen - 1).is_multiple_of(w.every) {
+                        return Ok(());
+                    }
+                    let p = truth.state.pose;
+                    let pose = [p.x, p.y, p.yaw];
+                    let q = |v: &[f32]| {
+                        v.iter()
+                            .map(|&c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
+                            .collect::<Vec<u8>>()
+                    };
+                    let s = q(&w.map.local_slice(&small, pose));
+                    let l = q(&w.map.local_slice(&large, pose));
+                    let path = tmp_path.clone();
+                    w.frames.write_all(&frame.rgb).map_err(io(&path))?;
+                    w.small.write_all(&s).map_err(io(&path))?;
+                    w.large.write_all(&l).map_err(io(&path))?;
+                    let st = &truth.state;
+                    let line = format!(
+                        "{},{:.4},{:.5},{:.5},{:.6},{:.5},{:.5},{:.5},{:.4},{:.4}\n",
+                        w.count,
+                        frame.stamp.as_secs_f64(),
+                        p.x,
+                        p.y,
+                        p.yaw,
+                        st.vx,
+                        st.vy,
+                        st.yaw_rate,
+                        truth.s,
+                        truth.lateral
+                    );
+                    w.poses.push_str(&line);
+                    w.count += 1;
+                    Ok(())
+                }))
+                .sharing_the_machine(jobs)
+                .run(|_, _| {})?;
+            let mut guard = writer.lock().expect("writer");
+            let w = &mut *guard;
+            for f in [&mut w.frames, &mut w.small, &mut w.large] {
+                f.flush().map_err(io(&tmp))?;
+            }
+            std::fs::write(tmp.join("poses.csv"), &w.poses).map_err(io(&tmp))?;
+            std::fs::write(tmp.join("scenario.yaml"), &text).map_err(io(&tmp))?;
+            std::fs::write(tmp.join("count.txt"), w.count.to_string()).map_err(io(&tmp))?;
+            info.frames = w.count;
+            let _ = std::fs::remove_dir_all(&dir);
+            std::fs::rename(&tmp, &dir).map_err(io(&dir))?;
+            done(k);
+            Ok(info)
+        })?
     };
     let cw: Vec<String> = infos
         .iter()
