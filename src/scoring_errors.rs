@@ -208,6 +208,13 @@ mod tests {
         truth_on_track: true,
     };
 
+    /// Records an error of `error_x` m (along x, heading right) every 0.1 s over the ticks `ks`.
+    fn hold(t: &mut ErrorTracker, ks: std::ops::Range<i32>, error_x: f64, ctx: TrackContext) {
+        for k in ks {
+            t.record(k as f64 * 0.1, 0.0, [error_x, 0.0, 0.0], [0.0; 3], ctx);
+        }
+    }
+
     #[test]
     fn stats_and_outcomes() {
         let s = Stats::of(&(1..=100).map(|v| v as f64).collect::<Vec<_>>());
@@ -219,9 +226,7 @@ mod tests {
         assert_eq!(t.outcome(), EstimatorOutcome::Tracked);
         assert!((t.position_stats().mean - 0.5).abs() < 1e-12);
         assert!((t.heading_stats().max - 0.1f64.to_degrees()).abs() < 1e-9);
-        for k in 100..130 {
-            t.record(k as f64 * 0.1, 0.0, [5.0, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
-        }
+        hold(&mut t, 100..130, 5.0, ON);
         assert_eq!(t.outcome(), EstimatorOutcome::Lost);
         let mut never = ErrorTracker::new(RULES);
         never.record(1.0, 0.0, [2.0, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
@@ -230,12 +235,8 @@ mod tests {
         let mut passing = ErrorTracker::new(RULES);
         passing.record(0.0, 0.0, [5.0, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
         passing.record(0.1, 0.0, [0.5, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
-        for k in 2..30 {
-            passing.record(k as f64 * 0.1, 0.0, [5.0, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
-        }
-        for k in 30..50 {
-            passing.record(k as f64 * 0.1, 0.0, [0.2, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
-        }
+        hold(&mut passing, 2..30, 5.0, ON);
+        hold(&mut passing, 30..50, 0.2, ON);
         assert_eq!(passing.converged_at(), Some(3.0));
         assert_eq!(passing.outcome(), EstimatorOutcome::Tracked);
     }
@@ -243,27 +244,15 @@ mod tests {
     #[test]
     fn lost_is_in_the_track_terms() {
         let mut converged = ErrorTracker::new(RULES);
-        for k in 0..20 {
-            converged.record(k as f64 * 0.1, 0.0, [0.2, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
-        }
+        hold(&mut converged, 0..20, 0.2, ON);
         // 2.5 m off on a 6 m track is within half its width: not lost, however long.
         let mut wide = converged.clone();
-        for k in 20..60 {
-            wide.record(k as f64 * 0.1, 0.0, [2.5, 0.0, 0.0], [0.0, 0.0, 0.0], ON);
-        }
+        hold(&mut wide, 20..60, 2.5, ON);
         assert_eq!(wide.outcome(), EstimatorOutcome::Tracked);
         // The same error on a 4 m track is more than half its width.
         let narrow = TrackContext { width_m: 4.0, ..ON };
         let mut lost = converged.clone();
-        for k in 20..60 {
-            lost.record(
-                k as f64 * 0.1,
-                0.0,
-                [2.5, 0.0, 0.0],
-                [0.0, 0.0, 0.0],
-                narrow,
-            );
-        }
+        hold(&mut lost, 20..60, 2.5, narrow);
         assert_eq!(lost.outcome(), EstimatorOutcome::Lost);
         // An estimate off the surface is losing the car even when close to it ...
         let off = TrackContext {
@@ -271,17 +260,13 @@ mod tests {
             ..ON
         };
         let mut off_track = converged.clone();
-        for k in 20..25 {
-            off_track.record(k as f64 * 0.1, 0.0, [0.5, 0.0, 0.0], [0.0, 0.0, 0.0], off);
-        }
+        hold(&mut off_track, 20..25, 0.5, off);
         assert_eq!(
             off_track.outcome(),
             EstimatorOutcome::Tracked,
             "not yet for 1 s"
         );
-        for k in 25..35 {
-            off_track.record(k as f64 * 0.1, 0.0, [0.5, 0.0, 0.0], [0.0, 0.0, 0.0], off);
-        }
+        hold(&mut off_track, 25..35, 0.5, off);
         assert_eq!(off_track.outcome(), EstimatorOutcome::Lost);
         // ... but not when it follows the car off the track (a run-off, a slide wide).
         let both_off = TrackContext {
@@ -290,15 +275,7 @@ mod tests {
             ..ON
         };
         let mut run_off = converged.clone();
-        for k in 20..35 {
-            run_off.record(
-                k as f64 * 0.1,
-                0.0,
-                [0.5, 0.0, 0.0],
-                [0.0, 0.0, 0.0],
-                both_off,
-            );
-        }
+        hold(&mut run_off, 20..35, 0.5, both_off);
         assert_eq!(run_off.outcome(), EstimatorOutcome::Tracked);
     }
 

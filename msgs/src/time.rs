@@ -23,6 +23,16 @@ impl SimTime {
         self.0 as f64 / Self::NANOS_PER_SEC as f64
     }
 
+    /// A latency of `ms` milliseconds in whole nanoseconds (rounded to the nearest).
+    pub fn ns_of_ms(ms: f64) -> u64 {
+        (ms * 1e6).round().max(0.0) as u64
+    }
+
+    /// The time `ms` milliseconds after this one.
+    pub fn after_ms(self, ms: f64) -> SimTime {
+        SimTime(self.0 + Self::ns_of_ms(ms))
+    }
+
     /// The period of an event at `hz`, in nanoseconds (rounded down).
     pub fn period_of_hz(hz: f64) -> u64 {
         (Self::NANOS_PER_SEC as f64 / hz).floor() as u64

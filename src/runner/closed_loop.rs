@@ -171,7 +171,6 @@ pub struct ClosedLoop {
     frame_sink: Option<FrameSink>,
     faults: FaultState,
     threads: Option<usize>,
-    shared: bool,
 }
 
 impl ClosedLoop {
@@ -318,7 +317,6 @@ impl ClosedLoop {
             camera,
             frame_sink: None,
             threads: None,
-            shared: false,
             faults: FaultState::new(scenario.faults.clone(), f.seed),
         })
     }
@@ -331,13 +329,10 @@ impl ClosedLoop {
     }
 
     /// Declares that `jobs` runs share the machine (a suite, a sweep, the seeds of `rally run`):
-    /// the run takes its share of the cores ([`threads_per_run`](super::threads_per_run)) and,
-    /// with other runs about, runs its stages in turn, as the other runs keep the cores busy.
-    /// (Pipelined runs side by side on two cores ran at about half the throughput of
-    /// sequential ones.) Results never depend on it.
+    /// the run takes its share of the cores ([`threads_per_run`](super::threads_per_run)).
+    /// Results never depend on it.
     pub fn sharing_the_machine(mut self, jobs: usize) -> Self {
         self.threads = Some(super::threads_per_run(jobs));
-        self.shared = jobs > 1;
         self
     }
 
@@ -364,7 +359,7 @@ impl ClosedLoop {
                 .build()
                 .map_err(|e| RallyError::Threads(e.to_string()))?,
         );
-        let pipelined = f.execution.pipelined && !self.shared;
+        let pipelined = f.execution.pipelined;
         let camera_adapter = self
             .camera
             .as_ref()
@@ -380,6 +375,7 @@ impl ClosedLoop {
                 self.perception.take(),
                 self.frame_sink.take(),
                 self.scenario.path.clone(),
+                f.estimation.image_guard.enabled,
             ),
             pipelined,
             "rally-vision",
@@ -401,8 +397,6 @@ impl ClosedLoop {
         let mut estimates: DelayLine<VehicleState> = DelayLine::new(latency.estimation_ms);
         // Added latency from faults, ms: perception, estimation, controller.
         let mut added = [0.0f64; 3];
-        // `now` plus a latency of `v` ms.
-        let after = |now: SimTime, v: f64| SimTime(now.0 + (v * 1e6).round() as u64);
         let direct = f.controller.planning_map == crate::scenario::PlanningMap::Direct;
         let mut direct_origin: Option<Pose2> = None;
         let mut direct_map: Option<tracks::GlobalCostMap> = None;
@@ -434,335 +428,329 @@ impl ClosedLoop {
         if has_camera {
             poses.push_back(self.sim.chassis_pose());
         }
-        let outcome = (|| -> Result<Outcome, RallyError> {
-            Ok(loop {
-                let now = self.sim.time();
-                // faults: start and end them, then apply what changed.
-                let (lap, in_lap) = self.scorer.lap_position();
-                let (instants, changed) = self.faults.update(
-                    now.as_secs_f64(),
-                    lap,
-                    in_lap,
-                    truth.state.pose,
-                    &self.scenario.track,
-                    sign,
-                );
-                if changed {
-                    if has_camera {
-                        camera_faults = Some(self.faults.camera.clone());
-                    }
-                    self.sim.set_mud(self.faults.mud.clone());
-                    added = self.faults.latency_ms;
-                    estimates.set_delay_ms(latency.estimation_ms + added[1]);
-                }
-                for i in instants {
-                    match i {
-                        FaultInstant::MoveVehicle(pose) => {
-                            self.sim.relocate(pose);
-                            truth = self.sim.true_state();
-                        }
-                        FaultInstant::ShiftEstimate(d) => {
-                            if let Estimation::Filter(fe) = &mut self.estimator {
-                                let shifted: Vec<[f32; 5]> = (0..fe.filter.len())
-                                    .map(|k| {
-                                        let mut p = fe.filter.particle(k);
-                                        p[0] += d[0] as f32;
-                                        p[1] += d[1] as f32;
-                                        p[2] += d[2] as f32;
-                                        p
-                                    })
-                                    .collect();
-                                fe.filter.set_particles(&shifted);
-                            }
-                        }
-                    }
-                }
-                // camera and perception: a frame at the camera rate from the poses of this tick, a
-                // measurement at the filter's rate; their map is due after the camera's and the
-                // perception's latency and is scored at this tick's particle poses.
-                let render_due = has_camera && camera_rate.fire(now);
-                let measure_due =
-                    matches!(self.estimator, Estimation::Filter(_)) && measure_rate.fire(now);
-                let mut marked = None;
-                if render_due || measure_due {
-                    let render = render_due.then(|| {
-                        let (n, exposure_s) = exposure_of.expect("a camera");
-                        (exposure(&poses, n, exposure_s, self.sim.dt()), truth)
-                    });
-                    let perceive = measure_due.then(|| {
-                        measurements += 1;
-                        marked = Some(measurements);
-                        PerceiveJob {
-                            id: measurements,
-                            truth,
-                            faults: self.faults.map_faults(),
-                        }
-                    });
-                    // A frame no measurement reads (saved frames only) is due when the camera's
-                    // latency has passed.
-                    let due = if perceive.is_some() {
-                        after(now, latency.camera_ms + latency.perception_ms + added[0])
-                    } else {
-                        after(now, latency.camera_ms)
-                    };
-                    vision.submit(
-                        due,
-                        VisionJob {
-                            t: now,
-                            camera_faults: if render_due {
-                                camera_faults.take()
-                            } else {
-                                None
-                            },
-                            render,
-                            perceive,
-                        },
-                    );
-                }
-                // sense: sensors at their rates.
-                let injector = &mut self.faults.sensors;
-                let (imu, wheels) = timer.time(Stage::Sense, || {
-                    let imu = imu_rate
-                        .fire(now)
-                        .then(|| self.sim.imu_sample())
-                        .and_then(|s| injector.imu(s));
-                    let wheels = wheel_rate
-                        .fire(now)
-                        .then(|| self.sim.wheel_speeds())
-                        .and_then(|w| injector.wheels(w));
-                    (imu, wheels)
-                });
-                if let Some(s) = &imu {
-                    tap.imu = Some((s.accel[0], s.gyro[2]));
-                    imu_forward.push(*s);
-                }
-                if let Some(w) = &wheels {
-                    tap.wheel = Some(w.front_mean());
-                }
-                // The maps due now, with the faults of their frames' time: a blacked-out camera
-                // gives oracle perception no map, a frozen one the last map again (a network sees
-                // the faulty frames themselves); then corruption.
-                let mut map: Option<(u64, Vec<f32>)> = None;
-                for out in vision.take_due(now) {
-                    let out = out?;
-                    if let Some(d) = out.camera_wall {
-                        timer.add(Stage::Camera, d);
-                    }
-                    if let Some(d) = out.perceive_wall {
-                        timer.add(Stage::Perceive, d);
-                    }
-                    let Some(super::Measurement {
-                        id,
-                        faults,
-                        map: perceived,
-                        pose,
-                        frame,
-                    }) = out.measurement
-                    else {
-                        continue;
-                    };
-                    // The guard, when on: a black, saturated or frozen frame carries nothing.
-                    let unreadable = frame.is_some_and(|l| {
-                        l.mean < guard.black_level
-                            || l.saturated > guard.saturated_fraction
-                            || l.frozen
-                    });
-                    let delivered =
-                        if (!out.network && faults.blackout) || (guard.enabled && unreadable) {
-                            None
-                        } else if !out.network && faults.frozen && last_map.is_some() {
-                            last_map.clone()
-                        } else {
-                            perceived.map(|mut m| {
-                                self.faults.corrupt_map(
-                                    &faults.corrupt,
-                                    &mut m,
-                                    tracks::LocalMapSpec::SMALL.cols,
-                                );
-                                m
-                            })
-                        };
-                    if let Some(m) = delivered {
-                        last_map = Some(m.clone());
-                        if direct {
-                            // Direct mode: plan on this map, in the car's frame at the frame's time.
-                            direct_map =
-                                Some(super::egocentric_map(&m, &tracks::LocalMapSpec::SMALL));
-                            direct_origin = Some(pose);
-                        }
-                        map_stamp = Some(out.t);
-                        tap.map_mean = Some(m.iter().sum::<f32>() as f64 / m.len().max(1) as f64);
-                        map = Some((id, m));
-                    }
-                }
-                // estimate
-                let errors = &mut self.errors;
-                let track = &self.scenario.track;
-                let estimate_due = estimate_rate.fire(now);
-                let produced = timer.time(Stage::Estimate, || match &mut self.estimator {
-                    Estimation::Truth(gt) => estimate_due.then(|| gt.estimate(&truth)),
-                    Estimation::Filter(fe) => {
-                        if let Some(imu) = &imu {
-                            fe.on_imu(imu);
-                        }
-                        // The particles' poses at the frame's time, for its map when it arrives.
-                        if let Some(id) = marked {
-                            fe.filter.mark_frame(id);
-                        }
-                        // Counted by the filter itself: what it applied, not what it was given.
-                        let before = fe.filter.update_counts();
-                        if let Some(w) = &wheels {
-                            fe.on_wheels(w, WHEEL_HZ as f32);
-                        }
-                        if let Some((id, m)) = &map {
-                            // The one part of the filter's work worth a hand-over to the pool
-                            // (milliseconds, 20 times a second); the rest runs here.
-                            let limit = guard.enabled.then_some(guard.max_best_difference as f32);
-                            pool.install(|| fe.on_map(m, *id, limit));
-                        }
-                        let after = fe.filter.update_counts();
-                        tap.filter_wheel_updates += (after.wheels - before.wheels) as u32;
-                        tap.filter_image_updates += (after.images - before.images) as u32;
-                        if resample_rate.fire(now) {
-                            fe.filter.resample();
-                        }
-                        estimate_due.then(|| fe.estimate(&truth))
-                    }
-                });
-                // Scoring the estimate is the harness's work, outside the estimator's timer.
-                if let Some(e) = produced {
-                    let p = truth.state.pose;
-                    // The verdict's terms are the track's: its width here, and whether the estimate
-                    // is on its surface while the car is.
-                    let c = track.centreline();
-                    let width = |s: f64| c.width_at(s);
-                    let on = c.project([e.pose.x, e.pose.y]);
-                    errors.record(
-                        now.as_secs_f64(),
-                        truth.s,
-                        [e.pose.x, e.pose.y, e.pose.yaw],
-                        [p.x, p.y, p.yaw],
-                        TrackContext {
-                            width_m: width(truth.s),
-                            estimate_on_track: on.lateral.abs() <= 0.5 * width(on.s),
-                            truth_on_track: truth.lateral.abs() <= 0.5 * width(truth.s),
-                        },
-                    );
-                    estimates.push(now, e);
-                }
-                if let Some(e) = estimates.pop_latest(now) {
-                    estimate = Some(e);
-                }
-                // plan: from the newest state, carried forward with the IMU to when the command
-                // takes effect (the paper's lesson A); the command is due after MPPI's latency.
-                if plan_rate.fire(now) {
-                    // Direct mode plans from the true velocities and the true motion since the
-                    // frame (as the paper did); otherwise from the estimate on the schematic map.
-                    let from = if direct {
-                        direct_origin.map(|o| VehicleState {
-                            pose: super::relative_pose(o, truth.state.pose),
-                            ..truth.state
-                        })
-                    } else {
-                        estimate
-                    };
-                    if let Some(e) = from {
-                        let effect = after(now, latency.controller_ms + added[2]);
-                        imu_forward.forget_before(e.stamp);
-                        let state = if f.controller.predict_to_effect {
-                            imu_forward.predict(&e, effect)
-                        } else {
-                            e
-                        };
-                        planner.submit(
-                            effect,
-                            PlanJob {
-                                stamp: now,
-                                state: ModelState::from(&state),
-                                direct_map: direct_map.take(),
-                            },
-                        );
-                    }
-                }
-                // actuate: the newest command due.
-                for out in planner.take_due(now) {
-                    timer.add(Stage::Plan, out.wall);
-                    applied = out.control;
-                    stats = out.stats;
-                    command_stamp = out.stamp;
-                }
-                if dither_std > 0.0 {
-                    // A slowly wandering steering offset (Ornstein-Uhlenbeck, 1 s time constant):
-                    // off-centre driving for data collection.
-                    let dt = self.sim.dt();
-                    dither +=
-                        -dither * dt + dither_std * (2.0 * dt).sqrt() * dither_rng.next_normal();
-                    applied.steering = (applied.steering + dither).clamp(-1.0, 1.0);
-                }
-                // physics
-                let crashes = timer.time(Stage::Physics, || self.sim.step(applied));
-                // score
-                let t = self.sim.time();
-                truth = self.sim.true_state();
+        let outcome = loop {
+            let now = self.sim.time();
+            // faults: start and end them, then apply what changed.
+            let (lap, in_lap) = self.scorer.lap_position();
+            let (instants, changed) = self.faults.update(
+                now.as_secs_f64(),
+                lap,
+                in_lap,
+                truth.state.pose,
+                &self.scenario.track,
+                sign,
+            );
+            if changed {
                 if has_camera {
-                    if poses.len() >= blur_span {
-                        poses.pop_front();
-                    }
-                    poses.push_back(self.sim.chassis_pose());
+                    camera_faults = Some(self.faults.camera.clone());
                 }
-                let crashed = timer.time(Stage::Score, || {
-                    self.scorer.update(t.as_secs_f64(), &truth);
-                    let any = !crashes.is_empty();
-                    for c in crashes {
-                        self.scorer.crash(c);
+                self.sim.set_mud(self.faults.mud.clone());
+                added = self.faults.latency_ms;
+                estimates.set_delay_ms(latency.estimation_ms + added[1]);
+            }
+            for i in instants {
+                match i {
+                    FaultInstant::MoveVehicle(pose) => {
+                        self.sim.relocate(pose);
+                        truth = self.sim.true_state();
                     }
-                    if f.output.trace && trace_rate.fire(t) {
-                        let mut row = trace_row(
-                            t,
-                            &truth,
-                            &applied,
-                            estimate.as_ref(),
-                            self.scorer.laps(),
-                            &stats,
-                        );
-                        let age = |s: SimTime| (t.0.saturating_sub(s.0)) as f64 * 1e-6;
-                        row.faults = self.faults.timeline.active_names();
-                        row.imu_accel_x = tap.imu.map_or(f64::NAN, |v| v.0);
-                        row.imu_gyro_z = tap.imu.map_or(f64::NAN, |v| v.1);
-                        row.wheel_front = tap.wheel.unwrap_or(f64::NAN);
-                        row.map_mean = tap.map_mean.unwrap_or(f64::NAN);
-                        row.filter_wheel_updates = tap.filter_wheel_updates;
-                        row.filter_image_updates = tap.filter_image_updates;
-                        row.friction = self.sim.friction_under_car();
-                        row.estimate_age_ms = estimate.map_or(f64::NAN, |e| age(e.stamp));
-                        row.command_age_ms = age(command_stamp);
-                        row.map_age_ms = map_stamp.map_or(f64::NAN, age);
-                        tap = SensorTap::default();
-                        trace.push(row);
+                    FaultInstant::ShiftEstimate(d) => {
+                        if let Estimation::Filter(fe) = &mut self.estimator {
+                            let shifted: Vec<[f32; 5]> = (0..fe.filter.len())
+                                .map(|k| {
+                                    let mut p = fe.filter.particle(k);
+                                    p[0] += d[0] as f32;
+                                    p[1] += d[1] as f32;
+                                    p[2] += d[2] as f32;
+                                    p
+                                })
+                                .collect();
+                            fe.filter.set_particles(&shifted);
+                        }
                     }
-                    any
+                }
+            }
+            // camera and perception: a frame at the camera rate from the poses of this tick, a
+            // measurement at the filter's rate; their map is due after the camera's and the
+            // perception's latency and is scored at this tick's particle poses.
+            let render_due = has_camera && camera_rate.fire(now);
+            let measure_due =
+                matches!(self.estimator, Estimation::Filter(_)) && measure_rate.fire(now);
+            let mut marked = None;
+            if render_due || measure_due {
+                let render = render_due.then(|| {
+                    let (n, exposure_s) = exposure_of.expect("a camera");
+                    (exposure(&poses, n, exposure_s, self.sim.dt()), truth)
                 });
-                if progress_rate.fire(t) {
-                    progress(t.as_secs_f64(), self.scorer.laps());
+                let perceive = measure_due.then(|| {
+                    measurements += 1;
+                    marked = Some(measurements);
+                    PerceiveJob {
+                        id: measurements,
+                        truth,
+                        faults: self.faults.map_faults(),
+                    }
+                });
+                // A frame no measurement reads (saved frames only) is due when the camera's
+                // latency has passed.
+                let due = if perceive.is_some() {
+                    now.after_ms(latency.camera_ms + latency.perception_ms + added[0])
+                } else {
+                    now.after_ms(latency.camera_ms)
+                };
+                vision.submit(
+                    due,
+                    VisionJob {
+                        t: now,
+                        camera_faults: if render_due {
+                            camera_faults.take()
+                        } else {
+                            None
+                        },
+                        render,
+                        perceive,
+                    },
+                );
+            }
+            // sense: sensors at their rates.
+            let injector = &mut self.faults.sensors;
+            let (imu, wheels) = timer.time(Stage::Sense, || {
+                let imu = imu_rate
+                    .fire(now)
+                    .then(|| self.sim.imu_sample())
+                    .and_then(|s| injector.imu(s));
+                let wheels = wheel_rate
+                    .fire(now)
+                    .then(|| self.sim.wheel_speeds())
+                    .and_then(|w| injector.wheels(w));
+                (imu, wheels)
+            });
+            if let Some(s) = &imu {
+                tap.imu = Some((s.accel[0], s.gyro[2]));
+                imu_forward.push(*s);
+            }
+            if let Some(w) = &wheels {
+                tap.wheel = Some(w.front_mean());
+            }
+            // The maps due now, with the faults of their frames' time: a blacked-out camera
+            // gives oracle perception no map, a frozen one the last map again (a network sees
+            // the faulty frames themselves); then corruption.
+            let mut map: Option<(u64, Vec<f32>)> = None;
+            for out in vision.take_due(now) {
+                let out = out?;
+                if let Some(d) = out.camera_wall {
+                    timer.add(Stage::Camera, d);
                 }
-                if crashed && f.crash_policy == CrashPolicy::End {
-                    break Outcome::Crashed;
+                if let Some(d) = out.perceive_wall {
+                    timer.add(Stage::Perceive, d);
                 }
-                if laps.is_some_and(|l| self.scorer.laps() >= l) {
-                    break Outcome::Completed;
-                }
-                if t >= limit {
-                    break if laps.is_some() {
-                        Outcome::TimedOut
+                let Some(super::Measurement {
+                    id,
+                    faults,
+                    map: perceived,
+                    pose,
+                    frame,
+                }) = out.measurement
+                else {
+                    continue;
+                };
+                // The guard, when on: a black, saturated or frozen frame carries nothing.
+                let unreadable = frame.is_some_and(|l| {
+                    l.mean < guard.black_level || l.saturated > guard.saturated_fraction || l.frozen
+                });
+                let delivered =
+                    if (!out.network && faults.blackout) || (guard.enabled && unreadable) {
+                        None
+                    } else if !out.network && faults.frozen && last_map.is_some() {
+                        last_map.clone()
                     } else {
-                        Outcome::Completed
+                        perceived.map(|mut m| {
+                            self.faults.corrupt_map(
+                                &faults.corrupt,
+                                &mut m,
+                                tracks::LocalMapSpec::SMALL.cols,
+                            );
+                            m
+                        })
                     };
+                if let Some(m) = delivered {
+                    last_map = Some(m.clone());
+                    if direct {
+                        // Direct mode: plan on this map, in the car's frame at the frame's time.
+                        direct_map = Some(super::egocentric_map(&m, &tracks::LocalMapSpec::SMALL));
+                        direct_origin = Some(pose);
+                    }
+                    map_stamp = Some(out.t);
+                    tap.map_mean = Some(m.iter().sum::<f32>() as f64 / m.len().max(1) as f64);
+                    map = Some((id, m));
                 }
-            })
-        })()?;
+            }
+            // estimate
+            let errors = &mut self.errors;
+            let track = &self.scenario.track;
+            let estimate_due = estimate_rate.fire(now);
+            let produced = timer.time(Stage::Estimate, || match &mut self.estimator {
+                Estimation::Truth(gt) => estimate_due.then(|| gt.estimate(&truth)),
+                Estimation::Filter(fe) => {
+                    if let Some(imu) = &imu {
+                        fe.on_imu(imu);
+                    }
+                    // The particles' poses at the frame's time, for its map when it arrives.
+                    if let Some(id) = marked {
+                        fe.filter.mark_frame(id);
+                    }
+                    // Counted by the filter itself: what it applied, not what it was given.
+                    let before = fe.filter.update_counts();
+                    if let Some(w) = &wheels {
+                        fe.on_wheels(w, WHEEL_HZ as f32);
+                    }
+                    if let Some((id, m)) = &map {
+                        // The one part of the filter's work worth a hand-over to the pool
+                        // (milliseconds, 20 times a second); the rest runs here.
+                        let limit = guard.enabled.then_some(guard.max_best_difference as f32);
+                        pool.install(|| fe.on_map(m, *id, limit));
+                    }
+                    let after = fe.filter.update_counts();
+                    tap.filter_wheel_updates += (after.wheels - before.wheels) as u32;
+                    tap.filter_image_updates += (after.images - before.images) as u32;
+                    if resample_rate.fire(now) {
+                        fe.filter.resample();
+                    }
+                    estimate_due.then(|| fe.estimate(&truth))
+                }
+            });
+            // Scoring the estimate is the harness's work, outside the estimator's timer.
+            if let Some(e) = produced {
+                let p = truth.state.pose;
+                // The verdict's terms are the track's: its width here, and whether the estimate
+                // is on its surface while the car is.
+                let c = track.centreline();
+                let width = |s: f64| c.width_at(s);
+                let on = c.project([e.pose.x, e.pose.y]);
+                errors.record(
+                    now.as_secs_f64(),
+                    truth.s,
+                    [e.pose.x, e.pose.y, e.pose.yaw],
+                    [p.x, p.y, p.yaw],
+                    TrackContext {
+                        width_m: width(truth.s),
+                        estimate_on_track: on.lateral.abs() <= 0.5 * width(on.s),
+                        truth_on_track: truth.lateral.abs() <= 0.5 * width(truth.s),
+                    },
+                );
+                estimates.push(now, e);
+            }
+            if let Some(e) = estimates.pop_latest(now) {
+                estimate = Some(e);
+            }
+            // plan: from the newest state, carried forward with the IMU to when the command
+            // takes effect (the paper's lesson A); the command is due after MPPI's latency.
+            if plan_rate.fire(now) {
+                // Direct mode plans from the true velocities and the true motion since the
+                // frame (as the paper did); otherwise from the estimate on the schematic map.
+                let from = if direct {
+                    direct_origin.map(|o| VehicleState {
+                        pose: super::relative_pose(o, truth.state.pose),
+                        ..truth.state
+                    })
+                } else {
+                    estimate
+                };
+                if let Some(e) = from {
+                    let effect = now.after_ms(latency.controller_ms + added[2]);
+                    imu_forward.forget_before(e.stamp);
+                    let state = if f.controller.predict_to_effect {
+                        imu_forward.predict(&e, effect)
+                    } else {
+                        e
+                    };
+                    planner.submit(
+                        effect,
+                        PlanJob {
+                            stamp: now,
+                            state: ModelState::from(&state),
+                            direct_map: direct_map.take(),
+                        },
+                    );
+                }
+            }
+            // actuate: the newest command due.
+            for out in planner.take_due(now) {
+                timer.add(Stage::Plan, out.wall);
+                applied = out.control;
+                stats = out.stats;
+                command_stamp = out.stamp;
+            }
+            if dither_std > 0.0 {
+                // A slowly wandering steering offset (Ornstein-Uhlenbeck, 1 s time constant):
+                // off-centre driving for data collection.
+                let dt = self.sim.dt();
+                dither += -dither * dt + dither_std * (2.0 * dt).sqrt() * dither_rng.next_normal();
+                applied.steering = (applied.steering + dither).clamp(-1.0, 1.0);
+            }
+            // physics
+            let crashes = timer.time(Stage::Physics, || self.sim.step(applied));
+            // score
+            let t = self.sim.time();
+            truth = self.sim.true_state();
+            if has_camera {
+                if poses.len() >= blur_span {
+                    poses.pop_front();
+                }
+                poses.push_back(self.sim.chassis_pose());
+            }
+            let crashed = timer.time(Stage::Score, || {
+                self.scorer.update(t.as_secs_f64(), &truth);
+                let any = !crashes.is_empty();
+                for c in crashes {
+                    self.scorer.crash(c);
+                }
+                if f.output.trace && trace_rate.fire(t) {
+                    let mut row = trace_row(
+                        t,
+                        &truth,
+                        &applied,
+                        estimate.as_ref(),
+                        self.scorer.laps(),
+                        &stats,
+                    );
+                    let age = |s: SimTime| (t.0.saturating_sub(s.0)) as f64 * 1e-6;
+                    row.faults = self.faults.timeline.active_names();
+                    row.imu_accel_x = tap.imu.map_or(f64::NAN, |v| v.0);
+                    row.imu_gyro_z = tap.imu.map_or(f64::NAN, |v| v.1);
+                    row.wheel_front = tap.wheel.unwrap_or(f64::NAN);
+                    row.map_mean = tap.map_mean.unwrap_or(f64::NAN);
+                    row.filter_wheel_updates = tap.filter_wheel_updates;
+                    row.filter_image_updates = tap.filter_image_updates;
+                    row.friction = self.sim.friction_under_car();
+                    row.estimate_age_ms = estimate.map_or(f64::NAN, |e| age(e.stamp));
+                    row.command_age_ms = age(command_stamp);
+                    row.map_age_ms = map_stamp.map_or(f64::NAN, age);
+                    tap = SensorTap::default();
+                    trace.push(row);
+                }
+                any
+            });
+            if progress_rate.fire(t) {
+                progress(t.as_secs_f64(), self.scorer.laps());
+            }
+            if crashed && f.crash_policy == CrashPolicy::End {
+                break Outcome::Crashed;
+            }
+            if laps.is_some_and(|l| self.scorer.laps() >= l) {
+                break Outcome::Completed;
+            }
+            if t >= limit {
+                break if laps.is_some() {
+                    Outcome::TimedOut
+                } else {
+                    Outcome::Completed
+                };
+            }
+        };
         // The work in flight when the run ended is done and dropped.
         drop(planner.finish());
-        let frames = vision.finish().frames;
+        let frames = vision.finish().frames();
         Ok(RunResult {
             outcome,
             scores: self.scorer.scores(),

@@ -12,14 +12,14 @@ impl<T> DelayLine<T> {
     /// A delay of `delay_ms` milliseconds.
     pub fn new(delay_ms: f64) -> Self {
         DelayLine {
-            delay_ns: (delay_ms * 1e6).round() as u64,
+            delay_ns: SimTime::ns_of_ms(delay_ms),
             queue: VecDeque::new(),
         }
     }
 
     /// Changes the delay of values pushed from now on, milliseconds.
     pub fn set_delay_ms(&mut self, delay_ms: f64) {
-        self.delay_ns = (delay_ms * 1e6).round() as u64;
+        self.delay_ns = SimTime::ns_of_ms(delay_ms);
     }
 
     /// Queues `value`, produced at `now`.

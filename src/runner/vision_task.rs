@@ -57,7 +57,8 @@ pub struct Measurement {
     pub map: Option<Vec<f32>>,
     /// The car's true pose at the frame's time (direct mode plans from it).
     pub pose: msgs::Pose2,
-    /// What the network's frame looked like (none for oracle perception or without a frame).
+    /// What the network's frame looked like (none for oracle perception, without a frame, or
+    /// when frames are not looked at).
     pub frame: Option<FrameLook>,
 }
 
@@ -103,18 +104,21 @@ pub struct VisionOutput {
 /// the frame sink.
 pub struct VisionTask {
     /// The camera.
-    pub camera: Option<Camera>,
+    camera: Option<Camera>,
     /// The perception source.
-    pub perception: Option<PerceptionSource>,
+    perception: Option<PerceptionSource>,
     /// Where frames go as they are taken.
-    pub sink: Option<FrameSink>,
+    sink: Option<FrameSink>,
     /// Frames taken.
-    pub frames: u64,
+    frames: u64,
     /// The scenario (errors name it).
-    pub path: PathBuf,
+    path: PathBuf,
     latest: Option<CameraFrame>,
-    /// The bytes of the frame the network saw last.
+    /// The bytes of the frame the network saw last, when frames are looked at.
     seen: Option<Vec<u8>>,
+    /// Whether to look at each frame the network reads (for the image guard; the look costs a
+    /// pass over the frame and a copy of it, so only when something reads it).
+    look: bool,
 }
 
 impl VisionTask {
@@ -124,6 +128,7 @@ impl VisionTask {
         perception: Option<PerceptionSource>,
         sink: Option<FrameSink>,
         path: PathBuf,
+        look: bool,
     ) -> Self {
         VisionTask {
             camera,
@@ -133,7 +138,13 @@ impl VisionTask {
             path,
             latest: None,
             seen: None,
+            look,
         }
+    }
+
+    /// Frames taken so far.
+    pub fn frames(&self) -> u64 {
+        self.frames
     }
 
     fn step(&mut self, job: VisionJob) -> Result<VisionOutput, RallyError> {
@@ -167,8 +178,9 @@ impl VisionTask {
             let image = if network { self.latest.take() } else { None };
             let look = image
                 .as_ref()
+                .filter(|_| self.look)
                 .map(|f| FrameLook::of(f, self.seen.as_deref()));
-            if let Some(f) = &image {
+            if let (Some(f), true) = (&image, self.look) {
                 self.seen = Some(f.rgb.clone());
             }
             let t0 = Instant::now();
