@@ -57,6 +57,14 @@ pub enum RallyError {
     /// Sweep shards that cannot be merged as they are.
     #[error("{0}")]
     Merge(String),
+    /// A recording cannot be read or replayed as asked.
+    #[error("{path}: {message}")]
+    Recording {
+        /// The recording.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// A run's thread pool could not be started.
     #[error("cannot start the run's threads: {0}")]
     Threads(String),

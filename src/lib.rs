@@ -14,6 +14,7 @@ pub mod jobs;
 pub mod limits;
 pub mod perception;
 pub mod perception_eval;
+pub mod record;
 pub mod render;
 pub mod report;
 pub mod runner;

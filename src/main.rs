@@ -47,6 +47,34 @@ enum Command {
         /// (as the scenario's output.save_frames).
         #[arg(long)]
         save_frames: bool,
+        /// Record the run into <name>/run.mcap (MCAP in Foxglove's schemas; as the
+        /// scenario's output.record). `rally replay` reads it.
+        #[arg(long)]
+        record: bool,
+    },
+    /// Replays recordings open-loop: perception and the particle filter run again on the
+    /// recorded sensor samples, frames and measurement times (no physics, no MPPI, no
+    /// rendering), scored against the recorded truth. With the recorded settings the estimates
+    /// are the recorded ones, bit for bit; each --scenario (its estimation, perception and
+    /// network; the drive's seed and track stay the recording's) and each --variant is
+    /// another setting on the very same drives. Prints the table setting x recording.
+    Replay {
+        /// Recordings (run.mcap), or directories searched for .mcap files.
+        #[arg(required = true)]
+        recordings: Vec<PathBuf>,
+        /// A scenario whose estimator and perception to replay with (repeatable; a row each).
+        #[arg(long)]
+        scenario: Vec<PathBuf>,
+        /// A setting made of the recorded one: LABEL:FIELD=VALUE[,FIELD=VALUE...] with dotted
+        /// scenario fields, e.g. 6400:estimation.particle_filter.particles=6400 (repeatable).
+        #[arg(long)]
+        variant: Vec<String>,
+        /// Leave out the row of the recorded settings.
+        #[arg(long)]
+        no_recorded: bool,
+        /// Write replay.json and replay.md into this directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Renders camera frames along a lap (or at one pose) and writes PNGs and a contact sheet.
     Render {
@@ -340,14 +368,22 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             } else {
                 Path::new(env!("CARGO_MANIFEST_DIR")).join(DEFAULT_SCENARIO)
             };
-            run_scenario(&path, None, false, false)
+            run_scenario(&path, None, false, false, false)
         }
         Some(Command::Run {
             scenario,
             out,
             quiet,
             save_frames,
-        }) => run_scenario(&scenario, out, quiet, save_frames),
+            record,
+        }) => run_scenario(&scenario, out, quiet, save_frames, record),
+        Some(Command::Replay {
+            recordings,
+            scenario,
+            variant,
+            no_recorded,
+            out,
+        }) => replay_cli(&recordings, &scenario, &variant, no_recorded, out),
         Some(Command::Dataset {
             out,
             track,
@@ -749,9 +785,11 @@ fn run_scenario(
     out: Option<PathBuf>,
     quiet: bool,
     save_frames: bool,
+    record: bool,
 ) -> anyhow::Result<ExitCode> {
     let mut scenario = Scenario::load(path)?;
     scenario.file.output.save_frames |= save_frames;
+    scenario.file.output.record |= record;
     if scenario.file.seeds.unwrap_or(1) > 1 {
         return run_repeated(&scenario, out, quiet);
     }
@@ -765,6 +803,9 @@ fn run_scenario(
         .unwrap_or_else(|| scenario.file.output.dir.clone())
         .join(&scenario.name);
     let mut closed_loop = ClosedLoop::new(&scenario)?;
+    if let Some(path) = rally::suite::record_path(&scenario, &dir) {
+        closed_loop = closed_loop.with_recording(path);
+    }
     let frame_writer = if scenario.file.output.save_frames {
         let writer = std::sync::Arc::new(std::sync::Mutex::new(FrameWriter::new(
             &dir.join("frames"),
@@ -799,6 +840,14 @@ fn run_scenario(
         );
     }
     print_summary(&summary, &dir);
+    if let Some(r) = &result.record {
+        println!(
+            "  recorded {} messages, {:.1} MB, into {}",
+            r.messages,
+            r.bytes as f64 / 1e6,
+            dir.join("run.mcap").display()
+        );
+    }
     Ok(if summary.passed {
         ExitCode::SUCCESS
     } else {
@@ -986,7 +1035,7 @@ fn run_repeated(
     bar.set_message(scenario.name.clone());
     let t0 = std::time::Instant::now();
     let jobs = rally::runner::run_threads();
-    let runs = rally::suite::run_seeds(scenario, jobs, &|| bar.inc(1));
+    let runs = rally::suite::run_seeds(scenario, &dir, jobs, &|| bar.inc(1));
     bar.finish_and_clear();
     let runs = runs?;
     for r in &runs {
@@ -1020,6 +1069,177 @@ fn run_repeated(
     } else {
         ExitCode::from(1)
     })
+}
+
+/// A replay setting: its label and scenario.
+struct ReplaySetting {
+    label: String,
+    /// None: the recording's own scenario, with these field settings.
+    scenario: Option<Scenario>,
+    sets: Vec<(String, String)>,
+}
+
+fn parse_variant(v: &str) -> anyhow::Result<ReplaySetting> {
+    let (label, fields) = v.split_once(':').ok_or_else(|| {
+        anyhow::anyhow!("--variant `{v}`: write LABEL:FIELD=VALUE[,FIELD=VALUE...]")
+    })?;
+    let sets = fields
+        .split(',')
+        .map(|kv| {
+            kv.split_once('=')
+                .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
+                .ok_or_else(|| anyhow::anyhow!("--variant `{v}`: `{kv}` is not FIELD=VALUE"))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    Ok(ReplaySetting {
+        label: label.to_string(),
+        scenario: None,
+        sets,
+    })
+}
+
+fn replay_cli(
+    paths: &[PathBuf],
+    scenarios: &[PathBuf],
+    variants: &[String],
+    no_recorded: bool,
+    out: Option<PathBuf>,
+) -> anyhow::Result<ExitCode> {
+    use rally::record::{recorded_scenario, recordings_under, replay, Recording};
+    let mut files = Vec::new();
+    for p in paths {
+        files.extend(recordings_under(p)?);
+    }
+    let mut settings = Vec::new();
+    if !no_recorded {
+        settings.push(ReplaySetting {
+            label: "recorded".into(),
+            scenario: None,
+            sets: Vec::new(),
+        });
+    }
+    for p in scenarios {
+        settings.push(ReplaySetting {
+            label: p
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| p.display().to_string()),
+            scenario: Some(Scenario::load(p)?),
+            sets: Vec::new(),
+        });
+    }
+    for v in variants {
+        settings.push(parse_variant(v)?);
+    }
+    if settings.is_empty() {
+        anyhow::bail!("nothing to replay with: --no-recorded without --scenario or --variant");
+    }
+    let mut results = Vec::new();
+    for file in &files {
+        let rec = Recording::open(file)?;
+        // The closed-loop run's wall time, from its summary beside the recording.
+        let run_wall = file
+            .parent()
+            .map(|d| d.join("summary.json"))
+            .and_then(|p| std::fs::read(p).ok())
+            .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+            .and_then(|v| v.pointer("/compute/wall_s").and_then(|w| w.as_f64()));
+        for s in &settings {
+            let scenario = match &s.scenario {
+                Some(sc) => sc.clone(),
+                None => recorded_scenario(&rec, &s.sets)?,
+            };
+            let r = replay(&rec, &scenario, &s.label)?;
+            println!(
+                "{} x {}: position error mean {:.3} m, p95 {:.3} m, max {:.3} m, {:?}; {} of {} estimates identical to the recording; {:.1} s simulated in {:.1} s{}",
+                r.setting,
+                r.recording,
+                r.position_error_mean_m,
+                r.position_error_p95_m,
+                r.position_error_max_m,
+                r.outcome,
+                r.identical,
+                r.estimates,
+                r.sim_time_s,
+                r.wall_s,
+                run_wall
+                    .map(|w| format!(" (the closed-loop run: {w:.1} s)"))
+                    .unwrap_or_default()
+            );
+            results.push((file.display().to_string(), run_wall, r));
+        }
+    }
+    let table = replay_table(&settings, &files, &results);
+    println!("\n{table}");
+    if let Some(dir) = out {
+        std::fs::create_dir_all(&dir)?;
+        let json: Vec<serde_json::Value> = results
+            .iter()
+            .map(|(file, run_wall, r)| {
+                let mut v = serde_json::to_value(r).expect("a result serialises");
+                v["file"] = serde_json::json!(file);
+                v["closed_loop_wall_s"] = serde_json::json!(run_wall);
+                v
+            })
+            .collect();
+        write_atomic(&dir.join("replay.json"), &serde_json::to_vec_pretty(&json)?)?;
+        write_atomic(&dir.join("replay.md"), table.as_bytes())?;
+        println!(
+            "wrote {} and {}",
+            dir.join("replay.json").display(),
+            dir.join("replay.md").display()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The paper-style table: a row per setting, a column per recording, each cell the position
+/// error mean / p95 (m) and whether the filter lost the car.
+fn replay_table(
+    settings: &[ReplaySetting],
+    files: &[PathBuf],
+    results: &[(String, Option<f64>, rally::record::ReplayResult)],
+) -> String {
+    let mut t = String::from("| setting |");
+    let names: Vec<String> = files
+        .iter()
+        .map(|f| {
+            f.parent()
+                .and_then(|d| d.file_name())
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_else(|| f.display().to_string())
+        })
+        .collect();
+    for n in &names {
+        t.push_str(&format!(" {n} |"));
+    }
+    t.push_str(" mean over recordings | replay wall s |\n|---|");
+    t.push_str(&"---|".repeat(names.len() + 2));
+    t.push('\n');
+    for s in settings {
+        t.push_str(&format!("| {} |", s.label));
+        let mine: Vec<&rally::record::ReplayResult> = results
+            .iter()
+            .filter(|(_, _, r)| r.setting == s.label)
+            .map(|(_, _, r)| r)
+            .collect();
+        for r in &mine {
+            let lost = match r.outcome {
+                rally::scoring_errors::EstimatorOutcome::Tracked => "",
+                rally::scoring_errors::EstimatorOutcome::Lost => ", lost",
+                rally::scoring_errors::EstimatorOutcome::FailedToInitialise => ", no init",
+            };
+            t.push_str(&format!(
+                " {:.3} / {:.3}{lost} |",
+                r.position_error_mean_m, r.position_error_p95_m
+            ));
+        }
+        let n = mine.len().max(1) as f64;
+        let mean: f64 = mine.iter().map(|r| r.position_error_mean_m).sum::<f64>() / n;
+        let wall: f64 = mine.iter().map(|r| r.wall_s).sum();
+        t.push_str(&format!(" {mean:.3} | {wall:.1} |\n"));
+    }
+    t
 }
 
 fn print_assertions(assertions: &[rally::assertions::AssertionResult]) {

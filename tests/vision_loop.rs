@@ -129,7 +129,13 @@ fn with_the_guard_a_blackout_on_the_vision_stack_is_survived_on_seeds_1_to_5() {
     let s =
         rally::scenario::Scenario::from_yaml_str(&text, &path.with_file_name("guard-test.yaml"))
             .unwrap();
-    let runs = rally::suite::run_seeds(&s, rally::runner::run_threads(), &|| {}).unwrap();
+    let runs = rally::suite::run_seeds(
+        &s,
+        &std::env::temp_dir(),
+        rally::runner::run_threads(),
+        &|| {},
+    )
+    .unwrap();
     assert_eq!(runs.len(), 5);
     for r in &runs {
         // The file's own assertions: a lap, no crash, never lost, back within 1 m at once.

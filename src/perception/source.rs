@@ -1,8 +1,7 @@
 //! The perception source a scenario wires into the filter: the oracle or a network.
 
 use super::OraclePerception;
-use msgs::CameraFrame;
-use sim::TrueState;
+use msgs::{CameraFrame, Pose2};
 use stack::perception::{OnnxPerception, PerceptionError};
 
 /// Where the filter's local cost maps come from.
@@ -14,18 +13,15 @@ pub enum PerceptionSource {
 }
 
 impl PerceptionSource {
-    /// The map for this measurement: from the truth (oracle) or from `frame` (network; no
+    /// The map for this measurement: from the true pose at the frame's time (oracle) or from `frame` (network; no
     /// frame, no map).
     pub fn perceive(
         &mut self,
-        truth: &TrueState,
+        pose: Pose2,
         frame: Option<&CameraFrame>,
     ) -> Result<Option<Vec<f32>>, PerceptionError> {
         match self {
-            PerceptionSource::Oracle(o) => {
-                let p = truth.state.pose;
-                Ok(o.perceive([p.x, p.y, p.yaw]))
-            }
+            PerceptionSource::Oracle(o) => Ok(o.perceive([pose.x, pose.y, pose.yaw])),
             PerceptionSource::Network(n) => match frame {
                 Some(f) => n.infer(f).map(Some),
                 None => Ok(None),

@@ -1,12 +1,14 @@
 use super::fault_state::Instant as FaultInstant;
 use super::{
-    Controller, DelayLine, FaultState, FilterEstimator, GroundTruthEstimator, PerceiveJob,
-    PipelinedStage, PlanJob, PlannerTask, Rate, Stage, StageTimer, VisionJob, VisionTask,
+    score_estimate, Arrival, Controller, DelayLine, EstimateTruth, EstimatorTick, FaultState,
+    FilterEstimator, GroundTruthEstimator, MapDelivery, PerceiveJob, PipelinedStage, PlanJob,
+    PlannerTask, Rate, Stage, StageTimer, VisionJob, VisionTask,
 };
 use crate::perception::{OraclePerception, PerceptionSource};
+use crate::record::{RecordFigures, Recorder};
 use crate::scenario::{CrashPolicy, EstimationMode, Scenario};
 use crate::scoring::{LapScorer, Scores};
-use crate::scoring_errors::{ErrorTracker, OutcomeRules, TrackContext};
+use crate::scoring_errors::{ErrorTracker, OutcomeRules};
 use crate::RallyError;
 use msgs::{derive_seed, CameraFrame, Control, Pose2, SimTime, VehicleState};
 use serde::Serialize;
@@ -146,6 +148,8 @@ pub struct RunResult {
     pub threads: usize,
     /// Whether MPPI and the camera and perception ran on their own threads.
     pub pipelined: bool,
+    /// The recording's figures, when the run was recorded.
+    pub record: Option<RecordFigures>,
 }
 
 /// Where camera frames go as they are taken (for example PNG files); an error ends the run.
@@ -171,6 +175,9 @@ pub struct ClosedLoop {
     frame_sink: Option<FrameSink>,
     faults: FaultState,
     threads: Option<usize>,
+    delivery: MapDelivery,
+    global_map: GlobalCostMap,
+    record: Option<std::path::PathBuf>,
 }
 
 impl ClosedLoop {
@@ -178,23 +185,7 @@ impl ClosedLoop {
     pub fn new(scenario: &Scenario) -> Result<Self, RallyError> {
         let f = &scenario.file;
         let track = scenario.track.clone();
-        let sign = track.progress_sign(scenario.direction);
-        let c = track.centreline();
-        let s0 = c.wrap(track.start_s() + sign * f.start.offset_m);
-        let p = c.point_at(s0);
-        let t = c.tangent_at(s0);
-        let lateral = f.start.lateral_m * sign;
-        let yaw = c.heading_at(s0)
-            + if sign < 0.0 {
-                std::f64::consts::PI
-            } else {
-                0.0
-            };
-        let start = Pose2 {
-            x: p[0] - t[1] * lateral,
-            y: p[1] + t[0] * lateral,
-            yaw,
-        };
+        let (start, s0, sign) = start_pose(scenario);
         let mut sim = Simulator::new(
             track.clone(),
             f.vehicle.clone(),
@@ -242,38 +233,8 @@ impl ClosedLoop {
                 None,
             ),
             EstimationMode::ParticleFilter => {
-                let spec = LocalMapSpec::SMALL;
-                let patch = MapPatch::new(&global_map, spec).with_window(scenario.pf_window);
-                let filter = ParticleFilter::new(
-                    e.particle_filter.clone(),
-                    patch,
-                    &track,
-                    [start.x, start.y, start.yaw, f.start.speed_mps],
-                    derive_seed(f.seed, "estimator.particle_filter"),
-                );
-                let perception = match &scenario.perception_model {
-                    Some(model) => PerceptionSource::Network(Box::new(
-                        OnnxPerception::load(model, spec.rows, spec.cols).map_err(|error| {
-                            RallyError::Perception {
-                                path: scenario.path.clone(),
-                                error,
-                            }
-                        })?,
-                    )),
-                    None => PerceptionSource::Oracle(OraclePerception::new(
-                        global_map.clone(),
-                        spec,
-                        e.perception.oracle.clone(),
-                        f.seed,
-                    )),
-                };
-                (
-                    Estimation::Filter(Box::new(FilterEstimator {
-                        filter,
-                        last_imu: None,
-                    })),
-                    Some(perception),
-                )
+                let (filter, perception) = filter_stack(scenario, &global_map, start)?;
+                (Estimation::Filter(Box::new(filter)), Some(perception))
             }
         };
         let scorer = LapScorer::new(&track, s0, sign);
@@ -318,6 +279,9 @@ impl ClosedLoop {
             frame_sink: None,
             threads: None,
             faults: FaultState::new(scenario.faults.clone(), f.seed),
+            delivery: MapDelivery::new(e.image_guard.clone(), f.seed, LocalMapSpec::SMALL.cols),
+            global_map,
+            record: None,
         })
     }
 
@@ -333,6 +297,13 @@ impl ClosedLoop {
     /// Results never depend on it.
     pub fn sharing_the_machine(mut self, jobs: usize) -> Self {
         self.threads = Some(super::threads_per_run(jobs));
+        self
+    }
+
+    /// Records the run into the MCAP file `path` (see [`crate::record`]); its figures come back
+    /// in [`RunResult::record`]. Results never depend on it.
+    pub fn with_recording(mut self, path: impl Into<std::path::PathBuf>) -> Self {
+        self.record = Some(path.into());
         self
     }
 
@@ -360,6 +331,11 @@ impl ClosedLoop {
                 .map_err(|e| RallyError::Threads(e.to_string()))?,
         );
         let pipelined = f.execution.pipelined;
+        let mut recorder = match &self.record {
+            Some(path) => Some(Recorder::create(path, &self.scenario)?),
+            None => None,
+        };
+        let recording = recorder.is_some();
         let camera_adapter = self
             .camera
             .as_ref()
@@ -376,20 +352,33 @@ impl ClosedLoop {
                 self.frame_sink.take(),
                 self.scenario.path.clone(),
                 f.estimation.image_guard.enabled,
+                recording,
             ),
             pipelined,
             "rally-vision",
         );
         let mut planner = PipelinedStage::new(
-            PlannerTask::new(self.mppi.take().expect("a loop runs once"), pool.clone()),
+            {
+                let task =
+                    PlannerTask::new(self.mppi.take().expect("a loop runs once"), pool.clone());
+                // A recording draws the plan and 8 rollouts every 5th optimisation (10 Hz).
+                if recording {
+                    task.with_previews(5, 8)
+                } else {
+                    task
+                }
+            },
             pipelined,
             "rally-planner",
         );
         let latency = f.latency.clone();
         let guard = f.estimation.image_guard.clone();
         let mut imu_rate = Rate::new(200.0);
-        const WHEEL_HZ: f64 = 70.0;
-        let mut wheel_rate = Rate::new(WHEEL_HZ);
+        let mut wheel_rate = Rate::new(super::WHEEL_HZ);
+        // What a recording samples: the truth and the frame tree at 50 Hz, the cloud at 10 Hz.
+        let mut record_truth_rate = Rate::new(50.0);
+        let mut record_cloud_rate = Rate::new(10.0);
+        let mut laps_seen = 0usize;
         let mut estimate_rate = Rate::new(f.estimation.rate_hz);
         let mut plan_rate = Rate::new(f.controller.rate_hz);
         let mut trace_rate = Rate::new(f.output.trace_hz);
@@ -400,7 +389,6 @@ impl ClosedLoop {
         let direct = f.controller.planning_map == crate::scenario::PlanningMap::Direct;
         let mut direct_origin: Option<Pose2> = None;
         let mut direct_map: Option<tracks::GlobalCostMap> = None;
-        let mut last_map: Option<Vec<f32>> = None;
         let mut command_stamp = SimTime(0);
         let mut map_stamp: Option<SimTime> = None;
         let sign = self.scenario.track.progress_sign(self.scenario.direction);
@@ -430,6 +418,10 @@ impl ClosedLoop {
         }
         let outcome = loop {
             let now = self.sim.time();
+            let mut tick = EstimatorTick {
+                t: now,
+                ..EstimatorTick::default()
+            };
             // faults: start and end them, then apply what changed.
             let (lap, in_lap) = self.scorer.lap_position();
             let (instants, changed) = self.faults.update(
@@ -441,6 +433,9 @@ impl ClosedLoop {
                 sign,
             );
             if changed {
+                if let Some(r) = &mut recorder {
+                    r.faults(self.faults.timeline.events());
+                }
                 if has_camera {
                     camera_faults = Some(self.faults.camera.clone());
                 }
@@ -454,20 +449,9 @@ impl ClosedLoop {
                         self.sim.relocate(pose);
                         truth = self.sim.true_state();
                     }
-                    FaultInstant::ShiftEstimate(d) => {
-                        if let Estimation::Filter(fe) = &mut self.estimator {
-                            let shifted: Vec<[f32; 5]> = (0..fe.filter.len())
-                                .map(|k| {
-                                    let mut p = fe.filter.particle(k);
-                                    p[0] += d[0] as f32;
-                                    p[1] += d[1] as f32;
-                                    p[2] += d[2] as f32;
-                                    p
-                                })
-                                .collect();
-                            fe.filter.set_particles(&shifted);
-                        }
-                    }
+                    // Applied with the rest of the tick's inputs (nothing reads the filter
+                    // before).
+                    FaultInstant::ShiftEstimate(d) => tick.shifts.push(d),
                 }
             }
             // camera and perception: a frame at the camera rate from the poses of this tick, a
@@ -525,6 +509,9 @@ impl ClosedLoop {
                     .and_then(|w| injector.wheels(w));
                 (imu, wheels)
             });
+            if let Some(r) = &mut recorder {
+                r.sensors(now, imu.as_ref(), wheels.as_ref());
+            }
             if let Some(s) = &imu {
                 tap.imu = Some((s.accel[0], s.gyro[2]));
                 imu_forward.push(*s);
@@ -544,45 +531,36 @@ impl ClosedLoop {
                 if let Some(d) = out.perceive_wall {
                     timer.add(Stage::Perceive, d);
                 }
-                let Some(super::Measurement {
-                    id,
-                    faults,
-                    map: perceived,
-                    pose,
-                    frame,
-                }) = out.measurement
-                else {
+                if let (Some(r), Some(frame)) = (&mut recorder, &out.frame) {
+                    r.frame(frame)?;
+                }
+                let Some(m) = out.measurement else {
                     continue;
                 };
-                // The guard, when on: a black, saturated or frozen frame carries nothing.
-                let unreadable = frame.is_some_and(|l| {
-                    l.mean < guard.black_level || l.saturated > guard.saturated_fraction || l.frozen
+                tick.arrived.push(Arrival {
+                    id: m.id,
+                    frame: m.frame_stamp,
+                    pose: m.pose,
+                    faults: m.faults.clone(),
                 });
-                let delivered =
-                    if (!out.network && faults.blackout) || (guard.enabled && unreadable) {
-                        None
-                    } else if !out.network && faults.frozen && last_map.is_some() {
-                        last_map.clone()
-                    } else {
-                        perceived.map(|mut m| {
-                            self.faults.corrupt_map(
-                                &faults.corrupt,
-                                &mut m,
-                                tracks::LocalMapSpec::SMALL.cols,
-                            );
-                            m
-                        })
-                    };
-                if let Some(m) = delivered {
-                    last_map = Some(m.clone());
+                if let Some(m_map) = self.delivery.deliver(&m, out.network) {
                     if direct {
                         // Direct mode: plan on this map, in the car's frame at the frame's time.
-                        direct_map = Some(super::egocentric_map(&m, &tracks::LocalMapSpec::SMALL));
-                        direct_origin = Some(pose);
+                        direct_map =
+                            Some(super::egocentric_map(&m_map, &tracks::LocalMapSpec::SMALL));
+                        direct_origin = Some(m.pose);
+                    }
+                    if let Some(r) = &mut recorder {
+                        let p = m.pose;
+                        let truth_map = self
+                            .global_map
+                            .local_slice(&LocalMapSpec::SMALL, [p.x, p.y, p.yaw]);
+                        r.maps(now, p, &m_map, &truth_map);
                     }
                     map_stamp = Some(out.t);
-                    tap.map_mean = Some(m.iter().sum::<f32>() as f64 / m.len().max(1) as f64);
-                    map = Some((id, m));
+                    tap.map_mean =
+                        Some(m_map.iter().sum::<f32>() as f64 / m_map.len().max(1) as f64);
+                    map = Some((m.id, m_map));
                 }
             }
             // estimate
@@ -592,52 +570,43 @@ impl ClosedLoop {
             let produced = timer.time(Stage::Estimate, || match &mut self.estimator {
                 Estimation::Truth(gt) => estimate_due.then(|| gt.estimate(&truth)),
                 Estimation::Filter(fe) => {
-                    if let Some(imu) = &imu {
-                        fe.on_imu(imu);
-                    }
-                    // The particles' poses at the frame's time, for its map when it arrives.
-                    if let Some(id) = marked {
-                        fe.filter.mark_frame(id);
-                    }
+                    tick.imu = imu;
+                    tick.mark = marked;
+                    tick.wheels = wheels;
+                    tick.resample = resample_rate.fire(now);
+                    tick.estimate = estimate_due.then(|| EstimateTruth::of(&truth));
                     // Counted by the filter itself: what it applied, not what it was given.
                     let before = fe.filter.update_counts();
-                    if let Some(w) = &wheels {
-                        fe.on_wheels(w, WHEEL_HZ as f32);
-                    }
-                    if let Some((id, m)) = &map {
-                        // The one part of the filter's work worth a hand-over to the pool
-                        // (milliseconds, 20 times a second); the rest runs here.
-                        let limit = guard.enabled.then_some(guard.max_best_difference as f32);
-                        pool.install(|| fe.on_map(m, *id, limit));
-                    }
+                    let limit = guard.enabled.then_some(guard.max_best_difference as f32);
+                    let map = map.as_ref().map(|(id, m)| (*id, m.as_slice()));
+                    let e = fe.apply(&tick, map, limit, &pool);
                     let after = fe.filter.update_counts();
                     tap.filter_wheel_updates += (after.wheels - before.wheels) as u32;
                     tap.filter_image_updates += (after.images - before.images) as u32;
-                    if resample_rate.fire(now) {
-                        fe.filter.resample();
-                    }
-                    estimate_due.then(|| fe.estimate(&truth))
+                    e
                 }
             });
+            if let (Some(r), Estimation::Filter(fe)) = (&mut recorder, &self.estimator) {
+                if !tick.is_empty() {
+                    tick.produced = produced;
+                    r.tick(&tick);
+                }
+                if record_cloud_rate.fire(now) {
+                    r.particles(now, &fe.filter);
+                }
+            }
             // Scoring the estimate is the harness's work, outside the estimator's timer.
             if let Some(e) = produced {
-                let p = truth.state.pose;
-                // The verdict's terms are the track's: its width here, and whether the estimate
-                // is on its surface while the car is.
-                let c = track.centreline();
-                let width = |s: f64| c.width_at(s);
-                let on = c.project([e.pose.x, e.pose.y]);
-                errors.record(
+                score_estimate(
+                    errors,
+                    track,
                     now.as_secs_f64(),
-                    truth.s,
-                    [e.pose.x, e.pose.y, e.pose.yaw],
-                    [p.x, p.y, p.yaw],
-                    TrackContext {
-                        width_m: width(truth.s),
-                        estimate_on_track: on.lateral.abs() <= 0.5 * width(on.s),
-                        truth_on_track: truth.lateral.abs() <= 0.5 * width(truth.s),
-                    },
+                    &EstimateTruth::of(&truth),
+                    &e,
                 );
+                if let Some(r) = &mut recorder {
+                    r.estimate(now, &e);
+                }
                 estimates.push(now, e);
             }
             if let Some(e) = estimates.pop_latest(now) {
@@ -677,6 +646,9 @@ impl ClosedLoop {
             // actuate: the newest command due.
             for out in planner.take_due(now) {
                 timer.add(Stage::Plan, out.wall);
+                if let (Some(r), Some(p)) = (&mut recorder, &out.preview) {
+                    r.plan(now, p);
+                }
                 applied = out.control;
                 stats = out.stats;
                 command_stamp = out.stamp;
@@ -703,6 +675,9 @@ impl ClosedLoop {
                 self.scorer.update(t.as_secs_f64(), &truth);
                 let any = !crashes.is_empty();
                 for c in crashes {
+                    if let Some(r) = &mut recorder {
+                        r.crash(&c);
+                    }
                     self.scorer.crash(c);
                 }
                 if f.output.trace && trace_rate.fire(t) {
@@ -727,10 +702,23 @@ impl ClosedLoop {
                     row.command_age_ms = age(command_stamp);
                     row.map_age_ms = map_stamp.map_or(f64::NAN, age);
                     tap = SensorTap::default();
+                    if let Some(r) = &mut recorder {
+                        r.trace(&row);
+                    }
                     trace.push(row);
                 }
                 any
             });
+            if let Some(r) = &mut recorder {
+                if record_truth_rate.fire(t) {
+                    r.truth(t, &truth);
+                }
+                if self.scorer.laps() > laps_seen {
+                    laps_seen = self.scorer.laps();
+                    r.lap(t, laps_seen);
+                }
+                r.advance(t);
+            }
             if progress_rate.fire(t) {
                 progress(t.as_secs_f64(), self.scorer.laps());
             }
@@ -751,10 +739,19 @@ impl ClosedLoop {
         // The work in flight when the run ended is done and dropped.
         drop(planner.finish());
         let frames = vision.finish().frames();
+        let fault_events = self.faults.timeline.events().to_vec();
+        let sim_time_s = self.sim.time().as_secs_f64();
+        let record = match recorder {
+            Some(mut r) => {
+                r.faults(&fault_events);
+                Some(r.finish(outcome, sim_time_s)?)
+            }
+            None => None,
+        };
         Ok(RunResult {
             outcome,
             scores: self.scorer.scores(),
-            sim_time_s: self.sim.time().as_secs_f64(),
+            sim_time_s,
             wall_s: wall0.elapsed().as_secs_f64(),
             trace,
             timer,
@@ -762,11 +759,80 @@ impl ClosedLoop {
             estimation: f.estimation.mode,
             frames,
             camera_adapter,
-            fault_events: self.faults.timeline.events().to_vec(),
+            fault_events,
             threads,
             pipelined,
+            record,
         })
     }
+}
+
+/// Where a scenario's car starts: its pose, its track progress and the sign of progress in its
+/// driving direction.
+pub(crate) fn start_pose(scenario: &Scenario) -> (Pose2, f64, f64) {
+    let f = &scenario.file;
+    let track = &scenario.track;
+    let sign = track.progress_sign(scenario.direction);
+    let c = track.centreline();
+    let s0 = c.wrap(track.start_s() + sign * f.start.offset_m);
+    let p = c.point_at(s0);
+    let t = c.tangent_at(s0);
+    let lateral = f.start.lateral_m * sign;
+    let yaw = c.heading_at(s0)
+        + if sign < 0.0 {
+            std::f64::consts::PI
+        } else {
+            0.0
+        };
+    let start = Pose2 {
+        x: p[0] - t[1] * lateral,
+        y: p[1] + t[0] * lateral,
+        yaw,
+    };
+    (start, s0, sign)
+}
+
+/// The particle filter a scenario wires in, initialised at `start`, and its perception source
+/// (the closed loop and replay build them alike).
+pub(crate) fn filter_stack(
+    scenario: &Scenario,
+    global_map: &GlobalCostMap,
+    start: Pose2,
+) -> Result<(FilterEstimator, PerceptionSource), RallyError> {
+    let f = &scenario.file;
+    let e = &f.estimation;
+    let spec = LocalMapSpec::SMALL;
+    let patch = MapPatch::new(global_map, spec).with_window(scenario.pf_window);
+    let filter = ParticleFilter::new(
+        e.particle_filter.clone(),
+        patch,
+        &scenario.track,
+        [start.x, start.y, start.yaw, f.start.speed_mps],
+        derive_seed(f.seed, "estimator.particle_filter"),
+    );
+    let perception = match &scenario.perception_model {
+        Some(model) => PerceptionSource::Network(Box::new(
+            OnnxPerception::load(model, spec.rows, spec.cols).map_err(|error| {
+                RallyError::Perception {
+                    path: scenario.path.clone(),
+                    error,
+                }
+            })?,
+        )),
+        None => PerceptionSource::Oracle(OraclePerception::new(
+            global_map.clone(),
+            spec,
+            e.perception.oracle.clone(),
+            f.seed,
+        )),
+    };
+    Ok((
+        FilterEstimator {
+            filter,
+            last_imu: None,
+        },
+        perception,
+    ))
 }
 
 /// The chassis poses a frame taken now is exposed over: `samples` poses spread evenly over

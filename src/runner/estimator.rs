@@ -77,9 +77,14 @@ impl FilterEstimator {
 
     /// The estimate as the controller's state (steering from the servo's feedback, roll unknown).
     pub fn estimate(&self, truth: &TrueState) -> VehicleState {
+        self.estimate_at(&super::EstimateTruth::of(truth))
+    }
+
+    /// The estimate at the time of `truth` (its stamp and the servo's steering).
+    pub fn estimate_at(&self, truth: &super::EstimateTruth) -> VehicleState {
         let e = self.filter.estimate();
         VehicleState {
-            stamp: truth.state.stamp,
+            stamp: truth.stamp,
             pose: msgs::Pose2 {
                 x: e.x,
                 y: e.y,
@@ -89,7 +94,7 @@ impl FilterEstimator {
             vy: e.vy,
             yaw_rate: e.yaw_rate,
             roll: 0.0,
-            steering: truth.state.steering,
+            steering: truth.steering,
         }
     }
 }

@@ -1,7 +1,7 @@
 //! The faults of a run applied to the loop's parts: what is broken now.
 
 use crate::faults::{CorruptMode, Fault, FaultAction, FaultTimeline, KidnapTarget, LatencyStage};
-use msgs::{derive_seed, Pose2, SplitMix64};
+use msgs::Pose2;
 use sim::camera::CameraFault;
 use sim::{MudPatch, SensorFaultInjector, SensorFaults};
 use tracks::Track;
@@ -20,7 +20,6 @@ pub struct FaultState {
     pub corrupt: Vec<(CorruptMode, f64)>,
     /// Friction patches.
     pub mud: Vec<MudPatch>,
-    rng: SplitMix64,
 }
 
 /// What a fault that just started asks of the loop at once.
@@ -41,7 +40,6 @@ impl FaultState {
             latency_ms: [0.0; 3],
             corrupt: Vec::new(),
             mud: Vec::new(),
-            rng: SplitMix64::new(derive_seed(seed, "faults.corrupt_map")),
         }
     }
 
@@ -159,28 +157,6 @@ impl FaultState {
             blackout: self.blackout(),
             frozen: self.frozen(),
             corrupt: self.corrupt.clone(),
-        }
-    }
-
-    /// Applies `corrupt` (the corruptions active when the map's frame was taken) to a local
-    /// cost map of `cols` columns; the noise is drawn as the map arrives, in arrival order.
-    pub fn corrupt_map(&mut self, corrupt: &[(CorruptMode, f64)], map: &mut [f32], cols: usize) {
-        for &(mode, amount) in corrupt {
-            match mode {
-                CorruptMode::Noise => {
-                    for v in map.iter_mut() {
-                        *v = (*v + amount as f32 * self.rng.next_normal() as f32).clamp(0.0, 1.0);
-                    }
-                }
-                CorruptMode::Zero => map.iter_mut().for_each(|v| *v = 0.0),
-                CorruptMode::Invert => map.iter_mut().for_each(|v| *v = 1.0 - *v),
-                CorruptMode::Shift => {
-                    let k = amount.round() as usize;
-                    for row in map.chunks_mut(cols) {
-                        row.rotate_right(k.min(cols));
-                    }
-                }
-            }
         }
     }
 }

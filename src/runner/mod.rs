@@ -9,7 +9,9 @@ mod closed_loop;
 mod delay;
 mod egocentric;
 mod estimator;
+mod estimator_tick;
 mod fault_state;
+mod map_delivery;
 mod pipeline;
 mod planner_task;
 mod stage_timer;
@@ -17,15 +19,21 @@ mod threads;
 mod vision_task;
 
 pub use clock::Rate;
+pub(crate) use closed_loop::{filter_stack, start_pose};
 pub use closed_loop::{ClosedLoop, Outcome, RunResult, TraceRow};
 pub use delay::DelayLine;
 pub use egocentric::{egocentric_map, relative_pose};
 pub use estimator::{FilterEstimator, GroundTruthEstimator};
+pub use estimator_tick::{score_estimate, Arrival, EstimateTruth, EstimatorTick};
 pub use fault_state::FaultState;
+pub use map_delivery::MapDelivery;
 pub use pipeline::{PipelinedStage, Task};
 pub use planner_task::{Controller, PlanJob, PlanOutput, PlannerTask};
 pub use stage_timer::{Stage, StageTimer};
 pub use threads::{run_threads, set_run_threads, threads_per_run};
+/// Rate of the wheel encoders, Hz.
+pub const WHEEL_HZ: f64 = 70.0;
+
 pub use vision_task::{
     FrameLook, MapFaults, Measurement, PerceiveJob, VisionJob, VisionOutput, VisionTask,
 };

@@ -3,7 +3,7 @@
 use super::pipeline::Task;
 use msgs::Control;
 use stack::cost::MapView;
-use stack::{GaussianSampler, ModelState, Mppi, MppiStats, PaperCost, SingleTrack};
+use stack::{GaussianSampler, ModelState, Mppi, MppiPreview, MppiStats, PaperCost, SingleTrack};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -31,18 +31,45 @@ pub struct PlanOutput {
     pub stats: MppiStats,
     /// Wall time of the optimisation (measured only).
     pub wall: Duration,
+    /// The plan's and some rollouts' paths, every [`PlannerTask::with_previews`]-th
+    /// optimisation.
+    pub preview: Option<MppiPreview>,
 }
 
 /// MPPI with the thread pool its rollouts run on.
 pub struct PlannerTask {
     mppi: Controller,
     pool: Arc<rayon::ThreadPool>,
+    previews: Option<Previews>,
+    optimisations: u64,
+}
+
+/// Which optimisations hand back their paths, and how many rollouts.
+#[derive(Debug, Clone, Copy)]
+struct Previews {
+    every: u64,
+    rollouts: usize,
 }
 
 impl PlannerTask {
     /// The controller, its rollouts on `pool`.
     pub fn new(mppi: Controller, pool: Arc<rayon::ThreadPool>) -> Self {
-        PlannerTask { mppi, pool }
+        PlannerTask {
+            mppi,
+            pool,
+            previews: None,
+            optimisations: 0,
+        }
+    }
+
+    /// Hands back the paths of the plan and of `rollouts` samples every `every`-th
+    /// optimisation (a recording draws them; the first optimisation is one of them).
+    pub fn with_previews(mut self, every: u64, rollouts: usize) -> Self {
+        self.previews = Some(Previews {
+            every: every.max(1),
+            rollouts,
+        });
+        self
     }
 }
 
@@ -57,6 +84,12 @@ impl Task for PlannerTask {
         let t0 = Instant::now();
         let mppi = &mut self.mppi;
         let (u, stats) = self.pool.install(|| mppi.compute(&job.state));
+        let wall = t0.elapsed();
+        let preview = self
+            .previews
+            .filter(|p| self.optimisations.is_multiple_of(p.every))
+            .map(|p| self.mppi.preview(p.rollouts, 4));
+        self.optimisations += 1;
         PlanOutput {
             stamp: job.stamp,
             control: Control {
@@ -64,7 +97,8 @@ impl Task for PlannerTask {
                 throttle: u.throttle as f64,
             },
             stats,
-            wall: t0.elapsed(),
+            wall,
+            preview,
         }
     }
 }

@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 
 /// What the camera faults of the moment do to the map that perception hands over (decided
 /// when the frame is taken; applied by the loop when the map arrives).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MapFaults {
     /// The camera is blacked out (oracle perception: no map).
     pub blackout: bool,
@@ -57,6 +57,8 @@ pub struct Measurement {
     pub map: Option<Vec<f32>>,
     /// The car's true pose at the frame's time (direct mode plans from it).
     pub pose: msgs::Pose2,
+    /// Stamp of the camera frame the network read (none: oracle perception, or no new frame).
+    pub frame_stamp: Option<SimTime>,
     /// What the network's frame looked like (none for oracle perception, without a frame, or
     /// when frames are not looked at).
     pub frame: Option<FrameLook>,
@@ -74,7 +76,8 @@ pub struct FrameLook {
 }
 
 impl FrameLook {
-    fn of(frame: &CameraFrame, previous: Option<&[u8]>) -> FrameLook {
+    /// The look of `frame`; `previous` is the frame the network read before it.
+    pub fn of(frame: &CameraFrame, previous: Option<&[u8]>) -> FrameLook {
         let n = frame.rgb.len().max(1) as f64;
         let sum: u64 = frame.rgb.iter().map(|&v| v as u64).sum();
         let full = frame.rgb.iter().filter(|&&v| v == 255).count();
@@ -94,6 +97,8 @@ pub struct VisionOutput {
     pub measurement: Option<Measurement>,
     /// Whether the map came from a network (camera faults reach it through the frames).
     pub network: bool,
+    /// The frame rendered, when the task keeps frames (a recording writes them).
+    pub frame: Option<CameraFrame>,
     /// Wall time of the render, when there was one (measured only).
     pub camera_wall: Option<Duration>,
     /// Wall time of perception, when it ran (measured only).
@@ -101,7 +106,8 @@ pub struct VisionOutput {
 }
 
 /// The camera (when the run has one), the perception source (when an estimator needs maps) and
-/// the frame sink.
+/// the frame sink. `look`: look at each frame the network reads (the image guard);
+/// `keep_frames`: hand each frame rendered back with the output (a recording).
 pub struct VisionTask {
     /// The camera.
     camera: Option<Camera>,
@@ -119,6 +125,8 @@ pub struct VisionTask {
     /// Whether to look at each frame the network reads (for the image guard; the look costs a
     /// pass over the frame and a copy of it, so only when something reads it).
     look: bool,
+    /// Whether each frame rendered comes back with the output.
+    keep_frames: bool,
 }
 
 impl VisionTask {
@@ -129,6 +137,7 @@ impl VisionTask {
         sink: Option<FrameSink>,
         path: PathBuf,
         look: bool,
+        keep_frames: bool,
     ) -> Self {
         VisionTask {
             camera,
@@ -139,6 +148,7 @@ impl VisionTask {
             latest: None,
             seen: None,
             look,
+            keep_frames,
         }
     }
 
@@ -152,6 +162,7 @@ impl VisionTask {
             t: job.t,
             measurement: None,
             network: false,
+            frame: None,
             camera_wall: None,
             perceive_wall: None,
         };
@@ -170,6 +181,9 @@ impl VisionTask {
             if let Some(sink) = &mut self.sink {
                 sink(&frame, truth)?;
             }
+            if self.keep_frames {
+                out.frame = Some(frame.clone());
+            }
             self.latest = Some(frame);
         }
         if let (Some(source), Some(p)) = (&mut self.perception, job.perceive) {
@@ -184,12 +198,12 @@ impl VisionTask {
                 self.seen = Some(f.rgb.clone());
             }
             let t0 = Instant::now();
-            let map = source.perceive(&p.truth, image.as_ref()).map_err(|error| {
-                RallyError::Perception {
+            let map = source
+                .perceive(p.truth.state.pose, image.as_ref())
+                .map_err(|error| RallyError::Perception {
                     path: self.path.clone(),
                     error,
-                }
-            })?;
+                })?;
             out.perceive_wall = Some(t0.elapsed());
             out.network = network;
             out.measurement = Some(Measurement {
@@ -197,6 +211,7 @@ impl VisionTask {
                 faults: p.faults,
                 map,
                 pose: p.truth.state.pose,
+                frame_stamp: image.as_ref().map(|f| f.stamp),
                 frame: look,
             });
         }

@@ -457,6 +457,9 @@ pub struct OutputFile {
     pub save_frames: bool,
     /// Save every n-th frame.
     pub frames_every: u32,
+    /// Record the run into `<name>/run.mcap` (MCAP in Foxglove's schemas; `rally replay`
+    /// reads it).
+    pub record: bool,
 }
 
 impl Default for OutputFile {
@@ -468,6 +471,7 @@ impl Default for OutputFile {
             plot: true,
             save_frames: false,
             frames_every: 1,
+            record: false,
         }
     }
 }

@@ -8,6 +8,7 @@ pub mod located;
 
 pub use file::{
     CameraFile, ControllerFile, CrashPolicy, EstimationFile, EstimationMode, ExecutionFile,
-    LatencyFile, ObjectiveFile, OutputFile, PerceptionMode, PlanningMap, ScenarioFile, StartFile,
+    ImageGuardFile, LatencyFile, ObjectiveFile, OutputFile, PerceptionMode, PlanningMap,
+    ScenarioFile, StartFile,
 };
 pub use load::Scenario;

@@ -7,5 +7,5 @@ mod run_suite;
 
 pub use baseline::{check_against, Baseline, BaselineEntry, CheckRow, Verdict};
 pub use junit::junit_xml;
-pub use repeat::{run_seeds, RunBrief, ScenarioReport, SeedRun};
+pub use repeat::{record_path, run_seeds, RunBrief, ScenarioReport, SeedRun};
 pub use run_suite::{find_scenarios, report_markdown, run_suite, SuiteReport};

@@ -73,27 +73,47 @@ pub fn seeds_of(scenario: &Scenario) -> Vec<u64> {
     (0..n).map(|k| scenario.file.seed + k).collect()
 }
 
-/// Runs `scenario` once per seed, `jobs` at a time.
+/// Runs `scenario` once per seed, `jobs` at a time; a scenario with `output.record` records
+/// each run into `dir/seed-<seed>/run.mcap`.
 pub fn run_seeds(
     scenario: &Scenario,
+    dir: &std::path::Path,
     jobs: usize,
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<SeedRun>, RallyError> {
     let seeds = seeds_of(scenario);
     crate::jobs::run_parallel(seeds.len(), jobs, |i| {
-        let run = run_seed(scenario, seeds[i], jobs)?;
+        let record = record_path(scenario, &dir.join(format!("seed-{}", seeds[i])));
+        let run = run_seed(scenario, seeds[i], jobs, record)?;
         done();
         Ok(run)
     })
 }
 
-/// One run of `scenario` with `seed`, while `jobs` runs share the machine.
-pub fn run_seed(scenario: &Scenario, seed: u64, jobs: usize) -> Result<SeedRun, RallyError> {
+/// Where a run of `scenario` whose outputs go to `run_dir` is recorded (none: it is not).
+pub fn record_path(scenario: &Scenario, run_dir: &std::path::Path) -> Option<std::path::PathBuf> {
+    scenario
+        .file
+        .output
+        .record
+        .then(|| run_dir.join("run.mcap"))
+}
+
+/// One run of `scenario` with `seed`, while `jobs` runs share the machine; recorded into
+/// `record` when given.
+pub fn run_seed(
+    scenario: &Scenario,
+    seed: u64,
+    jobs: usize,
+    record: Option<std::path::PathBuf>,
+) -> Result<SeedRun, RallyError> {
     let mut s = scenario.clone();
     s.file.seed = seed;
-    let result = ClosedLoop::new(&s)?
-        .sharing_the_machine(jobs)
-        .run(|_, _| {})?;
+    let mut closed_loop = ClosedLoop::new(&s)?.sharing_the_machine(jobs);
+    if let Some(path) = record {
+        closed_loop = closed_loop.with_recording(path);
+    }
+    let result = closed_loop.run(|_, _| {})?;
     let summary = Summary::new(&s, &result);
     Ok(SeedRun {
         scenario: s,

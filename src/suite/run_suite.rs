@@ -61,7 +61,13 @@ pub fn run_suite(
         .collect();
     let done_runs = crate::jobs::run_parallel(runs.len(), jobs, |i| {
         let (k, seed) = runs[i];
-        let run = run_seed(&scenarios[k], seed, jobs)?;
+        let s = &scenarios[k];
+        let run_dir = if s.file.seeds.unwrap_or(1) > 1 {
+            out.join(&s.name).join(format!("seed-{seed}"))
+        } else {
+            out.join(&s.name)
+        };
+        let run = run_seed(s, seed, jobs, super::repeat::record_path(s, &run_dir))?;
         done();
         Ok(run)
     })?;

@@ -27,5 +27,5 @@ pub use dynamics::{Dynamics, SingleTrack, SingleTrackParams};
 pub use forward::ImuForward;
 pub use lanes::{LaneControl, LaneState, LANES};
 pub use model_state::{ModelControl, ModelState};
-pub use mppi::{Mppi, MppiConfig, MppiError, MppiStats};
+pub use mppi::{Mppi, MppiConfig, MppiError, MppiPreview, MppiStats};
 pub use sampling::{GaussianSampler, Sampler};

@@ -157,6 +157,21 @@ pub struct Mppi<D: Dynamics, C: Cost, S: Sampler> {
     nominal: Vec<ModelControl>,
     noise: Vec<f32>,
     costs: Vec<f32>,
+    /// The state and the nominal sequence the last iteration sampled around, and the sequence
+    /// it gave (before the shift): what [`Mppi::preview`] draws.
+    last_x0: ModelState,
+    last_base: Vec<ModelControl>,
+    last_plan: Vec<ModelControl>,
+}
+
+/// The paths of the last optimisation: the plan it gave and some of its sampled rollouts, map
+/// (x, y) every few steps from the state it planned from.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct MppiPreview {
+    /// The optimised control sequence driven by the planning model.
+    pub plan: Vec<[f32; 2]>,
+    /// Sampled rollouts of the last iteration, as they were evaluated.
+    pub rollouts: Vec<Vec<[f32; 2]>>,
 }
 
 impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
@@ -182,6 +197,9 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
             sampler,
             seed,
             iteration: 0,
+            last_x0: ModelState::default(),
+            last_base: vec![ModelControl::default(); h],
+            last_plan: vec![ModelControl::default(); h],
         })
     }
 
@@ -203,13 +221,55 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
             stats = self.optimise(state);
         }
         let u0 = self.nominal[0];
+        self.last_plan.copy_from_slice(&self.nominal);
         self.nominal.rotate_left(1);
         let last = self.nominal.len() - 1;
         self.nominal[last] = self.nominal[last - 1];
         (u0, stats)
     }
 
+    /// The paths of the last optimisation (none before the first): its plan and `rollouts`
+    /// of its samples spread evenly over them, a point every `stride` steps. Costs a few
+    /// scalar rollouts; only recordings ask for it.
+    pub fn preview(&self, rollouts: usize, stride: usize) -> MppiPreview {
+        if self.iteration == 0 {
+            return MppiPreview::default();
+        }
+        let h = self.config.horizon;
+        let stride = stride.max(1);
+        let drive = |controls: &mut dyn FnMut(usize) -> ModelControl| {
+            let mut x = self.last_x0;
+            let mut path = vec![[x.x, x.y]];
+            for t in 0..h {
+                self.dynamics.step(&mut x, controls(t), self.config.dt);
+                if (t + 1) % stride == 0 || t + 1 == h {
+                    path.push([x.x, x.y]);
+                }
+            }
+            path
+        };
+        let plan = drive(&mut |t| self.last_plan[t]);
+        let k_real = self.config.rollouts;
+        let n = rollouts.min(k_real);
+        let rollouts = (0..n)
+            .map(|i| {
+                let k = i * k_real / n.max(1);
+                let (g, l) = (k / LANES, k % LANES);
+                let block = &self.noise[g * 2 * h * LANES..(g + 1) * 2 * h * LANES];
+                // The noise kept is the noise applied (within the limits), so base + noise is
+                // the rollout's control as evaluated.
+                drive(&mut |t| ModelControl {
+                    steering: self.last_base[t].steering + block[2 * t * LANES + l],
+                    throttle: self.last_base[t].throttle + block[(2 * t + 1) * LANES + l],
+                })
+            })
+            .collect();
+        MppiPreview { plan, rollouts }
+    }
+
     fn optimise(&mut self, x0: &ModelState) -> MppiStats {
+        self.last_x0 = *x0;
+        self.last_base.copy_from_slice(&self.nominal);
         let h = self.config.horizon;
         let k_real = self.config.rollouts;
         let job = RolloutJob {
