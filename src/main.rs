@@ -33,7 +33,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Runs one scenario closed-loop and writes results/<name>/ (summary.json, trace.csv,
-    /// trajectory.png, position_error.png).
+    /// trajectory.png, position_error.png, report.html).
     Run {
         /// The scenario file.
         scenario: PathBuf,
@@ -788,10 +788,16 @@ fn run_scenario(
     bar.finish_and_clear();
     let result = result?;
     let summary = Summary::new(&scenario, &result);
+    // The contact sheet first: the run's report.html embeds it.
+    let frames = match frame_writer {
+        Some(w) => {
+            let sheet = dir.join(rally::report::CONTACT_SHEET);
+            Some((w.lock().expect("frame writer").finish(&sheet)?, sheet))
+        }
+        None => None,
+    };
     write_run(&dir, &scenario, &result, &summary)?;
-    if let Some(w) = frame_writer {
-        let sheet = dir.join("frames.png");
-        let n = w.lock().expect("frame writer").finish(&sheet)?;
+    if let Some((n, sheet)) = frames {
         println!(
             "  {n} camera frames in {}, contact sheet {}",
             dir.join("frames").display(),
@@ -839,9 +845,13 @@ fn suite_cli(
         &out.join("suite.json"),
         &serde_json::to_vec_pretty(&report)?,
     )?;
+    write_atomic(
+        &out.join("report.html"),
+        rally::suite::report_html(&report, &out).as_bytes(),
+    )?;
     print!("{md}");
     println!(
-        "\nwrote report.md, junit.xml and suite.json in {}",
+        "\nwrote report.md, junit.xml, suite.json and report.html in {}",
         out.display()
     );
     Ok(report)
@@ -923,7 +933,7 @@ fn run_sweep_command(
             std::fs::read_to_string(dir.join("table.md")).unwrap_or_default()
         );
         println!(
-            "wrote results.csv, results.json, table.md and plots in {}",
+            "wrote results.csv, results.json, table.md, plots and report.html in {}",
             dir.display()
         );
     } else {

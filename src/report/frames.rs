@@ -6,6 +6,9 @@ use image::{ImageEncoder, Rgb, RgbImage};
 use msgs::CameraFrame;
 use std::path::{Path, PathBuf};
 
+/// The file name of a run's contact sheet in its directory.
+pub const CONTACT_SHEET: &str = "frames.png";
+
 /// Gap between frames on a contact sheet, pixels.
 const SHEET_GAP: u32 = 2;
 

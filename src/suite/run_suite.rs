@@ -71,13 +71,8 @@ pub fn run_suite(
     }
     let mut reports = Vec::with_capacity(scenarios.len());
     for (s, runs) in scenarios.iter().zip(&grouped) {
-        let dir = out.join(&s.name);
         for r in runs {
-            let d = if runs.len() > 1 {
-                dir.join(format!("seed-{}", r.scenario.file.seed))
-            } else {
-                dir.clone()
-            };
+            let d = out.join(run_dir(&s.name, runs.len(), r.scenario.file.seed));
             write_run(&d, &r.scenario, &r.result, &r.summary)?;
         }
         // The scenario's wall time: its runs' wall times added (they ran among the others).
@@ -90,6 +85,17 @@ pub fn run_suite(
         scenarios: reports,
         wall_s: wall0.elapsed().as_secs_f64(),
     })
+}
+
+/// Where a suite writes a run, relative to its output directory: `<scenario>/` for a scenario
+/// of one run, `<scenario>/seed-<seed>/` for each run of one over several seeds.
+pub fn run_dir(scenario: &str, runs: usize, seed: u64) -> PathBuf {
+    let dir = PathBuf::from(scenario);
+    if runs > 1 {
+        dir.join(format!("seed-{seed}"))
+    } else {
+        dir
+    }
 }
 
 fn opt(v: Option<f64>, digits: usize) -> String {

@@ -148,12 +148,13 @@ where
     Ok(())
 }
 
-/// Writes `error.svg`, `compute.svg` and `crash_rate.svg` into `dir`.
+/// Writes `error.svg`, `compute.svg` and `crash_rate.svg` into `dir`; returns each file with
+/// its SVG text.
 pub fn write_plots(
     dir: &Path,
     keys: &[String],
     rows: &[GroupRow],
-) -> Result<Vec<PathBuf>, RallyError> {
+) -> Result<Vec<(PathBuf, String)>, RallyError> {
     if rows.is_empty() {
         return Ok(Vec::new());
     }
@@ -200,7 +201,7 @@ pub fn write_plots(
             message,
         })?;
         write_atomic(&path, svg.as_bytes())?;
-        written.push(path);
+        written.push((path, svg));
     }
     Ok(written)
 }

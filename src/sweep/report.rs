@@ -1,5 +1,5 @@
 //! A sweep's combined outputs: every run as CSV and JSON, a markdown table grouped by the swept
-//! values, and plots.
+//! values, plots and `report.html`.
 
 use super::file::yaml_scalar;
 use super::record::RunRecord;
@@ -172,44 +172,77 @@ pub fn runs_csv(records: &[RunRecord]) -> Result<Vec<u8>, csv::Error> {
     w.into_inner().map_err(|e| e.into_error().into())
 }
 
+/// The grouped table as text cells: the header (swept keys, then the figures) and one row per
+/// group; `table_markdown` and the sweep's `report.html` both show it.
+pub fn table_cells(keys: &[String], rows: &[GroupRow]) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut header: Vec<String> = keys.to_vec();
+    header.extend(
+        [
+            "runs",
+            "error mean (m)",
+            "sd",
+            "error p95 (m)",
+            "lap (s)",
+            "crash rate [95% CI]",
+            "filter failures",
+            "ms / update",
+            "RTF",
+        ]
+        .map(String::from),
+    );
+    let body = rows
+        .iter()
+        .map(|r| {
+            let mut row: Vec<String> = r.values.iter().map(yaml_scalar).collect();
+            let lap = match (r.lap_mean_s, r.lap_sd_s) {
+                (Some(m), Some(sd)) => format!("{m:.2} ± {sd:.2}"),
+                _ => "-".into(),
+            };
+            row.extend([
+                r.runs.to_string(),
+                format!("{:.3}", r.error_mean_m),
+                format!("{:.3}", r.error_mean_sd_m),
+                format!("{:.3}", r.error_p95_m),
+                lap,
+                format!(
+                    "{:.2} [{:.2}, {:.2}]",
+                    r.crash_rate, r.crash_rate_ci[0], r.crash_rate_ci[1]
+                ),
+                r.filter_failures.to_string(),
+                format!("{:.2}", r.estimator_ms_per_update),
+                format!("{:.2}", r.real_time_factor),
+            ]);
+            row
+        })
+        .collect();
+    (header, body)
+}
+
 /// The grouped table in markdown.
 pub fn table_markdown(keys: &[String], rows: &[GroupRow]) -> String {
-    let mut s = String::new();
-    for k in keys {
-        s.push_str(&format!("| {k} "));
-    }
-    s.push_str("| runs | error mean (m) | sd | error p95 (m) | lap (s) | crash rate [95% CI] | filter failures | ms / update | RTF |\n");
-    for _ in keys {
-        s.push_str("| ---: ");
-    }
-    s.push_str("| ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: |\n");
-    for r in rows {
-        for v in &r.values {
-            s.push_str(&format!("| {} ", yaml_scalar(v)));
-        }
-        let lap = match (r.lap_mean_s, r.lap_sd_s) {
-            (Some(m), Some(sd)) => format!("{m:.2} ± {sd:.2}"),
-            _ => "-".into(),
-        };
-        s.push_str(&format!(
-            "| {} | {:.3} | {:.3} | {:.3} | {} | {:.2} [{:.2}, {:.2}] | {} | {:.2} | {:.2} |\n",
-            r.runs,
-            r.error_mean_m,
-            r.error_mean_sd_m,
-            r.error_p95_m,
-            lap,
-            r.crash_rate,
-            r.crash_rate_ci[0],
-            r.crash_rate_ci[1],
-            r.filter_failures,
-            r.estimator_ms_per_update,
-            r.real_time_factor
-        ));
+    let (header, body) = table_cells(keys, rows);
+    let line = |cells: &[String]| format!("| {} |\n", cells.join(" | "));
+    let mut s = line(&header);
+    let align: Vec<String> = header
+        .iter()
+        .map(|h| {
+            if h.starts_with("crash rate") {
+                "---"
+            } else {
+                "---:"
+            }
+            .to_string()
+        })
+        .collect();
+    s.push_str(&line(&align));
+    for row in &body {
+        s.push_str(&line(row));
     }
     s
 }
 
-/// Writes `results.csv`, `results.json`, `table.md` and the plots into `dir`; returns the files.
+/// Writes `results.csv`, `results.json`, `table.md`, the plots and `report.html` into `dir`;
+/// returns the files.
 pub fn write_reports(dir: &Path, records: &[RunRecord]) -> Result<Vec<PathBuf>, RallyError> {
     std::fs::create_dir_all(dir).map_err(|e| RallyError::io(dir, e))?;
     let mut written = Vec::new();
@@ -234,6 +267,18 @@ pub fn write_reports(dir: &Path, records: &[RunRecord]) -> Result<Vec<PathBuf>, 
     );
     write_atomic(&path, text.as_bytes())?;
     written.push(path);
-    written.extend(super::plots::write_plots(dir, &keys, &rows)?);
+    let plots = super::plots::write_plots(dir, &keys, &rows)?;
+    let svgs: Vec<(String, &[u8])> = plots
+        .iter()
+        .map(|(p, svg)| {
+            let file = p.file_name().map(|f| f.to_string_lossy().into_owned());
+            (file.unwrap_or_default(), svg.as_bytes())
+        })
+        .collect();
+    let page = super::page::sweep_page(&name, &keys, &rows, records, &svgs, dir);
+    written.extend(plots.iter().map(|(p, _)| p.clone()));
+    let path = dir.join("report.html");
+    write_atomic(&path, page.as_bytes())?;
+    written.push(path);
     Ok(written)
 }
