@@ -403,6 +403,9 @@ pub fn draw_trajectory(track: &Track, trace: &[TraceRow], summary: &Summary) -> 
     })
 }
 
+/// An error sample: (time s, progress m, position error m, heading error deg).
+type Sample = (f64, f64, f64, f64);
+
 /// The lap (0-based: laps completed before it) at time `t`, from the trace's (time, laps
 /// completed) pairs in time order.
 fn lap_of(laps_at: &[(f64, usize)], t: f64) -> usize {
@@ -412,9 +415,9 @@ fn lap_of(laps_at: &[(f64, usize)], t: f64) -> usize {
 
 /// The samples of one lap as lines, broken where the progress wraps past s = 0.
 fn lap_lines(
-    samples: &[(f64, f64, f64, f64)],
+    samples: &[Sample],
     length: f64,
-    value: impl Fn(&(f64, f64, f64, f64)) -> f64,
+    value: impl Fn(&Sample) -> f64,
 ) -> Vec<Vec<(f64, f64)>> {
     let mut lines: Vec<Vec<(f64, f64)>> = Vec::new();
     let mut last_s: Option<f64> = None;
@@ -437,14 +440,10 @@ fn lap_lines(
 /// 0 to the track's length), one colour per lap with a legend, and the start/finish line dashed.
 /// `samples` are `(time s, progress m, position error m, heading error deg)`; the lap of each
 /// comes from the trace's lap count at its time.
-pub fn draw_error_plot(
-    track: &Track,
-    trace: &[TraceRow],
-    samples: &[(f64, f64, f64, f64)],
-) -> Canvas {
+pub fn draw_error_plot(track: &Track, trace: &[TraceRow], samples: &[Sample]) -> Canvas {
     let length = track.centreline().length();
     let laps_at: Vec<(f64, usize)> = trace.iter().map(|r| (r.t, r.lap)).collect();
-    let mut laps: Vec<(usize, Vec<(f64, f64, f64, f64)>)> = Vec::new();
+    let mut laps: Vec<(usize, Vec<Sample>)> = Vec::new();
     for &p in samples {
         let lap = lap_of(&laps_at, p.0);
         match laps.last_mut() {
@@ -458,12 +457,12 @@ pub fn draw_error_plot(
         (
             "position error (m)",
             (top_pos * 1.05).max(0.5),
-            (|p: &(f64, f64, f64, f64)| p.2) as fn(&(f64, f64, f64, f64)) -> f64,
+            (|p: &Sample| p.2) as fn(&Sample) -> f64,
         ),
         (
             "heading error (deg)",
             (top_head * 1.05).max(5.0),
-            |p: &(f64, f64, f64, f64)| p.3,
+            |p: &Sample| p.3,
         ),
     ];
     let title = if samples.is_empty() {

@@ -2,6 +2,7 @@
 use rally::scenario::Scenario;
 use std::path::Path;
 
+#[allow(dead_code)] // Not every test file that includes this module builds a scenario.
 /// A scenario on `track` (a file stem under tracks/) at a 5 m/s target with `seed`, no pictures,
 /// plus the YAML lines in `extra`; it resolves paths as a file in scenarios/ would.
 pub fn scenario_on(track: &str, seed: u64, extra: &str) -> Scenario {
