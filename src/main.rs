@@ -847,10 +847,17 @@ fn run_scenario(
     }
     print_summary(&summary, &dir);
     if let Some(r) = &result.record {
+        let c = &summary.compute;
+        let stage = rally::runner::Stage::Record;
+        let ms = c.stage_ms.get(&stage).copied().unwrap_or(0.0)
+            * c.stage_calls.get(&stage).copied().unwrap_or(0) as f64;
+        let sim = result.sim_time_s.max(1e-9);
         println!(
-            "  recorded {} messages, {:.1} MB, into {}",
+            "  recorded {} messages, {:.1} MB ({:.0} kB per simulated second, {:.1} ms of the loop's time per simulated second) into {}",
             r.messages,
             r.bytes as f64 / 1e6,
+            r.bytes as f64 / 1e3 / sim,
+            ms / sim,
             dir.join("run.mcap").display()
         );
     }

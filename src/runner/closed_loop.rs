@@ -510,7 +510,9 @@ impl ClosedLoop {
                 (imu, wheels)
             });
             if let Some(r) = &mut recorder {
-                r.sensors(now, imu.as_ref(), wheels.as_ref());
+                timer.time(Stage::Record, || {
+                    r.sensors(now, imu.as_ref(), wheels.as_ref())
+                });
             }
             if let Some(s) = &imu {
                 tap.imu = Some((s.accel[0], s.gyro[2]));
@@ -532,7 +534,7 @@ impl ClosedLoop {
                     timer.add(Stage::Perceive, d);
                 }
                 if let (Some(r), Some(frame)) = (&mut recorder, &out.frame) {
-                    r.frame(frame)?;
+                    timer.time(Stage::Record, || r.frame(frame))?;
                 }
                 let Some(m) = out.measurement else {
                     continue;
@@ -552,10 +554,12 @@ impl ClosedLoop {
                     }
                     if let Some(r) = &mut recorder {
                         let p = m.pose;
-                        let truth_map = self
-                            .global_map
-                            .local_slice(&LocalMapSpec::SMALL, [p.x, p.y, p.yaw]);
-                        r.maps(now, p, &m_map, &truth_map);
+                        let global_map = &self.global_map;
+                        timer.time(Stage::Record, || {
+                            let truth_map =
+                                global_map.local_slice(&LocalMapSpec::SMALL, [p.x, p.y, p.yaw]);
+                            r.maps(now, p, &m_map, &truth_map)
+                        });
                     }
                     map_stamp = Some(out.t);
                     tap.map_mean =
@@ -587,13 +591,15 @@ impl ClosedLoop {
                 }
             });
             if let (Some(r), Estimation::Filter(fe)) = (&mut recorder, &self.estimator) {
-                if !tick.is_empty() {
-                    tick.produced = produced;
-                    r.tick(&tick);
-                }
-                if record_cloud_rate.fire(now) {
-                    r.particles(now, &fe.filter);
-                }
+                timer.time(Stage::Record, || {
+                    if !tick.is_empty() {
+                        tick.produced = produced;
+                        r.tick(&tick);
+                    }
+                    if record_cloud_rate.fire(now) {
+                        r.particles(now, &fe.filter);
+                    }
+                });
             }
             // Scoring the estimate is the harness's work, outside the estimator's timer.
             if let Some(e) = produced {
@@ -605,7 +611,7 @@ impl ClosedLoop {
                     &e,
                 );
                 if let Some(r) = &mut recorder {
-                    r.estimate(now, &e);
+                    timer.time(Stage::Record, || r.estimate(now, &e));
                 }
                 estimates.push(now, e);
             }
@@ -647,7 +653,7 @@ impl ClosedLoop {
             for out in planner.take_due(now) {
                 timer.add(Stage::Plan, out.wall);
                 if let (Some(r), Some(p)) = (&mut recorder, &out.preview) {
-                    r.plan(now, p);
+                    timer.time(Stage::Record, || r.plan(now, p));
                 }
                 applied = out.control;
                 stats = out.stats;
@@ -710,14 +716,17 @@ impl ClosedLoop {
                 any
             });
             if let Some(r) = &mut recorder {
-                if record_truth_rate.fire(t) {
-                    r.truth(t, &truth);
-                }
-                if self.scorer.laps() > laps_seen {
-                    laps_seen = self.scorer.laps();
-                    r.lap(t, laps_seen);
-                }
-                r.advance(t);
+                let laps = self.scorer.laps();
+                timer.time(Stage::Record, || {
+                    if record_truth_rate.fire(t) {
+                        r.truth(t, &truth);
+                    }
+                    if laps > laps_seen {
+                        laps_seen = laps;
+                        r.lap(t, laps_seen);
+                    }
+                    r.advance(t);
+                });
             }
             if progress_rate.fire(t) {
                 progress(t.as_secs_f64(), self.scorer.laps());

@@ -22,6 +22,8 @@ pub enum Stage {
     Physics,
     /// Scoring and the trace.
     Score,
+    /// Writing the recording (only when the run is recorded).
+    Record,
 }
 
 /// Wall-clock time spent in each stage. Measured only: it never feeds back into the simulation.
