@@ -43,6 +43,10 @@ pub struct BaselineEntry {
     pub position_error_sd_m: f64,
     /// Mean over runs of the 95th-percentile position error, m.
     pub position_error_p95_m: f64,
+    /// Standard deviation over runs of the 95th-percentile position error, m (a baseline
+    /// recorded before it was kept reads 0: only the suite's own spread then counts).
+    #[serde(default)]
+    pub position_error_p95_sd_m: f64,
     /// Runs whose estimator was lost or failed to initialise.
     pub lost_runs: usize,
 }
@@ -81,6 +85,7 @@ impl Baseline {
                             position_error_mean_m: s.position_error_mean_m,
                             position_error_sd_m: s.position_error_sd_m,
                             position_error_p95_m: s.position_error_p95_m,
+                            position_error_p95_sd_m: s.position_error_p95_sd_m,
                             lost_runs: s.lost_runs,
                         },
                     )
@@ -184,21 +189,24 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
             laps_now + 1e-9 < laps_base,
             format!("{laps_now:.2} laps per run vs {laps_base:.2}"),
         );
-        // Position error, mean and p95: an increase beyond the runs' spread and a small floor.
-        let se = standard_error_of_difference(
-            (b.position_error_sd_m, b.runs),
-            (s.position_error_sd_m, st.runs),
-        );
-        for (what, now, base) in [
+        // Position error, mean and p95: an increase beyond the runs' spread of that very figure
+        // and a small floor. (A run's p95 varies far more from seed to seed, and from machine
+        // to machine where the network's bits do, than its mean.)
+        let se_of = |base_sd: f64, now_sd: f64| {
+            standard_error_of_difference((base_sd, b.runs), (now_sd, st.runs))
+        };
+        for (what, now, base, se) in [
             (
                 "position error mean",
                 s.position_error_mean_m,
                 b.position_error_mean_m,
+                se_of(b.position_error_sd_m, s.position_error_sd_m),
             ),
             (
                 "position error p95",
                 s.position_error_p95_m,
                 b.position_error_p95_m,
+                se_of(b.position_error_p95_sd_m, s.position_error_p95_sd_m),
             ),
         ] {
             let tol = tolerance(se, ERROR_ABS_TOLERANCE_M, ERROR_REL_TOLERANCE, base);
@@ -281,6 +289,7 @@ mod tests {
             position_error_mean_m: error_mean,
             position_error_sd_m: 0.01,
             position_error_p95_m: error_p95,
+            position_error_p95_sd_m: 0.01,
             lost_runs,
             assertions: Vec::new(),
             runs: Vec::new(),
@@ -386,11 +395,30 @@ mod tests {
         let err = |e: f64, sd: f64| {
             let mut s = scenario("pf", e, e, 0);
             s.position_error_sd_m = sd;
+            s.position_error_p95_sd_m = sd;
             s
         };
         assert_eq!(verdict(err(0.79, 0.1), err(0.5, 0.1)), Verdict::Ok);
         assert_eq!(verdict(err(0.81, 0.1), err(0.5, 0.1)), Verdict::Regressed);
         assert_eq!(verdict(err(2.5, 0.5), err(1.0, 0.5)), Verdict::Ok);
+    }
+
+    /// The p95's tolerance is its own spread's, not the mean's: runs whose means agree to
+    /// 1 cm but whose p95s spread by 0.2 m (sd) may move their p95 by 3 x 0.2 = 0.6 m (2 runs on
+    /// both sides: se 0.2 m); with the p95s as close as the means, 0.1 m more regresses.
+    #[test]
+    fn the_p95_tolerance_follows_the_spread_of_the_p95() {
+        let err = |mean: f64, p95: f64, p95_sd: f64| {
+            let mut s = scenario("pf", mean, p95, 0);
+            s.position_error_sd_m = 0.01;
+            s.position_error_p95_sd_m = p95_sd;
+            s
+        };
+        assert_eq!(verdict(err(0.3, 1.19, 0.2), err(0.3, 0.6, 0.2)), Verdict::Ok);
+        assert_eq!(verdict(err(0.3, 1.21, 0.2), err(0.3, 0.6, 0.2)), Verdict::Regressed);
+        assert_eq!(verdict(err(0.3, 0.7, 0.01), err(0.3, 0.6, 0.01)), Verdict::Regressed);
+        // The mean's own tolerance is not widened by the p95's spread.
+        assert_eq!(verdict(err(0.4, 0.6, 0.2), err(0.3, 0.6, 0.2)), Verdict::Regressed);
     }
 
     /// A higher crash rate regresses only when the low end of its Wilson 95% interval is above

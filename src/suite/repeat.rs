@@ -57,6 +57,8 @@ pub struct ScenarioReport {
     pub position_error_sd_m: f64,
     /// Mean over runs of the 95th-percentile position error, m.
     pub position_error_p95_m: f64,
+    /// Standard deviation over runs of the 95th-percentile position error, m (0 for one run).
+    pub position_error_p95_sd_m: f64,
     /// Runs whose estimator was lost or failed to initialise.
     pub lost_runs: usize,
     /// Over-seeds assertions.
@@ -162,6 +164,7 @@ impl ScenarioReport {
             position_error_mean_m: mean,
             position_error_sd_m: sd,
             position_error_p95_m: crate::sweep::mean(&p95s),
+            position_error_p95_sd_m: crate::sweep::sd(&p95s),
             lost_runs: briefs
                 .iter()
                 .filter(|b| b.estimator_outcome != crate::scoring_errors::EstimatorOutcome::Tracked)
