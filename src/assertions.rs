@@ -22,6 +22,8 @@ pub struct AssertFile {
     pub max_best_lap_s: Option<f64>,
     /// At most this many crash events.
     pub max_crashes: Option<usize>,
+    /// At most this many stalls (a stall under `crash_policy: end` also fails `completed`).
+    pub max_stalls: Option<usize>,
     /// Mean position error at most, m.
     pub max_position_error_mean_m: Option<f64>,
     /// 95th-percentile position error at most, m.
@@ -49,6 +51,7 @@ impl Default for AssertFile {
             max_lap_time_s: None,
             max_best_lap_s: None,
             max_crashes: None,
+            max_stalls: None,
             max_position_error_mean_m: None,
             max_position_error_p95_m: None,
             max_position_error_max_m: None,
@@ -127,6 +130,8 @@ pub struct RunFigures {
     pub lap_times_s: Vec<f64>,
     /// Crash events.
     pub crashes: usize,
+    /// Stalls.
+    pub stalls: usize,
     /// Position error mean, p95, max, m (None without an estimator error series).
     pub position_error: Option<[f64; 3]>,
     /// The slowest recovery after a fault, s (Some(inf) when one never recovered; None when
@@ -171,6 +176,13 @@ pub fn check_run(a: Option<&AssertFile>, f: &RunFigures) -> Vec<AssertionResult>
         out.push(AssertionResult::at_most(
             "max_crashes",
             Some(f.crashes as f64),
+            b as f64,
+        ));
+    }
+    if let Some(b) = a.max_stalls {
+        out.push(AssertionResult::at_most(
+            "max_stalls",
+            Some(f.stalls as f64),
             b as f64,
         ));
     }
@@ -249,6 +261,10 @@ pub struct SeedStats {
     pub crash_rate: f64,
     /// Wilson 95% interval of the crash rate.
     pub crash_rate_ci: [f64; 2],
+    /// Runs with a stall (counted apart from crashes).
+    pub stalled_runs: usize,
+    /// Fraction of runs with a stall.
+    pub stall_rate: f64,
     /// Laps timed over all runs.
     pub laps: usize,
     /// Mean lap time over all laps of all runs, s.
@@ -277,6 +293,7 @@ impl SeedStats {
     /// The statistics of `runs`.
     pub fn of(runs: &[RunFigures]) -> SeedStats {
         let crashed = runs.iter().filter(|r| r.crashes > 0).count();
+        let stalled = runs.iter().filter(|r| r.stalls > 0).count();
         let mut laps: Vec<f64> = runs
             .iter()
             .flat_map(|r| r.lap_times_s.iter().copied())
@@ -300,6 +317,12 @@ impl SeedStats {
                 crashed as f64 / runs.len() as f64
             },
             crash_rate_ci: crate::sweep::wilson(crashed, runs.len()),
+            stalled_runs: stalled,
+            stall_rate: if runs.is_empty() {
+                0.0
+            } else {
+                stalled as f64 / runs.len() as f64
+            },
             laps: laps.len(),
             lap_time_mean_s: mean,
             lap_time_sd_s: sd,

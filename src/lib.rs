@@ -21,6 +21,7 @@ pub mod runner;
 pub mod scenario;
 pub mod scoring;
 pub mod scoring_errors;
+pub mod scoring_stall;
 pub mod suite;
 pub mod sweep;
 

@@ -1320,6 +1320,12 @@ fn print_summary(s: &Summary, dir: &Path) {
             s.estimation, s.estimator_outcome, p.mean, p.p95, p.max, h.mean, h.max
         );
     }
+    for e in &s.stalls {
+        println!(
+            "  stalled at {:.1} s (standing since {:.1} s) at s = {:.1} m, lateral {:.2} m, ({:.2}, {:.2}), {:.2} m/s; commands steering {:.2}, throttle {:.2}",
+            e.time_s, e.since_s, e.s_m, e.lateral_m, e.x_m, e.y_m, e.speed_mps, e.steering, e.throttle
+        );
+    }
     for c in &s.crashes {
         println!(
             "  crash {:?} at t={:.2} s, s={:.1} m, lateral {:.2} m, {:.1} m/s",

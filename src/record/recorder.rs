@@ -569,6 +569,19 @@ impl Recorder {
         );
     }
 
+    /// A stall.
+    pub fn stall(&mut self, e: &crate::scoring_stall::StallEvent) {
+        self.event(
+            SimTime::from_secs_f64(e.time_s),
+            Level::Error,
+            "stall",
+            format!(
+                "stalled: standing since {:.1} s at s = {:.1} m, lateral {:.2} m, ({:.2}, {:.2}), {:.2} m/s; steering {:.2}, throttle {:.2}",
+                e.since_s, e.s_m, e.lateral_m, e.x_m, e.y_m, e.speed_mps, e.steering, e.throttle
+            ),
+        );
+    }
+
     /// Lap `n` completed.
     pub fn lap(&mut self, t: SimTime, n: usize) {
         self.event(t, Level::Info, "lap", format!("lap {n} completed"));

@@ -32,6 +32,8 @@ pub struct Summary {
     pub mean_lap_s: Option<f64>,
     /// Crash events.
     pub crashes: Vec<CrashEvent>,
+    /// Stalls: the car at a standstill with laps to drive (`stall:`).
+    pub stalls: Vec<crate::scoring_stall::StallEvent>,
     /// Highest speed, m/s.
     pub top_speed_mps: f64,
     /// Mean speed, m/s.
@@ -106,6 +108,7 @@ pub fn run_figures(scenario: &Scenario, r: &RunResult, faults: &[FaultReport]) -
         laps: s.laps_completed,
         lap_times_s: s.lap_times_s.clone(),
         crashes: s.crashes.len(),
+        stalls: r.stalls.len(),
         position_error: (!r.errors.samples.is_empty()).then_some([p.mean, p.p95, p.max]),
         worst_recovery_s: (!ended.is_empty()).then(|| {
             ended
@@ -152,6 +155,7 @@ impl Summary {
             best_lap_s: s.best_lap_s,
             mean_lap_s,
             crashes: s.crashes.clone(),
+            stalls: r.stalls.clone(),
             top_speed_mps: s.top_speed_mps,
             mean_speed_mps: s.mean_speed_mps,
             max_body_slip_deg: s.max_body_slip_deg,

@@ -33,6 +33,8 @@ pub enum Outcome {
     Crashed,
     /// The time limit came before the laps were done.
     TimedOut,
+    /// The car stood still with laps to drive (`stall:`) and the crash policy ended the run.
+    Stalled,
 }
 
 /// One row of the time-series trace.
@@ -150,6 +152,8 @@ pub struct RunResult {
     pub pipelined: bool,
     /// The recording's figures, when the run was recorded.
     pub record: Option<RecordFigures>,
+    /// Every stall.
+    pub stalls: Vec<crate::scoring_stall::StallEvent>,
 }
 
 /// Where camera frames go as they are taken (for example PNG files); an error ends the run.
@@ -379,6 +383,8 @@ impl ClosedLoop {
         let mut record_truth_rate = Rate::new(50.0);
         let mut record_cloud_rate = Rate::new(10.0);
         let mut laps_seen = 0usize;
+        let mut stall = crate::scoring_stall::StallDetector::new(f.stall.clone());
+        let mut stalls = Vec::new();
         let mut estimate_rate = Rate::new(f.estimation.rate_hz);
         let mut plan_rate = Rate::new(f.controller.rate_hz);
         let mut trace_rate = Rate::new(f.output.trace_hz);
@@ -734,6 +740,20 @@ impl ClosedLoop {
             if crashed && f.crash_policy == CrashPolicy::End {
                 break Outcome::Crashed;
             }
+            // A standstill with laps still to drive, whatever the commands.
+            let laps_remain = laps.is_none_or(|l| self.scorer.laps() < l);
+            if let Some(e) = stall
+                .update(t.as_secs_f64(), &truth, &applied)
+                .filter(|_| laps_remain)
+            {
+                if let Some(r) = &mut recorder {
+                    r.stall(&e);
+                }
+                stalls.push(e);
+                if f.crash_policy == CrashPolicy::End {
+                    break Outcome::Stalled;
+                }
+            }
             if laps.is_some_and(|l| self.scorer.laps() >= l) {
                 break Outcome::Completed;
             }
@@ -772,6 +792,7 @@ impl ClosedLoop {
             threads,
             pipelined,
             record,
+            stalls,
         })
     }
 }

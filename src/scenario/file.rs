@@ -51,6 +51,10 @@ pub struct ScenarioFile {
     /// What a crash does to the run.
     #[serde(default)]
     pub crash_policy: CrashPolicy,
+    /// When the car at a standstill with laps to drive has stalled (a stall ends the run as
+    /// a crash does under `crash_policy: end`).
+    #[serde(default)]
+    pub stall: crate::scoring_stall::StallFile,
     /// Runs of the scenario: seeds `seed` to `seed + seeds - 1` (default 1).
     #[serde(default)]
     pub seeds: Option<u32>,

@@ -163,6 +163,8 @@ impl Scenario {
             file.estimation.velocity_noise_mps,
         )?;
         positive("output.trace_hz", file.output.trace_hz)?;
+        positive("stall.speed_mps", file.stall.speed_mps)?;
+        positive("stall.after_s", file.stall.after_s)?;
         let e = &file.estimation;
         positive("estimation.measurement_hz", e.measurement_hz)?;
         positive("estimation.resample_hz", e.resample_hz)?;

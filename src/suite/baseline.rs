@@ -37,6 +37,9 @@ pub struct BaselineEntry {
     pub crashed_runs: usize,
     /// Fraction of runs with a crash.
     pub crash_rate: f64,
+    /// Runs with a stall (a baseline recorded before stalls were counted reads 0).
+    #[serde(default)]
+    pub stalled_runs: usize,
     /// Mean over runs of the mean position error, m.
     pub position_error_mean_m: f64,
     /// Standard deviation over runs of the mean position error, m.
@@ -82,6 +85,7 @@ impl Baseline {
                             lap_time_sd_s: s.stats.lap_time_sd_s,
                             crashed_runs: s.stats.crashed_runs,
                             crash_rate: s.stats.crash_rate,
+                            stalled_runs: s.stats.stalled_runs,
                             position_error_mean_m: s.position_error_mean_m,
                             position_error_sd_m: s.position_error_sd_m,
                             position_error_p95_m: s.position_error_p95_m,
@@ -232,6 +236,16 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
             format!(
                 "crash rate {:.2} ({}/{}; 95% interval from {low:.2}) vs {:.2}",
                 st.crash_rate, st.crashed_runs, st.runs, b.crash_rate
+            ),
+        );
+        // Stalls likewise, apart from crashes.
+        let base_stall = b.stalled_runs as f64 / b.runs.max(1) as f64;
+        let low = wilson(st.stalled_runs, st.runs)[0];
+        compare(
+            st.stall_rate > base_stall && low > base_stall,
+            format!(
+                "stall rate {:.2} ({}/{}; 95% interval from {low:.2}) vs {:.2}",
+                st.stall_rate, st.stalled_runs, st.runs, base_stall
             ),
         );
         rows.push(CheckRow {
@@ -414,11 +428,23 @@ mod tests {
             s.position_error_p95_sd_m = p95_sd;
             s
         };
-        assert_eq!(verdict(err(0.3, 1.19, 0.2), err(0.3, 0.6, 0.2)), Verdict::Ok);
-        assert_eq!(verdict(err(0.3, 1.21, 0.2), err(0.3, 0.6, 0.2)), Verdict::Regressed);
-        assert_eq!(verdict(err(0.3, 0.7, 0.01), err(0.3, 0.6, 0.01)), Verdict::Regressed);
+        assert_eq!(
+            verdict(err(0.3, 1.19, 0.2), err(0.3, 0.6, 0.2)),
+            Verdict::Ok
+        );
+        assert_eq!(
+            verdict(err(0.3, 1.21, 0.2), err(0.3, 0.6, 0.2)),
+            Verdict::Regressed
+        );
+        assert_eq!(
+            verdict(err(0.3, 0.7, 0.01), err(0.3, 0.6, 0.01)),
+            Verdict::Regressed
+        );
         // The mean's own tolerance is not widened by the p95's spread.
-        assert_eq!(verdict(err(0.4, 0.6, 0.2), err(0.3, 0.6, 0.2)), Verdict::Regressed);
+        assert_eq!(
+            verdict(err(0.4, 0.6, 0.2), err(0.3, 0.6, 0.2)),
+            Verdict::Regressed
+        );
     }
 
     /// A higher crash rate regresses only when the low end of its Wilson 95% interval is above
@@ -435,6 +461,21 @@ mod tests {
         assert_eq!(verdict(crashes(4, 4), crashes(4, 0)), Verdict::Regressed);
         assert_eq!(verdict(crashes(2, 1), crashes(4, 1)), Verdict::Ok);
         assert_eq!(verdict(crashes(4, 0), crashes(4, 1)), Verdict::Ok);
+    }
+
+    /// Stalls are compared like crashes, apart from them: 3 stalled runs of 4 (interval from
+    /// 0.30) against none regress; 1 of 2 (from 0.09) against 1 of 4 (0.25) does not.
+    #[test]
+    fn a_stall_rate_regresses_when_its_interval_clears_the_baseline() {
+        let stalls = |runs: usize, stalled: usize| {
+            let mut s = laps_of(runs, 2 * runs, Some(20.0), 0.1);
+            s.stats.stalled_runs = stalled;
+            s.stats.stall_rate = stalled as f64 / runs as f64;
+            s
+        };
+        assert_eq!(verdict(stalls(4, 3), stalls(4, 0)), Verdict::Regressed);
+        assert_eq!(verdict(stalls(2, 1), stalls(4, 1)), Verdict::Ok);
+        assert_eq!(verdict(stalls(4, 0), stalls(4, 2)), Verdict::Ok);
     }
 
     #[test]

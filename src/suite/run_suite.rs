@@ -108,7 +108,7 @@ fn opt(v: Option<f64>, digits: usize) -> String {
 /// The suite as a markdown table plus the failures in detail.
 pub fn report_markdown(r: &SuiteReport) -> String {
     let mut s = format!(
-        "# Suite `{}`: {}\n\n{} scenarios, {:.0} s wall.\n\n| scenario | verdict | runs | laps | lap mean (s) | lap sd (s) | lap p90 (s) | crash rate [95% CI] | error mean (m) |\n| --- | --- | ---: | ---: | ---: | ---: | ---: | --- | ---: |\n",
+        "# Suite `{}`: {}\n\n{} scenarios, {:.0} s wall.\n\n| scenario | verdict | runs | laps | lap mean (s) | lap sd (s) | lap p90 (s) | crash rate [95% CI] | stall rate | error mean (m) |\n| --- | --- | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: |\n",
         r.suite,
         if r.passed { "PASS" } else { "FAIL" },
         r.scenarios.len(),
@@ -117,7 +117,7 @@ pub fn report_markdown(r: &SuiteReport) -> String {
     for sc in &r.scenarios {
         let st = &sc.stats;
         s.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {:.2} [{:.2}, {:.2}] | {:.3} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {:.2} [{:.2}, {:.2}] | {:.2} | {:.3} |\n",
             sc.scenario,
             if sc.passed { "pass" } else { "FAIL" },
             st.runs,
@@ -128,6 +128,7 @@ pub fn report_markdown(r: &SuiteReport) -> String {
             st.crash_rate,
             st.crash_rate_ci[0],
             st.crash_rate_ci[1],
+            st.stall_rate,
             sc.position_error_mean_m
         ));
     }

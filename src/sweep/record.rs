@@ -23,6 +23,9 @@ pub struct RunMetrics {
     pub best_lap_s: Option<f64>,
     /// Crash events.
     pub crashes: usize,
+    /// Stalls (records written before stalls were counted read 0).
+    #[serde(default)]
+    pub stalls: usize,
     /// Mean position error of the estimate, m.
     pub position_error_mean_m: f64,
     /// 95th percentile of the position error, m.
@@ -63,6 +66,7 @@ impl RunMetrics {
             mean_lap_s: summary.mean_lap_s,
             best_lap_s: summary.best_lap_s,
             crashes: summary.crashes.len(),
+            stalls: summary.stalls.len(),
             position_error_mean_m: summary.position_error_m.mean,
             position_error_p95_m: summary.position_error_m.p95,
             position_error_max_m: summary.position_error_m.max,

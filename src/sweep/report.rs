@@ -35,6 +35,8 @@ pub struct GroupRow {
     pub crash_rate: f64,
     /// Wilson 95% interval of the crash rate.
     pub crash_rate_ci: [f64; 2],
+    /// Runs with a stall, over runs (counted apart from crashes).
+    pub stall_rate: f64,
     /// Runs whose estimator failed to initialise or got lost.
     pub filter_failures: usize,
     /// Mean wall-clock ms of perception and estimation per measurement update.
@@ -91,6 +93,7 @@ pub fn aggregate(records: &[RunRecord]) -> Vec<GroupRow> {
             let err = m(|r| r.metrics.position_error_mean_m);
             let laps: Vec<f64> = g.iter().filter_map(|r| r.metrics.mean_lap_s).collect();
             let crashed = g.iter().filter(|r| r.metrics.crashes > 0).count();
+            let stalled = g.iter().filter(|r| r.metrics.stalls > 0).count();
             GroupRow {
                 values,
                 runs: g.len(),
@@ -105,6 +108,7 @@ pub fn aggregate(records: &[RunRecord]) -> Vec<GroupRow> {
                 lap_sd_s: (!laps.is_empty()).then(|| sd(&laps)),
                 crash_rate: crashed as f64 / g.len() as f64,
                 crash_rate_ci: wilson(crashed, g.len()),
+                stall_rate: stalled as f64 / g.len() as f64,
                 filter_failures: g.iter().filter(|r| !r.metrics.estimator_tracked).count(),
                 estimator_ms_per_update: mean(&m(|r| r.metrics.estimator_ms_per_update)),
                 real_time_factor: mean(&m(|r| r.metrics.real_time_factor)),
@@ -134,6 +138,7 @@ pub fn runs_csv(records: &[RunRecord]) -> Result<Vec<u8>, csv::Error> {
             "mean_lap_s",
             "best_lap_s",
             "crashes",
+            "stalls",
             "position_error_mean_m",
             "position_error_p95_m",
             "position_error_max_m",
@@ -158,6 +163,7 @@ pub fn runs_csv(records: &[RunRecord]) -> Result<Vec<u8>, csv::Error> {
             opt(m.mean_lap_s),
             opt(m.best_lap_s),
             m.crashes.to_string(),
+            m.stalls.to_string(),
             m.position_error_mean_m.to_string(),
             m.position_error_p95_m.to_string(),
             m.position_error_max_m.to_string(),
@@ -184,6 +190,7 @@ pub fn table_cells(keys: &[String], rows: &[GroupRow]) -> (Vec<String>, Vec<Vec<
             "error p95 (m)",
             "lap (s)",
             "crash rate [95% CI]",
+            "stall rate",
             "filter failures",
             "ms / update",
             "RTF",
@@ -208,6 +215,7 @@ pub fn table_cells(keys: &[String], rows: &[GroupRow]) -> (Vec<String>, Vec<Vec<
                     "{:.2} [{:.2}, {:.2}]",
                     r.crash_rate, r.crash_rate_ci[0], r.crash_rate_ci[1]
                 ),
+                format!("{:.2}", r.stall_rate),
                 r.filter_failures.to_string(),
                 format!("{:.2}", r.estimator_ms_per_update),
                 format!("{:.2}", r.real_time_factor),

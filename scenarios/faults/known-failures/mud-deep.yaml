@@ -1,8 +1,8 @@
 # Known failure (a finding, kept to watch): a 20 m patch of deep mud (friction 0.45) in the
 # sweeper at 6 m/s. MPPI's planning model assumes the track's friction (0.9); in the mud the car
 # slides wide, the controller brakes it to a standstill at the outside edge and keeps braking
-# there, so the run times out after 61 m without a crash. Expected to pass once the controller
-# adapts to the surface.
+# there: after 5 s at a standstill the run ends `stalled` (17.9 s; it used to time out with no
+# cause in the verdict). Expected to pass once the controller adapts to the surface.
 extends: ../mud-patch.yaml
 description: Deep mud (friction 0.45) from 45 to 65 m past the start line.
 faults:
