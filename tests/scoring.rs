@@ -184,3 +184,43 @@ fn recorded_crashes_are_in_the_scores() {
     scorer.crash(crash);
     assert_eq!(scorer.scores().crashes, vec![crash]);
 }
+
+/// A car at a standstill with laps to drive is stalled after `stall.after_s`, whatever the
+/// commands: the run ends `stalled` under `crash_policy: end` (not a crash, not a time-out), and
+/// goes on with the stall counted under `count`.
+#[test]
+fn a_car_at_a_standstill_with_laps_to_drive_is_stalled() {
+    let load = |extra: &str| {
+        let text = format!(
+            "track: ../tracks/oval.yaml\nseed: 1\nlaps: 1\nduration_s: 12\nobjective: {{ target_speed_mps: 0.05 }}\noutput: {{ plot: false }}\nstall: {{ after_s: 3.0, speed_mps: 0.5 }}\n{extra}"
+        );
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/test.yaml");
+        rally::scenario::Scenario::from_yaml_str(&text, &path).unwrap()
+    };
+    let run = |s: &rally::scenario::Scenario| {
+        rally::runner::ClosedLoop::new(s)
+            .unwrap()
+            .run(|_, _| {})
+            .unwrap()
+    };
+    let ended = run(&load(""));
+    assert_eq!(ended.outcome, rally::runner::Outcome::Stalled);
+    assert!(
+        ended.scores.crashes.is_empty(),
+        "{:?}",
+        ended.scores.crashes
+    );
+    assert_eq!(ended.stalls.len(), 1);
+    let e = ended.stalls[0];
+    assert!(
+        e.speed_mps < 0.5 && (e.time_s - e.since_s - 3.0).abs() < 0.01,
+        "{e:?}"
+    );
+    assert!((ended.sim_time_s - e.time_s).abs() < 0.01);
+    let counted = run(&load("crash_policy: count\n"));
+    assert_eq!(counted.outcome, rally::runner::Outcome::TimedOut);
+    assert_eq!(counted.stalls.len(), 1, "one stall per standstill");
+    let summary = rally::report::Summary::new(&load(""), &ended);
+    assert!(!summary.passed);
+    assert_eq!(summary.stalls.len(), 1);
+}

@@ -813,7 +813,8 @@ pub(crate) fn start_pose(scenario: &Scenario) -> (Pose2, f64, f64) {
             std::f64::consts::PI
         } else {
             0.0
-        };
+        }
+        + f.start.heading_deg.to_radians();
     let start = Pose2 {
         x: p[0] - t[1] * lateral,
         y: p[1] + t[0] * lateral,

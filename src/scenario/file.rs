@@ -220,6 +220,8 @@ pub struct StartFile {
     pub lateral_m: f64,
     /// Initial forward speed, m/s.
     pub speed_mps: f64,
+    /// Heading relative to the driving direction, degrees (positive: turned left).
+    pub heading_deg: f64,
 }
 
 impl Default for StartFile {
@@ -228,6 +230,7 @@ impl Default for StartFile {
             offset_m: -2.0,
             lateral_m: 0.0,
             speed_mps: 0.0,
+            heading_deg: 0.0,
         }
     }
 }

@@ -278,6 +278,12 @@ impl Scenario {
                 format!("{} m puts the car off the track", file.start.lateral_m),
             ));
         }
+        if !(file.start.heading_deg.abs() <= 180.0) {
+            return Err(invalid(
+                "start.heading_deg",
+                format!("must be within -180 to 180, got {}", file.start.heading_deg),
+            ));
+        }
         let physics_hz = file.sim.physics_hz;
         for (field, hz) in [
             ("controller.rate_hz", file.controller.rate_hz),
