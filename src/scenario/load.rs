@@ -278,7 +278,7 @@ impl Scenario {
                 format!("{} m puts the car off the track", file.start.lateral_m),
             ));
         }
-        if !(file.start.heading_deg.abs() <= 180.0) {
+        if file.start.heading_deg.is_nan() || file.start.heading_deg.abs() > 180.0 {
             return Err(invalid(
                 "start.heading_deg",
                 format!("must be within -180 to 180, got {}", file.start.heading_deg),
