@@ -64,6 +64,21 @@ pub struct OutcomeRules {
     pub recovered_for_s: f64,
 }
 
+impl OutcomeRules {
+    /// The rules a scenario's estimation settings give.
+    pub fn of(e: &crate::scenario::EstimationFile) -> Self {
+        OutcomeRules {
+            converged_m: e.converged_m,
+            converged_for_s: e.converged_for_s,
+            init_window_s: e.init_window_s,
+            lost_width_fraction: e.lost_width_fraction,
+            lost_after_s: e.lost_after_s,
+            recovered_m: e.recovered_m,
+            recovered_for_s: e.recovered_for_s,
+        }
+    }
+}
+
 /// Where the truth and the estimate are on the track, for the lost verdict.
 #[derive(Debug, Clone, Copy)]
 pub struct TrackContext {

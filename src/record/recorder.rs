@@ -241,31 +241,22 @@ impl Recorder {
         let c = track.centreline();
         let n = (c.length() / 0.25).ceil() as usize;
         let b = &track.spec().barrier;
-        let ring = |side: f64| {
+        // A line at `offset(s)` metres left of the centreline (negative: right).
+        let beside = |offset: &dyn Fn(f64) -> f64| {
             (0..=n)
                 .map(|i| {
                     let s = c.length() * i as f64 / n as f64;
                     let p = c.point_at(s);
                     let t = c.tangent_at(s);
-                    let d = side * (0.5 * c.width_at(s) + b.offset + 0.5 * b.thickness);
+                    let d = offset(s);
                     [p[0] - t[1] * d, p[1] + t[0] * d]
                 })
                 .collect::<Vec<_>>()
         };
-        let centre: Vec<[f64; 2]> = (0..=n)
-            .map(|i| c.point_at(c.length() * i as f64 / n as f64))
-            .collect();
-        let edge = |side: f64| {
-            (0..=n)
-                .map(|i| {
-                    let s = c.length() * i as f64 / n as f64;
-                    let p = c.point_at(s);
-                    let t = c.tangent_at(s);
-                    let d = side * 0.5 * c.width_at(s);
-                    [p[0] - t[1] * d, p[1] + t[0] * d]
-                })
-                .collect::<Vec<_>>()
-        };
+        let ring =
+            |side: f64| beside(&|s| side * (0.5 * c.width_at(s) + b.offset + 0.5 * b.thickness));
+        let edge = |side: f64| beside(&|s| side * 0.5 * c.width_at(s));
+        let centre = beside(&|_| 0.0);
         let entity = SceneEntity {
             timestamp: stamp(0),
             frame_id: "world".into(),

@@ -116,15 +116,7 @@ pub fn replay(
     let guard = e.image_guard.clone();
     let limit = guard.enabled.then_some(guard.max_best_difference as f32);
     let mut delivery = MapDelivery::new(guard.clone(), f.seed, LocalMapSpec::SMALL.cols);
-    let mut errors = ErrorTracker::new(OutcomeRules {
-        converged_m: e.converged_m,
-        converged_for_s: e.converged_for_s,
-        init_window_s: e.init_window_s,
-        lost_width_fraction: e.lost_width_fraction,
-        lost_after_s: e.lost_after_s,
-        recovered_m: e.recovered_m,
-        recovered_for_s: e.recovered_for_s,
-    });
+    let mut errors = ErrorTracker::new(OutcomeRules::of(e));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(crate::runner::run_threads())
         .thread_name(|i| format!("rally-replay-{i}"))

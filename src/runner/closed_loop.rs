@@ -242,15 +242,7 @@ impl ClosedLoop {
             }
         };
         let scorer = LapScorer::new(&track, s0, sign);
-        let errors = ErrorTracker::new(OutcomeRules {
-            converged_m: e.converged_m,
-            converged_for_s: e.converged_for_s,
-            init_window_s: e.init_window_s,
-            lost_width_fraction: e.lost_width_fraction,
-            lost_after_s: e.lost_after_s,
-            recovered_m: e.recovered_m,
-            recovered_for_s: e.recovered_for_s,
-        });
+        let errors = ErrorTracker::new(OutcomeRules::of(e));
         let needs_camera = perception.as_ref().is_some_and(|p| p.needs_camera());
         let camera = if f.output.save_frames || needs_camera {
             let c = &f.camera;
