@@ -311,6 +311,32 @@ enum TrackCommand {
         #[arg(long)]
         png: Option<PathBuf>,
     },
+    /// Generates a valid closed track, deterministic in the seed: straights up to 35 m,
+    /// hairpins down to 2.5 m radius, S curves, chicanes and sweepers, varying width, barriers
+    /// and terrain (tracks/src/generate.rs).
+    Generate {
+        /// The seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Where to write the track file.
+        #[arg(long)]
+        out: PathBuf,
+        /// Length of the centreline, m (within about 10%).
+        #[arg(long, default_value_t = 150.0)]
+        length: f64,
+        /// Narrowest track, m.
+        #[arg(long, default_value_t = 2.8)]
+        width_min: f64,
+        /// Widest track, m.
+        #[arg(long, default_value_t = 4.6)]
+        width_max: f64,
+        /// How twisty, 0 to 1.
+        #[arg(long, default_value_t = 0.6)]
+        twist: f64,
+        /// Also draw it here.
+        #[arg(long)]
+        png: Option<PathBuf>,
+    },
 }
 
 /// A positive, finite number of simulated seconds within the dataset limit.
@@ -717,6 +743,48 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 track.name(), c.length(), b[2] - b[0], b[3] - b[1], c.min_width(), c.max_width(), track.forward_direction());
             if let Some(png) = png {
                 write_atomic(&png, &draw_track(&track).png_bytes())?;
+                println!("wrote {}", png.display());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Some(Command::Track {
+            command:
+                TrackCommand::Generate {
+                    seed,
+                    out,
+                    length,
+                    width_min,
+                    width_max,
+                    twist,
+                    png,
+                },
+        }) => {
+            let spec = tracks::generate::GenerateSpec {
+                seed,
+                length_m: length,
+                width_m: [width_min, width_max],
+                twist,
+            };
+            let g = tracks::generate::generate(&spec)?;
+            let text = format!(
+                "# Generated track; regenerate with the command in `description`.\n{}",
+                serde_yaml::to_string(&g.file)?
+            );
+            write_atomic(&out, text.as_bytes())?;
+            let c = g.track.centreline();
+            println!(
+                "generated {} ({} attempt(s)): {:.1} m, width {:.2}..{:.2} m, longest straight {:.1} m, tightest radius {:.2} m; wrote {}",
+                g.file.name,
+                g.attempts,
+                c.length(),
+                c.min_width(),
+                c.max_width(),
+                tracks::generate::longest_straight(&g.track),
+                tracks::generate::tightest_radius(&g.track),
+                out.display()
+            );
+            if let Some(png) = png {
+                write_atomic(&png, &draw_track(&g.track).png_bytes())?;
                 println!("wrote {}", png.display());
             }
             Ok(ExitCode::SUCCESS)

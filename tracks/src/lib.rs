@@ -18,6 +18,7 @@ mod centreline;
 mod costmap;
 mod error;
 mod format;
+pub mod generate;
 mod limits;
 mod progress;
 mod spline;
