@@ -114,7 +114,9 @@ pub fn generate(spec: &GenerateSpec) -> Result<Generated, GenerateError> {
     let [w0, w1] = spec.width_m;
     for attempt in 0..ATTEMPTS {
         let mut rng = Stream(spec.seed.wrapping_mul(0x2545_F491_4F6C_DD1D) ^ attempt);
-        if let Some(file) = candidate(spec, &mut rng) {
+        // Hairpin fjords fail the overlap checks often: the later half of the attempts goes
+        // without them, so that every seed gives a track.
+        if let Some(file) = candidate(spec, &mut rng, attempt < ATTEMPTS / 2) {
             let text = serde_yaml::to_string(&file).expect("a track file serialises");
             if let Ok(track) = Track::from_yaml_str(&text, format!("generated-{}.yaml", spec.seed))
             {
@@ -166,7 +168,7 @@ pub fn longest_straight(track: &Track) -> f64 {
     best.min(c.length())
 }
 
-fn candidate(spec: &GenerateSpec, rng: &mut Stream) -> Option<TrackFile> {
+fn candidate(spec: &GenerateSpec, rng: &mut Stream, fjords: bool) -> Option<TrackFile> {
     // Corners of a star-shaped polygon, counter-clockwise.
     let n = 6 + (rng.next() % 6) as usize;
     let mut angles: Vec<f64> = (0..n)
@@ -213,6 +215,32 @@ fn candidate(spec: &GenerateSpec, rng: &mut Stream) -> Option<TrackFile> {
         p[0] *= scale;
         p[1] *= scale;
     }
+    // Hairpins: on some long edges a fjord into the inside, in along the edge's inward
+    // normal, a short edge across (its two corners round into the hairpin) and back out.
+    let hairpins = (0.2 + 0.6 * spec.twist) * rng.uniform(0.0, 1.0);
+    let mut with_fjords = Vec::with_capacity(pts.len() + 8);
+    for i in 0..pts.len() {
+        let a = pts[i];
+        let b = pts[(i + 1) % pts.len()];
+        with_fjords.push(a);
+        let len = dist(a, b);
+        let r = rng.uniform(MIN_RADIUS_M + 0.2, 4.5);
+        let across = 2.4 * r;
+        let depth = rng.uniform(6.0, 14.0);
+        if fjords && len >= across + 6.0 && rng.uniform(0.0, 1.0) < hairpins {
+            let (ux, uy) = ((b[0] - a[0]) / len, (b[1] - a[1]) / len);
+            // Inward: the left normal of a counter-clockwise polygon.
+            let (nx, ny) = (-uy, ux);
+            let at = rng.uniform(3.0, len - across - 3.0);
+            let p1 = [a[0] + at * ux, a[1] + at * uy];
+            let p4 = [p1[0] + across * ux, p1[1] + across * uy];
+            with_fjords.push(p1);
+            with_fjords.push([p1[0] + depth * nx, p1[1] + depth * ny]);
+            with_fjords.push([p4[0] + depth * nx, p4[1] + depth * ny]);
+            with_fjords.push(p4);
+        }
+    }
+    pts = with_fjords;
     let m = pts.len();
     // A signed polygon must still run counter-clockwise.
     let area: f64 = (0..m)
