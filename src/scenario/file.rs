@@ -17,8 +17,8 @@ pub struct ScenarioFile {
     /// Free text: what the scenario shows.
     #[serde(default)]
     pub description: String,
-    /// Track file, relative to the scenario file.
-    pub track: PathBuf,
+    /// The track: a file relative to the scenario file, or `generate: { seed, ... }`.
+    pub track: TrackSource,
     /// Driving direction; defaults to the track's nominal direction.
     #[serde(default)]
     pub direction: Option<Direction>,
@@ -479,6 +479,83 @@ impl Default for OutputFile {
             save_frames: false,
             frames_every: 1,
             record: false,
+        }
+    }
+}
+
+/// Where a scenario's track comes from: a track file (relative to the scenario file), or the
+/// track generator (`track: { generate: { seed: 7 } }`; tracks/README.md).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum TrackSource {
+    /// A track file.
+    File(PathBuf),
+    /// A generated track.
+    Generated {
+        /// The generator's settings.
+        generate: GenerateFile,
+    },
+}
+
+/// The track generator's settings in a scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GenerateFile {
+    /// The seed: the same seed, the same track.
+    pub seed: u64,
+    /// Length of the centreline, m.
+    #[serde(default = "default_generated_length")]
+    pub length_m: f64,
+    /// Narrowest and widest track, m.
+    #[serde(default = "default_generated_width")]
+    pub width_m: [f64; 2],
+    /// How twisty, 0 to 1.
+    #[serde(default = "default_generated_twist")]
+    pub twist: f64,
+}
+
+fn default_generated_length() -> f64 {
+    tracks::generate::GenerateSpec::default().length_m
+}
+fn default_generated_width() -> [f64; 2] {
+    tracks::generate::GenerateSpec::default().width_m
+}
+fn default_generated_twist() -> f64 {
+    tracks::generate::GenerateSpec::default().twist
+}
+
+impl GenerateFile {
+    /// The generator's spec.
+    pub fn spec(&self) -> tracks::generate::GenerateSpec {
+        tracks::generate::GenerateSpec {
+            seed: self.seed,
+            length_m: self.length_m,
+            width_m: self.width_m,
+            twist: self.twist,
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for TrackSource {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        // By hand rather than untagged, so that a wrong entry gets a message that says what is
+        // accepted and names the field inside `generate`.
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct Generated {
+            generate: GenerateFile,
+        }
+        match serde_yaml::Value::deserialize(d)? {
+            serde_yaml::Value::String(s) => Ok(TrackSource::File(PathBuf::from(s))),
+            v @ serde_yaml::Value::Mapping(_) => serde_yaml::from_value::<Generated>(v)
+                .map(|g| TrackSource::Generated {
+                    generate: g.generate,
+                })
+                .map_err(|e| D::Error::custom(format!("a generated track: {e}"))),
+            _ => Err(D::Error::custom(
+                "give a track file (a path) or `generate: { seed: N, length_m, width_m, twist }`",
+            )),
         }
     }
 }
