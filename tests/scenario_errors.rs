@@ -78,3 +78,20 @@ fn a_bad_controller_setting_names_its_field_and_line_at_load() {
         "{e}"
     );
 }
+
+#[test]
+fn a_generated_track_loads_and_its_bad_settings_name_the_field() {
+    let text = "track: { generate: { seed: 5 } }\nlaps: 1\nobjective:\n  target_speed_mps: 6.0\n";
+    let s = Scenario::from_yaml_str(text, &path()).unwrap();
+    assert_eq!(s.track.name(), "generated-5");
+    let e =
+        error("laps: 1\nobjective:\n  target_speed_mps: 6.0\ntrack: { generate: { sed: 5 } }\n");
+    assert!(
+        e.contains("bad.yaml:4:") && e.contains("sed") && e.contains("seed"),
+        "{e}"
+    );
+    let e = error("laps: 1\nobjective:\n  target_speed_mps: 6.0\ntrack: { generate: { seed: 5, twist: 2.0 } }\n");
+    assert!(e.contains("bad.yaml:4:") && e.contains("twist"), "{e}");
+    let e = error("laps: 1\nobjective:\n  target_speed_mps: 6.0\ntrack: 5\n");
+    assert!(e.contains("bad.yaml:4:") && e.contains("generate"), "{e}");
+}
