@@ -214,6 +214,20 @@ fn rally(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// Replays `path` with ED-R-S only; asserts exit 2 and returns what it said.
+fn refused_with_a_network(path: &Path) -> String {
+    let out = rally(&[
+        "replay",
+        path.to_str().unwrap(),
+        "--no-recorded",
+        "--variant",
+        "net:estimation.perception.mode=onnx,estimation.perception.onnx.model=../models/ed-r-s.onnx",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    err
+}
+
 #[test]
 fn replay_refuses_what_it_cannot_replay_with_a_clear_message() {
     let dir = temp("refuse");
@@ -236,15 +250,7 @@ fn replay_refuses_what_it_cannot_replay_with_a_clear_message() {
     );
     let path = dir.join("oracle.mcap");
     record(&oracle, &path, 2);
-    let out = rally(&[
-        "replay",
-        path.to_str().unwrap(),
-        "--no-recorded",
-        "--variant",
-        "net:estimation.perception.mode=onnx,estimation.perception.onnx.model=../models/ed-r-s.onnx",
-    ]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = refused_with_a_network(&path);
     assert!(
         err.contains("oracle.mcap") && err.contains("no camera frames"),
         "{err}"
@@ -262,16 +268,11 @@ fn replay_refuses_what_it_cannot_replay_with_a_clear_message() {
         .with_recording(&path)
         .run(|_, _| {})
         .unwrap();
-    let out = rally(&[
-        "replay",
-        path.to_str().unwrap(),
-        "--no-recorded",
-        "--variant",
-        "net:estimation.perception.mode=onnx,estimation.perception.onnx.model=../models/ed-r-s.onnx",
-    ]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("128") && err.contains("96"), "{err}");
+    let err = refused_with_a_network(&path);
+    assert!(
+        err.contains("a 128x96 frame, the network takes 160x128"),
+        "{err}"
+    );
 
     // A run on the true state holds no estimator inputs.
     let truth = common::scenario_on("gtarf", 1, "duration_s: 2\n");

@@ -75,12 +75,8 @@ impl FilterEstimator {
             .update_image_guarded(map, id, max_best_difference);
     }
 
-    /// The estimate as the controller's state (steering from the servo's feedback, roll unknown).
-    pub fn estimate(&self, truth: &TrueState) -> VehicleState {
-        self.estimate_at(&super::EstimateTruth::of(truth))
-    }
-
-    /// The estimate at the time of `truth` (its stamp and the servo's steering).
+    /// The estimate as the controller's state at the time of `truth` (its stamp, and steering
+    /// from the servo's feedback; roll unknown).
     pub fn estimate_at(&self, truth: &super::EstimateTruth) -> VehicleState {
         let e = self.filter.estimate();
         VehicleState {
