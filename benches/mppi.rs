@@ -3,7 +3,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use stack::cost::MapView;
 use stack::{
     Cost, CostWeights, Dynamics, GaussianSampler, ModelControl, ModelState, Mppi, MppiConfig,
-    PaperCost, Sampler, SingleTrack, SpeedObjective,
+    PaperCost, PlanningModel, Sampler, SingleTrack, SpeedObjective,
 };
 use std::hint::black_box;
 use tracks::{GlobalCostMap, Track};
@@ -30,6 +30,14 @@ fn model() -> SingleTrack {
     SingleTrack::new(serde_yaml::from_value(v["params"].clone()).unwrap())
 }
 
+/// The learned network shipped in vehicles/ (training/train_dynamics.py).
+fn network() -> PlanningModel {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/vehicles/autorally-network.json");
+    PlanningModel::Network(Box::new(
+        rally::planning_model::load_network(std::path::Path::new(path)).unwrap(),
+    ))
+}
+
 fn bench(c: &mut Criterion) {
     let (track, x0) = setup();
     let map = MapView::new(&GlobalCostMap::from_track(&track));
@@ -41,11 +49,23 @@ fn bench(c: &mut Criterion) {
         cfg.horizon,
     );
     let sampler = GaussianSampler::for_config(&cfg);
-    let mut mppi = Mppi::new(cfg.clone(), model(), cost.clone(), sampler.clone(), 1).unwrap();
+    // The controller as the loop builds it: the planning model behind `PlanningModel`.
+    let mut mppi = Mppi::new(
+        cfg.clone(),
+        PlanningModel::SingleTrack(model()),
+        cost.clone(),
+        sampler.clone(),
+        1,
+    )
+    .unwrap();
     let mut g = c.benchmark_group("mppi");
     g.sample_size(20);
     g.bench_function("iteration_1920x100", |b| {
         b.iter(|| black_box(mppi.compute(&x0)))
+    });
+    let mut net_mppi = Mppi::new(cfg.clone(), network(), cost.clone(), sampler.clone(), 1).unwrap();
+    g.bench_function("iteration_1920x100_network", |b| {
+        b.iter(|| black_box(net_mppi.compute(&x0)))
     });
     // The race scenarios' smooth exploration (0.1 s correlation time).
     let smooth_cfg = MppiConfig {
@@ -83,6 +103,32 @@ fn bench(c: &mut Criterion) {
             }
             black_box(acc)
         })
+    });
+    // The network's lane kernel alone, compiled for the CPU's vector set as the rollouts are.
+    struct NetworkRollouts<'a>(&'a PlanningModel, ModelState);
+    impl stack::simd::Kernel for NetworkRollouts<'_> {
+        type Output = f32;
+        #[inline(always)]
+        fn run(self) -> f32 {
+            let mut acc = 0.0;
+            let mut u = stack::LaneControl::default();
+            for k in 0..stack::LANES {
+                u.steering[k] = (k as f32 * 0.05).sin();
+                u.throttle[k] = 0.3;
+            }
+            for _ in 0..1920 / stack::LANES {
+                let mut x = stack::LaneState::splat(&self.1);
+                for _ in 0..100 {
+                    self.0.step_lanes(&mut x, &u, 0.02);
+                }
+                acc += x.x[0];
+            }
+            acc
+        }
+    }
+    let net = network();
+    g.bench_function("network_lanes_1920x100_one_thread", |b| {
+        b.iter(|| black_box(stack::simd::run(NetworkRollouts(&net, x0))))
     });
     g.bench_function("cost_1920x100", |b| {
         b.iter(|| {

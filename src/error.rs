@@ -65,6 +65,16 @@ pub enum RallyError {
         /// What is wrong.
         message: String,
     },
+    /// A learned-dynamics file whose names, shapes or values the network cannot take.
+    #[error("{path}: `{field}`: {message}")]
+    DynamicsFile {
+        /// The file.
+        path: PathBuf,
+        /// The field at fault (`layers[1].weights[3]`).
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
     /// A run's thread pool could not be started.
     #[error("cannot start the run's threads: {0}")]
     Threads(String),

@@ -257,19 +257,55 @@ pub fn run_identification(
     max_evals: usize,
 ) -> Result<Identified, RallyError> {
     let runs = collect(plan)?;
-    let mut nominal = SingleTrackParams::nominal();
-    let c = &plan.vehicle.chassis;
-    nominal.mass = c.mass as f32;
-    nominal.lf = c.cg_to_front as f32;
-    nominal.lr = (c.wheelbase - c.cg_to_front) as f32;
-    nominal.cg_height = c.cg_height as f32;
-    nominal.max_steer = (plan.vehicle.steering.max_angle_deg as f32).to_radians();
     Ok(identify(
-        &nominal,
+        &nominal_for(&plan.vehicle),
         &runs,
         0.02,
         IDENTIFICATION_HORIZON,
         max_evals,
+    ))
+}
+
+/// The nominal parameters with the geometry of `vehicle`.
+pub fn nominal_for(vehicle: &VehicleParams) -> SingleTrackParams {
+    let mut nominal = SingleTrackParams::nominal();
+    let c = &vehicle.chassis;
+    nominal.mass = c.mass as f32;
+    nominal.lf = c.cg_to_front as f32;
+    nominal.lr = (c.wheelbase - c.cg_to_front) as f32;
+    nominal.cg_height = c.cg_height as f32;
+    nominal.max_steer = (vehicle.steering.max_angle_deg as f32).to_radians();
+    nominal
+}
+
+/// Weight of the cornering-limit term when identifying from limit manoeuvres: a 5% miss adds
+/// 0.1 to the objective, about a third of a typical prediction RMS.
+pub const LIMIT_WEIGHT: f32 = 40.0;
+
+/// Identifies the model from the training runs of a `rally sysid collect` directory (the
+/// manoeuvres at and past the limit), with the car's cornering limit in the objective.
+pub fn identify_from_sysid(
+    data: &crate::sysid::SysidData,
+    vehicle: &VehicleParams,
+    max_evals: usize,
+    seed: u64,
+) -> Result<Identified, RallyError> {
+    let runs: Vec<Vec<Sample>> = data
+        .split(crate::sysid::Split::Train)
+        .map(|(_, r)| r.iter().map(|s| s.identify_sample()).collect())
+        .collect();
+    let car_g = car_cornering_limit(vehicle, seed)?;
+    Ok(stack::identify::identify_with_limit(
+        &nominal_for(vehicle),
+        &runs,
+        0.02,
+        IDENTIFICATION_HORIZON,
+        max_evals,
+        Some(stack::identify::LimitTarget {
+            car_g,
+            radius_m: TEST_RADIUS_M,
+            weight: LIMIT_WEIGHT,
+        }),
     ))
 }
 
@@ -280,6 +316,15 @@ pub fn cornering_limits(
     params: &SingleTrackParams,
     seed: u64,
 ) -> Result<CorneringLimitRecord, RallyError> {
+    Ok(CorneringLimitRecord {
+        radius_m: TEST_RADIUS_M,
+        car_g: car_cornering_limit(vehicle, seed)?,
+        model_g: model_cornering_limit(params, TEST_RADIUS_M),
+    })
+}
+
+/// The steady-state cornering test on the simulated `vehicle`, g.
+pub fn car_cornering_limit(vehicle: &VehicleParams, seed: u64) -> Result<f32, RallyError> {
     let radius = TEST_RADIUS_M as f64;
     let track = flat_circle("cornering-pad", radius);
     let start = Pose2 {
@@ -318,9 +363,5 @@ pub fn cornering_limits(
             observe(&sim)
         },
     );
-    Ok(CorneringLimitRecord {
-        radius_m: TEST_RADIUS_M,
-        car_g,
-        model_g: model_cornering_limit(params, TEST_RADIUS_M),
-    })
+    Ok(car_g)
 }

@@ -13,6 +13,7 @@ pub mod identify;
 pub mod jobs;
 pub mod limits;
 pub mod perception;
+pub mod planning_model;
 pub mod perception_eval;
 pub mod record;
 pub mod render;
@@ -24,5 +25,6 @@ pub mod scoring_errors;
 pub mod scoring_stall;
 pub mod suite;
 pub mod sweep;
+pub mod sysid;
 
 pub use error::RallyError;

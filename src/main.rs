@@ -264,6 +264,56 @@ enum Command {
         /// identify instead of the default car.
         #[arg(long)]
         vehicle: Option<PathBuf>,
+        /// Fit to the training runs of a `rally sysid collect` directory (manoeuvres at and past
+        /// the limit), with the car's cornering limit in the objective, instead of collecting
+        /// random driving on the skid pad.
+        #[arg(long)]
+        data: Option<PathBuf>,
+    },
+    /// System-identification driving at and past the limit, and planning models' prediction
+    /// error on it.
+    Sysid {
+        #[command(subcommand)]
+        command: SysidCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum SysidCommand {
+    /// Drives the manoeuvres (circles at rising speed, step steer, power slides, brake in a turn,
+    /// figure eights, random driving; both directions) on a flat pad and logs them at 50 Hz,
+    /// split into train, validation and test runs.
+    Collect {
+        /// The data directory to write (index.json, runs/*.csv).
+        #[arg(long)]
+        out: PathBuf,
+        /// Seed of the random parts.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Surface friction levels, comma-separated; every manoeuvre is driven on each.
+        #[arg(long, value_delimiter = ',', default_value = "0.9")]
+        friction: Vec<f64>,
+        /// A YAML file of vehicle parameters instead of the default car.
+        #[arg(long)]
+        vehicle: Option<PathBuf>,
+        #[command(flatten)]
+        parallel: Parallel,
+    },
+    /// Open-loop prediction error at 0.2, 1 and 2 s on the test runs, and the steady-state
+    /// cornering limit, for each planning model (.yaml single-track, .json network).
+    Evaluate {
+        /// The data directory.
+        #[arg(long)]
+        data: PathBuf,
+        /// A planning model file; give several to compare.
+        #[arg(long, required = true)]
+        model: Vec<PathBuf>,
+        /// A YAML file of vehicle parameters (the car the cornering limit is measured on).
+        #[arg(long)]
+        vehicle: Option<PathBuf>,
+        /// Write the tables (Markdown) here as well.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
 }
 
@@ -789,12 +839,14 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             }
             Ok(ExitCode::SUCCESS)
         }
+        Some(Command::Sysid { command }) => sysid_command(command),
         Some(Command::Identify {
             seconds,
             seed,
             evals,
             out,
             vehicle,
+            data,
         }) => {
             let limits = stack::MppiConfig::default().throttle_limits;
             let car = match &vehicle {
@@ -807,14 +859,30 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 vehicle: car,
                 throttle_limits: [limits[0] as f64, limits[1] as f64],
             };
-            eprintln!("collecting {seconds} s of driving on the skid pad and fitting the single-track model...");
-            let found = run_identification(&plan, evals)?;
+            let found = match &data {
+                Some(dir) => {
+                    let data = rally::sysid::SysidData::load(dir)?;
+                    eprintln!(
+                        "fitting the single-track model to the training runs of {} with the car's cornering limit...",
+                        dir.display()
+                    );
+                    rally::identify::identify_from_sysid(&data, &plan.vehicle, evals, seed)?
+                }
+                None => {
+                    eprintln!("collecting {seconds} s of driving on the skid pad and fitting the single-track model...");
+                    run_identification(&plan, evals)?
+                }
+            };
             let cornering = cornering_limits(&plan.vehicle, &found.params, seed)?;
             let file = ModelFile {
                 params: found.params,
                 identification: Some(IdentificationRecord {
                     command: format!(
-                        "rally identify --seconds {seconds} --seed {seed} --evals {evals}{}",
+                        "rally identify{} --seed {seed} --evals {evals}{}",
+                        match &data {
+                            Some(d) => format!(" --data {}", d.display()),
+                            None => format!(" --seconds {seconds}"),
+                        },
                         vehicle
                             .as_ref()
                             .map(|p| format!(" --vehicle {}", p.display()))
@@ -843,6 +911,112 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 "steady-state cornering limit on a {} m circle: car {:.3} g, model {:.3} g",
                 cornering.radius_m, cornering.car_g, cornering.model_g
             );
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+fn sysid_command(command: SysidCommand) -> anyhow::Result<ExitCode> {
+    let load_car = |vehicle: &Option<PathBuf>| -> anyhow::Result<sim::VehicleParams> {
+        Ok(match vehicle {
+            Some(path) => rally::identify::load_vehicle(path)?,
+            None => sim::VehicleParams::default(),
+        })
+    };
+    match command {
+        SysidCommand::Collect {
+            out,
+            seed,
+            friction,
+            vehicle,
+            parallel,
+        } => {
+            if let Some(f) = friction.iter().find(|f| !(**f > 0.05 && **f <= 2.0)) {
+                anyhow::bail!("--friction: {f} is outside 0.05..2");
+            }
+            let limits = stack::MppiConfig::default().throttle_limits;
+            let plan = rally::sysid::SysidPlan {
+                seed,
+                vehicle: load_car(&vehicle)?,
+                frictions: friction.clone(),
+                throttle_limits: [limits[0] as f64, limits[1] as f64],
+                jobs: parallel.jobs.unwrap_or_else(rally::runner::run_threads),
+            };
+            let command = format!(
+                "rally sysid collect --out {} --seed {seed} --friction {}{}",
+                out.display(),
+                friction
+                    .iter()
+                    .map(|f| f.to_string())
+                    .collect::<Vec<_>>()
+                    .join(","),
+                vehicle
+                    .as_ref()
+                    .map(|p| format!(" --vehicle {}", p.display()))
+                    .unwrap_or_default()
+            );
+            let index = rally::sysid::collect(&plan, &out, &command)?;
+            let seconds: f64 = index
+                .runs
+                .iter()
+                .map(|r| r.samples as f64 / index.rate_hz)
+                .sum();
+            let count = |s: rally::sysid::Split| index.runs.iter().filter(|r| r.split == s).count();
+            println!(
+                "{} runs, {seconds:.0} s of driving ({} train, {} validation, {} test); wrote {}",
+                index.runs.len(),
+                count(rally::sysid::Split::Train),
+                count(rally::sysid::Split::Validation),
+                count(rally::sysid::Split::Test),
+                out.join("index.json").display()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        SysidCommand::Evaluate {
+            data,
+            model,
+            vehicle,
+            out,
+        } => {
+            let car = load_car(&vehicle)?;
+            let data = rally::sysid::SysidData::load(&data)?;
+            let models = model
+                .iter()
+                .map(|p| {
+                    Ok(rally::sysid::ModelUnderTest {
+                        label: p
+                            .file_name()
+                            .map(|n| n.to_string_lossy().into_owned())
+                            .unwrap_or_default(),
+                        model: rally::planning_model::load_planning_model(p)?,
+                    })
+                })
+                .collect::<Result<Vec<_>, rally::RallyError>>()?;
+            let rows = rally::sysid::evaluate(&data, rally::sysid::Split::Test, &models);
+            let mut text = String::from("Open-loop prediction on the test runs, from a start every 0.1 s, under the logged commands:\n\n");
+            text.push_str(&rally::sysid::prediction_table(&rows));
+            let radius = stack::cornering_limit::TEST_RADIUS_M;
+            let car_g = rally::identify::car_cornering_limit(&car, 1)?;
+            text.push_str(&format!(
+                "\nSteady-state cornering limit on a {radius} m circle (stack::cornering_limit):\n\n| who | limit (g) | against the car |\n| --- | ---: | ---: |\n| simulated car | {car_g:.3} | |\n"
+            ));
+            let wheelbase = car.chassis.wheelbase as f32;
+            let max_steer = (car.steering.max_angle_deg as f32).to_radians();
+            for m in &models {
+                let g = stack::cornering_limit::dynamics_cornering_limit(
+                    &m.model, wheelbase, max_steer, radius,
+                );
+                text.push_str(&format!(
+                    "| {} | {g:.3} | {:+.1}% |\n",
+                    m.label,
+                    100.0 * (g - car_g) / car_g
+                ));
+            }
+            print!("{text}");
+            if let Some(out) = out {
+                write_atomic(&out, text.as_bytes())?;
+                println!("wrote {}", out.display());
+            }
             Ok(ExitCode::SUCCESS)
         }
     }

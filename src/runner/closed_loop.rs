@@ -17,7 +17,7 @@ use sim::{Simulator, TrueState};
 use stack::cost::MapView;
 use stack::perception::OnnxPerception;
 use stack::pf::{MapPatch, ParticleFilter};
-use stack::{GaussianSampler, ImuForward, ModelState, Mppi, MppiStats, PaperCost, SingleTrack};
+use stack::{GaussianSampler, ImuForward, ModelState, Mppi, MppiStats, PaperCost};
 use std::collections::VecDeque;
 use std::sync::Arc;
 use std::time::Instant;
@@ -216,7 +216,7 @@ impl ClosedLoop {
         let sampler = GaussianSampler::for_config(&cfg);
         let mppi = Mppi::new(
             cfg,
-            SingleTrack::new(scenario.model.clone()),
+            scenario.model.clone(),
             cost,
             sampler,
             derive_seed(f.seed, "controller.mppi"),

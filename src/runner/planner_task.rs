@@ -3,12 +3,12 @@
 use super::pipeline::Task;
 use msgs::Control;
 use stack::cost::MapView;
-use stack::{GaussianSampler, ModelState, Mppi, MppiPreview, MppiStats, PaperCost, SingleTrack};
+use stack::{GaussianSampler, ModelState, Mppi, MppiPreview, MppiStats, PaperCost, PlanningModel};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// The controller the loop runs.
-pub type Controller = Mppi<SingleTrack, PaperCost, GaussianSampler>;
+pub type Controller = Mppi<PlanningModel, PaperCost, GaussianSampler>;
 
 /// One optimisation: the state to plan from and, in direct mode, a new egocentric map to plan on
 /// from now on.

@@ -1,7 +1,7 @@
 use super::ScenarioFile;
 use crate::identify::ModelFile;
 use crate::RallyError;
-use stack::{SingleTrackParams, SpeedObjective};
+use stack::SpeedObjective;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use tracks::{Direction, Track};
@@ -25,8 +25,8 @@ pub struct Scenario {
     pub direction: Direction,
     /// The time limit, simulated seconds.
     pub duration_s: f64,
-    /// The planning model's parameters.
-    pub model: SingleTrackParams,
+    /// The planning model (`controller.model`).
+    pub model: stack::PlanningModel,
     /// The speed objective.
     pub objective: SpeedObjective,
     /// The faults, resolved and checked.
@@ -338,15 +338,29 @@ impl Scenario {
                         format!("the model file {} does not exist", mp.display()),
                     ));
                 }
-                ModelFile::load(&mp)?.params
+                let model = crate::planning_model::load_planning_model(&mp)?;
+                if let stack::PlanningModel::Network(n) = &model {
+                    let dt = file.controller.mppi.dt;
+                    if (n.trained_dt() - dt).abs() > 1e-6 {
+                        return Err(invalid(
+                            "controller.model",
+                            format!(
+                                "the network {} was trained for steps of {} s; `controller.mppi.dt` is {dt} s",
+                                mp.display(),
+                                n.trained_dt()
+                            ),
+                        ));
+                    }
+                }
+                model
             }
-            None => {
+            None => stack::PlanningModel::SingleTrack(stack::SingleTrack::new(
                 ModelFile::from_yaml_str(
                     DEFAULT_MODEL,
                     Path::new("vehicles/autorally-single-track.yaml"),
                 )?
-                .params
-            }
+                .params,
+            )),
         };
         let name = file.name.clone().unwrap_or_else(|| {
             path.file_stem()

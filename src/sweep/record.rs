@@ -36,6 +36,9 @@ pub struct RunMetrics {
     pub estimator_tracked: bool,
     /// Top speed, m/s.
     pub top_speed_mps: f64,
+    /// Largest body slip angle, deg (records written before it was kept read 0).
+    #[serde(default)]
+    pub max_body_slip_deg: f64,
     /// Wall-clock milliseconds of perception and estimation per measurement update (one
     /// camera-rate cycle, with the IMU propagation steps in between).
     pub estimator_ms_per_update: f64,
@@ -72,6 +75,7 @@ impl RunMetrics {
             position_error_max_m: summary.position_error_m.max,
             estimator_tracked: summary.estimator_outcome == EstimatorOutcome::Tracked,
             top_speed_mps: summary.top_speed_mps,
+            max_body_slip_deg: summary.max_body_slip_deg,
             estimator_ms_per_update: (total(Stage::Estimate) + total(Stage::Perceive)) / updates,
             real_time_factor: c.real_time_factor,
             sim_time_s: summary.sim_time_s,

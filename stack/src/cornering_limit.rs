@@ -134,7 +134,22 @@ pub fn run_cornering_test(
 /// The planning model's result on the test: the largest lateral acceleration (g) it holds on a
 /// circle of `radius`, starting at [`START_SPEED_MPS`].
 pub fn model_cornering_limit(params: &SingleTrackParams, radius: f32) -> f32 {
-    let model = SingleTrack::new(params.clone());
+    dynamics_cornering_limit(
+        &SingleTrack::new(params.clone()),
+        params.lf + params.lr,
+        params.max_steer,
+        radius,
+    )
+}
+
+/// The same test on any planning model, driven with the car's `wheelbase` (m) and `max_steer`
+/// (rad at a command of 1) in its steering law.
+pub fn dynamics_cornering_limit<D: Dynamics>(
+    model: &D,
+    wheelbase: f32,
+    max_steer: f32,
+    radius: f32,
+) -> f32 {
     let mut s = ModelState {
         x: radius,
         yaw: std::f32::consts::FRAC_PI_2,
@@ -147,16 +162,10 @@ pub fn model_cornering_limit(params: &SingleTrackParams, radius: f32) -> f32 {
         yaw_rate: s.yaw_rate,
     };
     let start = observe(&s);
-    run_cornering_test(
-        radius,
-        params.lf + params.lr,
-        params.max_steer,
-        start,
-        |u| {
-            model.step(&mut s, u, TEST_DT);
-            observe(&s)
-        },
-    )
+    run_cornering_test(radius, wheelbase, max_steer, start, |u| {
+        model.step(&mut s, u, TEST_DT);
+        observe(&s)
+    })
 }
 
 #[cfg(test)]

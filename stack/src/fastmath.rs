@@ -80,6 +80,29 @@ pub fn exp_neg(x: f32) -> f32 {
     p * f32::from_bits(((n as i32 + 127) as u32) << 23)
 }
 
+/// tanh(x) as a rational function, x P(x^2) / Q(x^2) on x clamped to +-7.9 (where tanh is 1
+/// within 5e-7), with the coefficients of Eigen's float tanh; absolute error about 1e-6 (test).
+/// Fused multiply-adds throughout: correctly rounded by IEEE 754, so every vector set gives the
+/// same bits, and there is no floor or exponent trick to slow the lanes.
+#[inline(always)]
+#[allow(clippy::manual_clamp)] // max, then min: a NaN argument gives +-7.9's value, not NaN
+pub fn tanh(x: f32) -> f32 {
+    let x = x.max(-7.905_311).min(7.905_311);
+    let x2 = x * x;
+    let p = (-2.760_768_5e-16f32)
+        .mul_add(x2, 2.000_187_9e-13)
+        .mul_add(x2, -8.604_671_5e-11)
+        .mul_add(x2, 5.122_297e-8)
+        .mul_add(x2, 1.485_722_4e-5)
+        .mul_add(x2, 6.372_619_3e-4)
+        .mul_add(x2, 4.893_524_6e-3);
+    let q = 1.198_258_4e-6f32
+        .mul_add(x2, 1.185_347e-4)
+        .mul_add(x2, 2.268_434_6e-3)
+        .mul_add(x2, 4.893_525e-3);
+    x * p / q
+}
+
 /// cos(x), via sin.
 #[inline(always)]
 pub fn cos(x: f32) -> f32 {
@@ -110,6 +133,17 @@ mod tests {
         }
         assert!(exp_neg(-1e9) > 0.0 && exp_neg(-1e9) < 2e-38);
         assert_eq!(exp_neg(0.0), 1.0);
+    }
+
+    #[test]
+    fn tanh_matches_libm() {
+        for i in -20000..=20000 {
+            let x = i as f32 * 0.001;
+            let (got, want) = (tanh(x) as f64, (x as f64).tanh());
+            assert!((got - want).abs() < 1.5e-6, "tanh {x}: {got} vs {want}");
+        }
+        assert!((tanh(100.0) - 1.0).abs() < 1e-6 && tanh(100.0) <= 1.0);
+        assert!((tanh(-100.0) + 1.0).abs() < 1e-6 && tanh(-100.0) >= -1.0);
     }
 
     #[test]

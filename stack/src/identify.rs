@@ -142,6 +142,17 @@ pub fn prediction_error(
     ((sum / count as f64).sqrt()) as f32
 }
 
+/// A cornering limit the fit must also meet: the car's, measured on the steady-state test.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LimitTarget {
+    /// The car's limit on the test, g.
+    pub car_g: f32,
+    /// Radius of the test circle, m.
+    pub radius_m: f32,
+    /// Weight of the squared relative error of the model's limit in the objective.
+    pub weight: f32,
+}
+
 /// Fits the free parameters of `initial` to `runs`.
 pub fn identify(
     initial: &SingleTrackParams,
@@ -150,6 +161,20 @@ pub fn identify(
     horizon: usize,
     max_evals: usize,
 ) -> Identified {
+    identify_with_limit(initial, runs, dt, horizon, max_evals, None)
+}
+
+/// Fits the free parameters of `initial` to `runs`; with a `limit`, the objective adds the
+/// squared relative error of the model's cornering limit against the car's, so that data that is
+/// mostly below the limit cannot trade the limit away against the tyre's stiffness.
+pub fn identify_with_limit(
+    initial: &SingleTrackParams,
+    runs: &[Vec<Sample>],
+    dt: f32,
+    horizon: usize,
+    max_evals: usize,
+    limit: Option<LimitTarget>,
+) -> Identified {
     let to_params = |v: &[f64]| {
         let mut p = initial.clone();
         for (name, x) in FREE.iter().zip(v) {
@@ -157,7 +182,16 @@ pub fn identify(
         }
         p
     };
-    let f = |v: &[f64]| prediction_error(&to_params(v), runs, dt, horizon) as f64;
+    let f = |v: &[f64]| {
+        let p = to_params(v);
+        let mut e = prediction_error(&p, runs, dt, horizon) as f64;
+        if let Some(l) = limit {
+            let g = crate::cornering_limit::model_cornering_limit(&p, l.radius_m);
+            let rel = (g - l.car_g) / l.car_g;
+            e += (l.weight * rel * rel) as f64;
+        }
+        e
+    };
     let x0: Vec<f64> = FREE.iter().map(|n| (get(initial, n) as f64).ln()).collect();
     let best = nelder_mead(&f, &x0, 0.15, max_evals);
     let params = to_params(&best);

@@ -23,7 +23,7 @@ mod sampling;
 pub mod simd;
 
 pub use cost::{Cost, CostWeights, PaperCost, SpeedObjective};
-pub use dynamics::{Dynamics, SingleTrack, SingleTrackParams};
+pub use dynamics::{Dynamics, NeuralDynamics, PlanningModel, SingleTrack, SingleTrackParams};
 pub use forward::ImuForward;
 pub use lanes::{LaneControl, LaneState, LANES};
 pub use model_state::{ModelControl, ModelState};

@@ -47,6 +47,11 @@ pub struct MppiConfig {
     /// The controller itself does not read it: build its sampler with
     /// [`crate::GaussianSampler::for_config`].
     pub noise_correlation_s: f32,
+    /// Adds information-theoretic MPPI's control cost to each rollout (Williams et al. 2017, as
+    /// AutoRally runs it): (1 / gamma) * sum over steps of u^T Sigma^-1 eps, the nominal command
+    /// `u` against the applied noise `eps` under the sampling covariance. Off by default (the
+    /// paper's cost as written).
+    pub control_cost: bool,
 }
 
 impl Default for MppiConfig {
@@ -63,6 +68,7 @@ impl Default for MppiConfig {
             iterations: 1,
             min_effective_fraction: 0.01,
             noise_correlation_s: 0.0,
+            control_cost: false,
         }
     }
 }
@@ -92,6 +98,13 @@ impl MppiConfig {
         }
         if !(self.steering_std >= 0.0 && self.throttle_std >= 0.0) {
             return bad("steering_std", "noise must not be negative".into());
+        }
+        if self.control_cost && !(self.steering_std > 0.0 && self.throttle_std > 0.0) {
+            return bad(
+                "control_cost",
+                "the control cost divides by the noise's variance: both stds must be positive"
+                    .into(),
+            );
         }
         for (field, l) in [
             ("steering_limits", self.steering_limits),
@@ -283,6 +296,13 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
             steering_limits: self.config.steering_limits,
             throttle_limits: self.config.throttle_limits,
             dt: self.config.dt,
+            control_cost: self.config.control_cost.then(|| {
+                let lambda = 1.0 / self.config.gamma;
+                [
+                    lambda / (self.config.steering_std * self.config.steering_std),
+                    lambda / (self.config.throttle_std * self.config.throttle_std),
+                ]
+            }),
         };
         self.iteration += 1;
         let [s_lo, s_hi] = self.config.steering_limits;
@@ -395,6 +415,8 @@ struct RolloutJob<'a, D, C, S> {
     steering_limits: [f32; 2],
     throttle_limits: [f32; 2],
     dt: f32,
+    /// lambda / sigma^2 for steering and throttle, when the control cost is on.
+    control_cost: Option<[f32; 2]>,
 }
 
 impl<D: Dynamics, C: Cost, S: Sampler> RolloutJob<'_, D, C, S> {
@@ -430,6 +452,12 @@ impl<D: Dynamics, C: Cost, S: Sampler> RolloutJob<'_, D, C, S> {
                 throttle[i] = th - n.throttle;
                 u.steering[i] = s;
                 u.throttle[i] = th;
+            }
+            if let Some([ws, wt]) = self.control_cost {
+                let (us, ut) = (n.steering * ws, n.throttle * wt);
+                for i in 0..LANES {
+                    totals[i] += us * steer[i] + ut * throttle[i];
+                }
             }
             self.dynamics.step_lanes(&mut x, &u, self.dt);
             self.cost.running_lanes(&x, &u, t, &mut totals);

@@ -1,7 +1,14 @@
 //! Planning models: how a state moves under a command over one step.
 
+mod neural;
+mod planning_model;
 mod single_track;
 
+pub use neural::{
+    LayerFile, NetworkFileError, NeuralDynamics, NeuralDynamicsFile, ProvenanceValue, HIDDEN,
+    NETWORK_FORMAT, NETWORK_INPUTS, NETWORK_OUTPUTS,
+};
+pub use planning_model::PlanningModel;
 pub use single_track::{SingleTrack, SingleTrackParams};
 
 use crate::{LaneControl, LaneState, ModelControl, ModelState, LANES};

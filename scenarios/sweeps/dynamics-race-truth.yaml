@@ -1,0 +1,16 @@
+# Which planning model should MPPI use? race mode on gtarf, both directions, on the true state,
+# for the three planning models in vehicles/: the single-track model identified on random driving,
+# the one identified on the limit manoeuvres with the car's cornering limit in its objective, and
+# the learned 6-32-32-4 network (vehicles/README.md).
+description: Planning models against lap time, top speed, body slip and crash rate, race mode, truth (gtarf, both directions).
+base: ../gtarf-race-truth.yaml
+grid:
+  controller.model:
+    - ../vehicles/autorally-single-track.yaml
+    - ../vehicles/autorally-single-track-limit.yaml
+    - ../vehicles/autorally-network.json
+  direction: [counter_clockwise, clockwise]
+seeds: 5
+overrides:
+  laps: 5
+  duration_s: 200

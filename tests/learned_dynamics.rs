@@ -1,0 +1,160 @@
+//! The learned dynamics: identification driving, the network file's load errors, and MPPI
+//! planning with the network in the closed loop.
+mod common;
+
+use rally::planning_model::load_network;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rally-dyn-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn shipped_network() -> serde_json::Value {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles/autorally-network.json");
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Writes `value` as a network file and loads it; the error as text.
+fn load_error(dir: &Path, name: &str, text: &str) -> String {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    let e = load_network(&path).expect_err("a bad file must be refused");
+    let e = e.to_string();
+    assert!(e.contains(&path.display().to_string()), "names the file: {e}");
+    e
+}
+
+#[test]
+fn identification_driving_covers_every_manoeuvre_in_every_split_and_repeats_exactly() {
+    let dir = temp_dir("collect");
+    let collect = |out: &Path, jobs: &str| {
+        let o = Command::new(env!("CARGO_BIN_EXE_rally"))
+            .args(["sysid", "collect", "--quiet", "--jobs", jobs, "--out"])
+            .arg(out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    collect(&a, "2");
+    collect(&b, "1");
+    let data = rally::sysid::SysidData::load(&a).unwrap();
+    use rally::sysid::{ManoeuvreKind::*, Split};
+    for kind in [
+        Circle,
+        StepSteer,
+        PowerSlide,
+        BrakeInTurn,
+        FigureEight,
+        RandomDrive,
+    ] {
+        for split in [Split::Train, Split::Validation, Split::Test] {
+            for direction in [1, -1] {
+                assert!(
+                    data.index.runs.iter().any(|r| r.manoeuvre == kind
+                        && r.split == split
+                        && r.direction == direction),
+                    "{kind:?} {split:?} {direction}"
+                );
+            }
+        }
+    }
+    // Past the limit: the power slides spin the car, and the circles end when the car can no
+    // longer hold them, not at their time limit.
+    let slides = data.index.runs.iter().filter(|r| r.manoeuvre == PowerSlide);
+    assert!(slides.clone().all(|r| r.max_body_slip_deg > 30.0));
+    let circles = data.index.runs.iter().filter(|r| r.manoeuvre == Circle);
+    assert!(circles.clone().all(|r| r.ended == "manoeuvre complete"));
+    // Held-out runs are whole settings: a run's mirror twin is in the same split.
+    for r in &data.index.runs {
+        let twin = r.name.replace("-left-", "-right-");
+        let t = data.index.runs.iter().find(|o| o.name == twin).unwrap();
+        assert_eq!(t.split, r.split, "{}", r.name);
+    }
+    // The same data for one and two runs at a time.
+    for r in &data.index.runs {
+        let file = format!("runs/{}.csv", r.name);
+        assert_eq!(
+            std::fs::read(a.join(&file)).unwrap(),
+            std::fs::read(b.join(&file)).unwrap(),
+            "{file}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn network_files_of_the_wrong_shape_names_or_values_are_refused_naming_file_and_field() {
+    let dir = temp_dir("bad");
+    let net = shipped_network();
+    let mut short = net.clone();
+    short["layers"][1]["weights"][4]
+        .as_array_mut()
+        .unwrap()
+        .pop();
+    let e = load_error(&dir, "short.json", &short.to_string());
+    assert!(e.contains("layers[1].weights[4]") && e.contains("needs 32 values"), "{e}");
+    let mut deep = net.clone();
+    deep["layers"].as_array_mut().unwrap().push(net["layers"][1].clone());
+    let e = load_error(&dir, "deep.json", &deep.to_string());
+    assert!(e.contains("`layers`") && e.contains("needs 3 layers"), "{e}");
+    let mut names = net.clone();
+    names["inputs"][4] = "steering_cmd".into();
+    let e = load_error(&dir, "names.json", &names.to_string());
+    assert!(e.contains("`inputs`"), "{e}");
+    let mut outputs = net.clone();
+    outputs["outputs"] = serde_json::json!(["vx_dot", "vy_dot", "yaw_acc"]);
+    let e = load_error(&dir, "outputs.json", &outputs.to_string());
+    assert!(e.contains("`outputs`"), "{e}");
+    // A NaN as Python's json module writes it is not JSON: refused with its line and column.
+    let pretty = serde_json::to_string_pretty(&net).unwrap();
+    let first = net["layers"][0]["bias"][0].to_string();
+    let nan = pretty.replacen(&format!("\"bias\": [\n        {first}"), "\"bias\": [\n        NaN", 1);
+    assert_ne!(nan, pretty, "the bias is where the test expects it");
+    let e = load_error(&dir, "nan.json", &nan);
+    assert!(e.contains("nan.json:"), "line and column: {e}");
+    // A value beyond f32 is infinite once read: refused by field.
+    let mut huge = net.clone();
+    huge["layers"][2]["bias"][1] = serde_json::json!(1e39);
+    let e = load_error(&dir, "huge.json", &huge.to_string());
+    assert!(e.contains("layers[2].bias[1]") && e.contains("inf"), "{e}");
+    let mut unknown = net.clone();
+    unknown["activation"] = "relu".into();
+    let e = load_error(&dir, "unknown.json", &unknown.to_string());
+    assert!(e.contains("activation"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_scenario_refuses_a_network_trained_for_another_step_or_an_unknown_model_kind() {
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/test.yaml");
+    let text = "track: ../tracks/gtarf.yaml\nobjective: { target_speed_mps: 5.0 }\ncontroller: { model: ../vehicles/autorally-network.json, mppi: { dt: 0.025 } }\n";
+    let e = rally::scenario::Scenario::from_yaml_str(text, &base)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("controller.model") && e.contains("0.025"), "{e}");
+    let text = "track: ../tracks/gtarf.yaml\nobjective: { target_speed_mps: 5.0 }\ncontroller: { model: ../README.md }\n";
+    let e = rally::scenario::Scenario::from_yaml_str(text, &base)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("README.md") && e.contains(".json"), "{e}");
+}
+
+#[test]
+fn mppi_with_the_learned_network_drives_a_lap_without_a_crash() {
+    let s = common::scenario_on(
+        "gtarf",
+        1,
+        "laps: 1\nduration_s: 60\ncontroller: { model: ../vehicles/autorally-network.json }\n",
+    );
+    let r = common::run_completed(&s);
+    assert_eq!(r.scores.laps_completed, 1);
+    // The same scenario on the single-track model plans otherwise: the network is in use.
+    let st = common::scenario_on("gtarf", 1, "laps: 1\nduration_s: 60\n");
+    let r_st = common::run_completed(&st);
+    assert_ne!(r.scores.lap_times_s, r_st.scores.lap_times_s);
+}
