@@ -355,8 +355,11 @@ impl ClosedLoop {
         );
         let mut planner = PipelinedStage::new(
             {
-                let task =
+                let mut task =
                     PlannerTask::new(self.mppi.take().expect("a loop runs once"), pool.clone());
+                if f.controller.feedback.enabled {
+                    task = task.with_feedback(f.controller.feedback.clone());
+                }
                 // A recording draws the plan and 8 rollouts every 5th optimisation (10 Hz).
                 if recording {
                     task.with_previews(5, 8)
@@ -398,6 +401,10 @@ impl ClosedLoop {
         let mut estimate: Option<VehicleState> = None;
         let mut imu_forward = ImuForward::new(400);
         let mut applied = Control::default();
+        // The plan being tracked (where it starts, and the plan) and whether a new estimate or
+        // plan came this tick.
+        let mut tracking: Option<(SimTime, stack::TrackingPlan)> = None;
+        let mut track_now = false;
         let mut stats = MppiStats::default();
         let mut trace = Vec::new();
         let limit = SimTime::from_secs_f64(self.scenario.duration_s);
@@ -615,6 +622,7 @@ impl ClosedLoop {
             }
             if let Some(e) = estimates.pop_latest(now) {
                 estimate = Some(e);
+                track_now = true;
             }
             // plan: from the newest state, carried forward with the IMU to when the command
             // takes effect (the paper's lesson A); the command is due after MPPI's latency.
@@ -641,6 +649,7 @@ impl ClosedLoop {
                         effect,
                         PlanJob {
                             stamp: now,
+                            effect,
                             state: ModelState::from(&state),
                             direct_map: direct_map.take(),
                         },
@@ -656,7 +665,23 @@ impl ClosedLoop {
                 applied = out.control;
                 stats = out.stats;
                 command_stamp = out.stamp;
+                if let Some(plan) = out.tracking {
+                    tracking = Some((out.effect, plan));
+                    track_now = true;
+                }
             }
+            // Between optimisations, the plan tracked with its gains from each fresher estimate,
+            // carried forward with the IMU to now (the paper's lesson C).
+            if let (true, Some((start, plan)), Some(e)) = (track_now, &tracking, &estimate) {
+                let state = ModelState::from(&imu_forward.predict(e, now));
+                let elapsed = SimTime(now.0.saturating_sub(start.0)).as_secs_f64() as f32;
+                let u = plan.command(elapsed, &state);
+                applied = Control {
+                    steering: u.steering as f64,
+                    throttle: u.throttle as f64,
+                };
+            }
+            track_now = false;
             if dither_std > 0.0 {
                 // A slowly wandering steering offset (Ornstein-Uhlenbeck, 1 s time constant):
                 // off-centre driving for data collection.

@@ -15,6 +15,9 @@ pub type Controller = Mppi<PlanningModel, PaperCost, GaussianSampler>;
 pub struct PlanJob {
     /// When the state was read (the command's age counts from here).
     pub stamp: msgs::SimTime,
+    /// When the command takes effect: the time the state was carried forward to, where the plan
+    /// starts.
+    pub effect: msgs::SimTime,
     /// The state (already carried forward to when the command takes effect, when asked).
     pub state: ModelState,
     /// A local map in the car's frame that replaces the cost's map before this optimisation.
@@ -25,6 +28,10 @@ pub struct PlanJob {
 pub struct PlanOutput {
     /// The job's stamp.
     pub stamp: msgs::SimTime,
+    /// Where the plan starts (the job's `effect`).
+    pub effect: msgs::SimTime,
+    /// The plan with its feedback gains, when the controller tracks it between optimisations.
+    pub tracking: Option<stack::TrackingPlan>,
     /// The command.
     pub control: Control,
     /// The optimiser's figures.
@@ -41,6 +48,7 @@ pub struct PlannerTask {
     mppi: Controller,
     pool: Arc<rayon::ThreadPool>,
     previews: Option<Previews>,
+    feedback: Option<stack::FeedbackConfig>,
     optimisations: u64,
 }
 
@@ -58,8 +66,16 @@ impl PlannerTask {
             mppi,
             pool,
             previews: None,
+            feedback: None,
             optimisations: 0,
         }
+    }
+
+    /// Hands back the plan with time-varying LQR gains along it after every optimisation, for
+    /// the loop to track between optimisations ([`stack::tracking`]).
+    pub fn with_feedback(mut self, cfg: stack::FeedbackConfig) -> Self {
+        self.feedback = Some(cfg);
+        self
     }
 
     /// Hands back the paths of the plan and of `rollouts` samples every `every`-th
@@ -84,6 +100,10 @@ impl Task for PlannerTask {
         let t0 = Instant::now();
         let mppi = &mut self.mppi;
         let (u, stats) = self.pool.install(|| mppi.compute(&job.state));
+        let tracking = self
+            .feedback
+            .as_ref()
+            .and_then(|cfg| self.mppi.tracking_plan(cfg));
         let wall = t0.elapsed();
         let preview = self
             .previews
@@ -92,6 +112,8 @@ impl Task for PlannerTask {
         self.optimisations += 1;
         PlanOutput {
             stamp: job.stamp,
+            effect: job.effect,
+            tracking,
             control: Control {
                 steering: u.steering as f64,
                 throttle: u.throttle as f64,

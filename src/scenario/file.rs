@@ -249,6 +249,8 @@ pub struct ControllerFile {
     pub mppi: MppiConfig,
     /// Weights of the running cost.
     pub costs: CostWeights,
+    /// State feedback along the plan between optimisations (off by default).
+    pub feedback: stack::FeedbackConfig,
     /// Planning model file (identified single-track parameters), relative to the scenario;
     /// defaults to the model shipped in `vehicles/`.
     pub model: Option<PathBuf>,
@@ -278,6 +280,7 @@ impl Default for ControllerFile {
             predict_to_effect: true,
             mppi: MppiConfig::default(),
             costs: CostWeights::default(),
+            feedback: stack::FeedbackConfig::default(),
             model: None,
             steering_dither: 0.0,
             planning_map: PlanningMap::Global,

@@ -144,6 +144,18 @@ impl Scenario {
         if let Err(stack::MppiError::Config { field, message }) = file.controller.mppi.validate() {
             return Err(invalid(&format!("controller.mppi.{field}"), message));
         }
+        if let Err((field, message)) = file.controller.feedback.validate() {
+            return Err(invalid(&format!("controller.feedback.{field}"), message));
+        }
+        // Direct planning plans in the frame of the latest map, which the estimates are not in.
+        if file.controller.feedback.enabled
+            && file.controller.planning_map == crate::scenario::file::PlanningMap::Direct
+        {
+            return Err(invalid(
+                "controller.feedback.enabled",
+                "feedback tracks the plan in the map frame; `planning_map: direct` plans in the car's".into(),
+            ));
+        }
         // The warm start shifts the plan by one step a call: right only when a call comes
         // every step.
         let steps_per_call = file.controller.rate_hz * file.controller.mppi.dt as f64;

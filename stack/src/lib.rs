@@ -20,6 +20,7 @@ mod padded_map;
 pub mod perception;
 pub mod pf;
 mod sampling;
+pub mod tracking;
 pub mod simd;
 
 pub use cost::{Cost, CostWeights, PaperCost, SpeedObjective};
@@ -29,3 +30,4 @@ pub use lanes::{LaneControl, LaneState, LANES};
 pub use model_state::{ModelControl, ModelState};
 pub use mppi::{Mppi, MppiConfig, MppiError, MppiPreview, MppiStats};
 pub use sampling::{GaussianSampler, Sampler};
+pub use tracking::{FeedbackConfig, TrackingPlan};

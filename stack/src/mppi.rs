@@ -241,6 +241,21 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
         (u0, stats)
     }
 
+    /// The last optimisation's plan with time-varying LQR gains along it
+    /// ([`crate::tracking`]), from the state it planned from; `None` before the first.
+    pub fn tracking_plan(&self, cfg: &crate::FeedbackConfig) -> Option<crate::TrackingPlan> {
+        (self.iteration > 0).then(|| {
+            crate::tracking::tracking_plan(
+                &self.dynamics,
+                &self.last_x0,
+                &self.last_plan,
+                self.config.dt,
+                [self.config.steering_limits, self.config.throttle_limits],
+                cfg,
+            )
+        })
+    }
+
     /// The paths of the last optimisation (none before the first): its plan and `rollouts`
     /// of its samples spread evenly over them, a point every `stride` steps. Costs a few
     /// scalar rollouts; only recordings ask for it.

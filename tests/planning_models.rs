@@ -1,5 +1,6 @@
-//! The learned dynamics: identification driving, the network file's load errors, and MPPI
-//! planning with the network in the closed loop.
+//! Planning models and MPPI's AutoRally options: identification driving, the learned network's
+//! load errors, MPPI planning with the network in the closed loop, state feedback along the plan
+//! and the control-cost term.
 mod common;
 
 use rally::planning_model::load_network;
@@ -157,4 +158,39 @@ fn mppi_with_the_learned_network_drives_a_lap_without_a_crash() {
     let st = common::scenario_on("gtarf", 1, "laps: 1\nduration_s: 60\n");
     let r_st = common::run_completed(&st);
     assert_ne!(r.scores.lap_times_s, r_st.scores.lap_times_s);
+}
+
+#[test]
+fn feedback_along_the_plan_keeps_a_lagging_car_on_the_track_where_the_held_plan_does_not() {
+    // 80 ms between the state MPPI plans from and its command taking effect: the held plan
+    // slides and stalls at the first hairpin (seed 1), the tracked plan drives the lap.
+    let run = |feedback: bool| {
+        let text = format!(
+            "track: ../tracks/gtarf.yaml\nseed: 1\nobjective: {{ race: 25.0 }}\noutput: {{ plot: false }}\nlaps: 1\nduration_s: 60\nlatency: {{ controller_ms: 80 }}\ncontroller: {{ mppi: {{ noise_correlation_s: 0.1 }}, feedback: {{ enabled: {feedback} }} }}\nestimation: {{ mode: ground_truth }}\n"
+        );
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/test.yaml");
+        common::run(&rally::scenario::Scenario::from_yaml_str(&text, &path).unwrap())
+    };
+    let (held, tracked) = (run(false), run(true));
+    assert_eq!(tracked.outcome, rally::runner::Outcome::Completed, "{:?}", tracked.scores.crashes);
+    assert_ne!(held.outcome, rally::runner::Outcome::Completed);
+}
+
+#[test]
+fn the_control_cost_term_changes_the_plan_and_feedback_settings_are_checked() {
+    let on = common::scenario_on(
+        "gtarf",
+        1,
+        "duration_s: 4\ncontroller: { mppi: { control_cost: true } }\n",
+    );
+    let off = common::scenario_on("gtarf", 1, "duration_s: 4\n");
+    let (a, b) = (common::run(&on), common::run(&off));
+    let steer = |r: &rally::runner::RunResult| r.trace.iter().map(|t| t.steering).collect::<Vec<_>>();
+    assert_ne!(steer(&a), steer(&b));
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/test.yaml");
+    let text = "track: ../tracks/gtarf.yaml\nobjective: { target_speed_mps: 5.0 }\ncontroller:\n  feedback:\n    enabled: true\n    heading_rad: 0\n";
+    let e = rally::scenario::Scenario::from_yaml_str(text, &base)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("controller.feedback.heading_rad") && e.contains(":6:"), "{e}");
 }
