@@ -32,7 +32,10 @@ fn model() -> SingleTrack {
 
 /// The learned network shipped in vehicles/ (training/train_dynamics.py).
 fn network() -> PlanningModel {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/vehicles/autorally-network.json");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/vehicles/autorally-network.json"
+    );
     PlanningModel::Network(Box::new(
         rally::planning_model::load_network(std::path::Path::new(path)).unwrap(),
     ))

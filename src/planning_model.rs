@@ -16,8 +16,9 @@ pub fn load_planning_model(path: &Path) -> Result<PlanningModel, RallyError> {
         Some("json") => Ok(PlanningModel::Network(Box::new(load_network(path)?))),
         _ => Err(RallyError::Output {
             path: path.to_path_buf(),
-            message: "a planning model is a single-track model (.yaml) or a learned network (.json)"
-                .into(),
+            message:
+                "a planning model is a single-track model (.yaml) or a learned network (.json)"
+                    .into(),
         }),
     }
 }
@@ -25,7 +26,12 @@ pub fn load_planning_model(path: &Path) -> Result<PlanningModel, RallyError> {
 /// Reads a learned-dynamics network file.
 pub fn load_network(path: &Path) -> Result<NeuralDynamics, RallyError> {
     let text = std::fs::read_to_string(path).map_err(|e| RallyError::io(path, e))?;
-    let de = &mut serde_json::Deserializer::from_str(&text);
+    network_from_json_str(&text, path)
+}
+
+/// Parses a learned-dynamics network file's text; `path` names errors.
+pub fn network_from_json_str(text: &str, path: &Path) -> Result<NeuralDynamics, RallyError> {
+    let de = &mut serde_json::Deserializer::from_str(text);
     let file: NeuralDynamicsFile = serde_path_to_error::deserialize(de).map_err(|e| {
         let field = e.path().to_string();
         let inner = e.into_inner();

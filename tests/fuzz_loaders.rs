@@ -194,7 +194,65 @@ fn extending(over: &Value) -> String {
     serde_yaml::to_string(&top).unwrap()
 }
 
+/// The shipped network file with the value at `path` (object keys or array indices, taken
+/// modulo the length) replaced by `v`.
+fn network_with(path: &[u16], v: serde_json::Value) -> String {
+    fn set(at: &mut serde_json::Value, path: &[u16], v: serde_json::Value) {
+        let Some((step, rest)) = path.split_first() else {
+            *at = v;
+            return;
+        };
+        match at {
+            serde_json::Value::Object(m) if !m.is_empty() => {
+                let key = m.keys().nth(*step as usize % m.len()).unwrap().clone();
+                set(m.get_mut(&key).unwrap(), rest, v);
+            }
+            serde_json::Value::Array(a) if !a.is_empty() => {
+                let n = a.len();
+                set(&mut a[*step as usize % n], rest, v);
+            }
+            _ => *at = v,
+        }
+    }
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&valid("vehicles/autorally-network.json")).unwrap();
+    set(&mut doc, path, v);
+    doc.to_string()
+}
+
+fn json_scalar() -> impl Strategy<Value = serde_json::Value> {
+    prop_oneof![
+        Just(serde_json::Value::Null),
+        any::<bool>().prop_map(serde_json::Value::from),
+        any::<f64>().prop_map(|f| serde_json::json!(f)),
+        any::<i64>().prop_map(serde_json::Value::from),
+        "[a-z_]{0,12}".prop_map(serde_json::Value::from),
+        Just(serde_json::json!([])),
+        Just(serde_json::json!([1.0, 2.0])),
+        Just(serde_json::json!({})),
+    ]
+}
+
 proptest! {
+    #[test]
+    fn network_files_with_one_value_replaced_never_panic(
+        path in prop::collection::vec(any::<u16>(), 0..5),
+        v in json_scalar(),
+    ) {
+        let text = network_with(&path, v);
+        if let Err(e) = rally::planning_model::network_from_json_str(&text, Path::new("fuzz-net.json")) {
+            prop_assert!(e.to_string().contains("fuzz-net.json"), "{}", e);
+        }
+    }
+
+    #[test]
+    fn arbitrary_bytes_as_a_network_file_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+        let text = String::from_utf8_lossy(&bytes);
+        if let Err(e) = rally::planning_model::network_from_json_str(&text, Path::new("fuzz-net.json")) {
+            prop_assert!(e.to_string().contains("fuzz-net.json"), "{}", e);
+        }
+    }
+
     #[test]
     fn arbitrary_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
         load_all(&String::from_utf8_lossy(&bytes));

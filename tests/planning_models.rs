@@ -25,7 +25,10 @@ fn load_error(dir: &Path, name: &str, text: &str) -> String {
     std::fs::write(&path, text).unwrap();
     let e = load_network(&path).expect_err("a bad file must be refused");
     let e = e.to_string();
-    assert!(e.contains(&path.display().to_string()), "names the file: {e}");
+    assert!(
+        e.contains(&path.display().to_string()),
+        "names the file: {e}"
+    );
     e
 }
 
@@ -98,11 +101,20 @@ fn network_files_of_the_wrong_shape_names_or_values_are_refused_naming_file_and_
         .unwrap()
         .pop();
     let e = load_error(&dir, "short.json", &short.to_string());
-    assert!(e.contains("layers[1].weights[4]") && e.contains("needs 32 values"), "{e}");
+    assert!(
+        e.contains("layers[1].weights[4]") && e.contains("needs 32 values"),
+        "{e}"
+    );
     let mut deep = net.clone();
-    deep["layers"].as_array_mut().unwrap().push(net["layers"][1].clone());
+    deep["layers"]
+        .as_array_mut()
+        .unwrap()
+        .push(net["layers"][1].clone());
     let e = load_error(&dir, "deep.json", &deep.to_string());
-    assert!(e.contains("`layers`") && e.contains("needs 3 layers"), "{e}");
+    assert!(
+        e.contains("`layers`") && e.contains("needs 3 layers"),
+        "{e}"
+    );
     let mut names = net.clone();
     names["inputs"][4] = "steering_cmd".into();
     let e = load_error(&dir, "names.json", &names.to_string());
@@ -114,15 +126,22 @@ fn network_files_of_the_wrong_shape_names_or_values_are_refused_naming_file_and_
     // A NaN as Python's json module writes it is not JSON: refused with its line and column.
     let pretty = serde_json::to_string_pretty(&net).unwrap();
     let first = net["layers"][0]["bias"][0].to_string();
-    let nan = pretty.replacen(&format!("\"bias\": [\n        {first}"), "\"bias\": [\n        NaN", 1);
+    let nan = pretty.replacen(
+        &format!("\"bias\": [\n        {first}"),
+        "\"bias\": [\n        NaN",
+        1,
+    );
     assert_ne!(nan, pretty, "the bias is where the test expects it");
     let e = load_error(&dir, "nan.json", &nan);
     assert!(e.contains("nan.json:"), "line and column: {e}");
-    // A value beyond f32 is infinite once read: refused by field.
+    // A value beyond f32: refused with its field, line and column.
     let mut huge = net.clone();
     huge["layers"][2]["bias"][1] = serde_json::json!(1e39);
     let e = load_error(&dir, "huge.json", &huge.to_string());
-    assert!(e.contains("layers[2].bias[1]") && e.contains("inf"), "{e}");
+    assert!(
+        e.contains("layers[2].bias[1]") && e.contains("out of range"),
+        "{e}"
+    );
     let mut unknown = net.clone();
     unknown["activation"] = "relu".into();
     let e = load_error(&dir, "unknown.json", &unknown.to_string());
@@ -133,12 +152,12 @@ fn network_files_of_the_wrong_shape_names_or_values_are_refused_naming_file_and_
 #[test]
 fn a_scenario_refuses_a_network_trained_for_another_step_or_an_unknown_model_kind() {
     let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/test.yaml");
-    let text = "track: ../tracks/gtarf.yaml\nobjective: { target_speed_mps: 5.0 }\ncontroller: { model: ../vehicles/autorally-network.json, mppi: { dt: 0.025 } }\n";
+    let text = "track: ../tracks/gtarf.yaml\nlaps: 1\nobjective: { target_speed_mps: 5.0 }\ncontroller: { model: ../vehicles/autorally-network.json, mppi: { dt: 0.025 }, rate_hz: 40 }\n";
     let e = rally::scenario::Scenario::from_yaml_str(text, &base)
         .unwrap_err()
         .to_string();
     assert!(e.contains("controller.model") && e.contains("0.025"), "{e}");
-    let text = "track: ../tracks/gtarf.yaml\nobjective: { target_speed_mps: 5.0 }\ncontroller: { model: ../README.md }\n";
+    let text = "track: ../tracks/gtarf.yaml\nlaps: 1\nobjective: { target_speed_mps: 5.0 }\ncontroller: { model: ../README.md }\n";
     let e = rally::scenario::Scenario::from_yaml_str(text, &base)
         .unwrap_err()
         .to_string();
@@ -172,7 +191,12 @@ fn feedback_along_the_plan_keeps_a_lagging_car_on_the_track_where_the_held_plan_
         common::run(&rally::scenario::Scenario::from_yaml_str(&text, &path).unwrap())
     };
     let (held, tracked) = (run(false), run(true));
-    assert_eq!(tracked.outcome, rally::runner::Outcome::Completed, "{:?}", tracked.scores.crashes);
+    assert_eq!(
+        tracked.outcome,
+        rally::runner::Outcome::Completed,
+        "{:?}",
+        tracked.scores.crashes
+    );
     assert_ne!(held.outcome, rally::runner::Outcome::Completed);
 }
 
@@ -185,12 +209,16 @@ fn the_control_cost_term_changes_the_plan_and_feedback_settings_are_checked() {
     );
     let off = common::scenario_on("gtarf", 1, "duration_s: 4\n");
     let (a, b) = (common::run(&on), common::run(&off));
-    let steer = |r: &rally::runner::RunResult| r.trace.iter().map(|t| t.steering).collect::<Vec<_>>();
+    let steer =
+        |r: &rally::runner::RunResult| r.trace.iter().map(|t| t.steering).collect::<Vec<_>>();
     assert_ne!(steer(&a), steer(&b));
     let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/test.yaml");
-    let text = "track: ../tracks/gtarf.yaml\nobjective: { target_speed_mps: 5.0 }\ncontroller:\n  feedback:\n    enabled: true\n    heading_rad: 0\n";
+    let text = "track: ../tracks/gtarf.yaml\nlaps: 1\nobjective: { target_speed_mps: 5.0 }\ncontroller:\n  feedback:\n    enabled: true\n    heading_rad: 0\n";
     let e = rally::scenario::Scenario::from_yaml_str(text, &base)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("controller.feedback.heading_rad") && e.contains(":6:"), "{e}");
+    assert!(
+        e.contains("controller.feedback.heading_rad") && e.contains(":7:"),
+        "{e}"
+    );
 }

@@ -12,5 +12,5 @@ grid:
   direction: [counter_clockwise, clockwise]
 seeds: 5
 overrides:
-  laps: 3
-  duration_s: 150
+  laps: 2
+  duration_s: 120

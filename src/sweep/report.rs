@@ -31,6 +31,14 @@ pub struct GroupRow {
     pub lap_mean_s: Option<f64>,
     /// Standard deviation of the runs' mean lap times, s.
     pub lap_sd_s: Option<f64>,
+    /// Best lap of any run, s.
+    pub best_lap_s: Option<f64>,
+    /// Top speed of any run, m/s.
+    pub top_speed_mps: f64,
+    /// Largest body slip of any run, deg.
+    pub max_body_slip_deg: f64,
+    /// Runs that passed their assertions, over runs.
+    pub pass_rate: f64,
     /// Runs with at least one crash, over runs.
     pub crash_rate: f64,
     /// Wilson 95% interval of the crash rate.
@@ -106,6 +114,17 @@ pub fn aggregate(records: &[RunRecord]) -> Vec<GroupRow> {
                 error_p95_m: mean(&m(|r| r.metrics.position_error_p95_m)),
                 lap_mean_s: (!laps.is_empty()).then(|| mean(&laps)),
                 lap_sd_s: (!laps.is_empty()).then(|| sd(&laps)),
+                best_lap_s: g
+                    .iter()
+                    .filter_map(|r| r.metrics.best_lap_s)
+                    .reduce(f64::min),
+                top_speed_mps: m(|r| r.metrics.top_speed_mps)
+                    .into_iter()
+                    .fold(0.0, f64::max),
+                max_body_slip_deg: m(|r| r.metrics.max_body_slip_deg)
+                    .into_iter()
+                    .fold(0.0, f64::max),
+                pass_rate: g.iter().filter(|r| r.metrics.passed).count() as f64 / g.len() as f64,
                 crash_rate: crashed as f64 / g.len() as f64,
                 crash_rate_ci: wilson(crashed, g.len()),
                 stall_rate: stalled as f64 / g.len() as f64,
@@ -191,6 +210,10 @@ pub fn table_cells(keys: &[String], rows: &[GroupRow]) -> (Vec<String>, Vec<Vec<
             "sd",
             "error p95 (m)",
             "lap (s)",
+            "best lap (s)",
+            "top speed (m/s)",
+            "max slip (deg)",
+            "passed",
             "crash rate [95% CI]",
             "stall rate",
             "filter failures",
@@ -213,6 +236,12 @@ pub fn table_cells(keys: &[String], rows: &[GroupRow]) -> (Vec<String>, Vec<Vec<
                 format!("{:.3}", r.error_mean_sd_m),
                 format!("{:.3}", r.error_p95_m),
                 lap,
+                r.best_lap_s
+                    .map(|b| format!("{b:.2}"))
+                    .unwrap_or_else(|| "-".into()),
+                format!("{:.1}", r.top_speed_mps),
+                format!("{:.0}", r.max_body_slip_deg),
+                format!("{:.2}", r.pass_rate),
                 format!(
                     "{:.2} [{:.2}, {:.2}]",
                     r.crash_rate, r.crash_rate_ci[0], r.crash_rate_ci[1]

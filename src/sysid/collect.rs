@@ -181,7 +181,8 @@ fn plan_runs(plan: &SysidPlan) -> Vec<RunSpec> {
                             radius: PAD_RADIUS,
                             direction,
                         };
-                        let m = Manoeuvre::new(kind, direction, circle, None, b, 0.0, c, limit, seed);
+                        let m =
+                            Manoeuvre::new(kind, direction, circle, None, b, 0.0, c, limit, seed);
                         (
                             m,
                             Pose2 {

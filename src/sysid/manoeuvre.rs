@@ -312,10 +312,8 @@ impl Manoeuvre {
                     }
                     Some(d.control(steer, d.hold_speed(s, self.speed)))
                 }
-                Phase::Act { since, held } => {
-                    (t - since < 2.5 && (s.vx > 0.3 || t - since < 0.5))
-                        .then(|| d.control(held[0], held[1]))
-                }
+                Phase::Act { since, held } => (t - since < 2.5 && (s.vx > 0.3 || t - since < 0.5))
+                    .then(|| d.control(held[0], held[1])),
                 Phase::Recover { .. } => None,
             },
             ManoeuvreKind::RandomDrive => {

@@ -233,10 +233,7 @@ pub fn read_run(path: &Path) -> Result<Vec<SysidSample>, RallyError> {
             .map(|f| f.parse::<f64>().map_err(|e| bad(format!("`{f}`: {e}"))))
             .collect::<Result<_, _>>()?;
         if v.len() != CSV_HEADER.len() || v.iter().any(|x| !x.is_finite()) {
-            return Err(bad(format!(
-                "needs {} finite numbers",
-                CSV_HEADER.len()
-            )));
+            return Err(bad(format!("needs {} finite numbers", CSV_HEADER.len())));
         }
         let mut state = [0.0f32; 8];
         for k in 0..8 {

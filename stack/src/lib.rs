@@ -20,8 +20,8 @@ mod padded_map;
 pub mod perception;
 pub mod pf;
 mod sampling;
-pub mod tracking;
 pub mod simd;
+pub mod tracking;
 
 pub use cost::{Cost, CostWeights, PaperCost, SpeedObjective};
 pub use dynamics::{Dynamics, NeuralDynamics, PlanningModel, SingleTrack, SingleTrackParams};

@@ -331,10 +331,7 @@ impl TrackingPlan {
         let e = error(x, &nominal);
         let kk = &self.gains[k];
         let du = |row: &[f32; NX]| -> f32 {
-            row.iter()
-                .zip(&e)
-                .map(|(g, v)| *g as f64 * v)
-                .sum::<f64>() as f32
+            row.iter().zip(&e).map(|(g, v)| *g as f64 * v).sum::<f64>() as f32
         };
         let u = self.controls[k];
         let [s, t] = self.limits;
@@ -372,7 +369,10 @@ mod tests {
     fn the_gains_steer_back_toward_the_plan_and_slow_a_car_that_is_fast() {
         let (_, plan) = straight_plan();
         let on = plan.command(0.1, &plan.states[5]);
-        assert!((on.steering - plan.controls[5].steering).abs() < 1e-4, "on the plan: {on:?}");
+        assert!(
+            (on.steering - plan.controls[5].steering).abs() < 1e-4,
+            "on the plan: {on:?}"
+        );
         // 0.3 m left of the plan, heading along it: steer right.
         let mut left = plan.states[5];
         left.y += 0.3;
@@ -402,6 +402,11 @@ mod tests {
             m.step(&mut closed, u, 0.02);
         }
         let off = |s: &ModelState| (s.y - plan.states[40].y).abs();
-        assert!(off(&closed) < 0.5 * off(&open), "closed {} open {}", off(&closed), off(&open));
+        assert!(
+            off(&closed) < 0.5 * off(&open),
+            "closed {} open {}",
+            off(&closed),
+            off(&open)
+        );
     }
 }
