@@ -320,7 +320,7 @@ impl Manoeuvre {
                 let (steer_noise, throttle_noise, rng) =
                     self.noise.as_mut().expect("a random drive has its noise");
                 let dt = 1.0 / super::SYSID_RATE_HZ;
-                if ((t * super::SYSID_RATE_HZ).round() as u64) % 150 == 0 {
+                if ((t * super::SYSID_RATE_HZ).round() as u64).is_multiple_of(150) {
                     self.target = 2.0 + 11.0 * rng.next_f64();
                 }
                 let steer = d.on_circle(s, &self.circle) + steer_noise.step(dt, rng);

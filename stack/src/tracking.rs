@@ -279,6 +279,7 @@ pub fn tracking_plan<D: Dynamics>(
             }
         }
         // Kept symmetric against rounding.
+        #[allow(clippy::needless_range_loop)] // a triangle of a square matrix
         for i in 0..NX {
             for j in 0..i {
                 let m = 0.5 * (next[i][j] + next[j][i]);

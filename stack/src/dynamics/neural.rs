@@ -226,35 +226,15 @@ impl NeuralDynamics {
     /// The network's derivatives for one input vector (roll, v_x, v_y, yaw rate, steering,
     /// throttle): (roll rate, v_x dot, v_y dot, yaw acceleration).
     pub fn derivatives(&self, input: [f32; IN]) -> [f32; OUT] {
-        let mut x = [0.0; IN];
-        for i in 0..IN {
-            x[i] = input[i] * self.in_scale[i] + self.in_shift[i];
+        let mut x = input;
+        for ((v, scale), shift) in x.iter_mut().zip(&self.in_scale).zip(&self.in_shift) {
+            *v = *v * scale + shift;
         }
-        let mut h1 = [0.0; HIDDEN];
-        for o in 0..HIDDEN {
-            let mut a = self.b1[o];
-            for i in 0..IN {
-                a = self.w1[o][i].mul_add(x[i], a);
-            }
-            h1[o] = fastmath::tanh(a);
-        }
-        let mut h2 = [0.0; HIDDEN];
-        for o in 0..HIDDEN {
-            let mut a = self.b2[o];
-            for i in 0..HIDDEN {
-                a = self.w2[o][i].mul_add(h1[i], a);
-            }
-            h2[o] = fastmath::tanh(a);
-        }
-        let mut y = [0.0; OUT];
-        for o in 0..OUT {
-            let mut a = self.b3[o];
-            for i in 0..HIDDEN {
-                a = self.w3[o][i].mul_add(h2[i], a);
-            }
-            y[o] = a;
-        }
-        y
+        let mut h1 = dense(&self.w1, &self.b1, &x);
+        h1.iter_mut().for_each(|v| *v = fastmath::tanh(*v));
+        let mut h2 = dense(&self.w2, &self.b2, &h1);
+        h2.iter_mut().for_each(|v| *v = fastmath::tanh(*v));
+        dense(&self.w3, &self.b3, &h2)
     }
 
     /// The kinematic part of a step, shared by the scalar and the lane forms so that both give
@@ -264,6 +244,23 @@ impl NeuralDynamics {
         let max_step = self.steer_rate * dt;
         steer + (command - steer).clamp(-max_step, max_step)
     }
+}
+
+/// `b + w x` for one input vector, each output summed over its inputs in ascending order with
+/// fused multiply-adds (as [`dense_lanes`] does for each lane).
+#[inline(always)]
+fn dense<const I: usize, const O: usize>(
+    w: &[[f32; I]; O],
+    b: &[f32; O],
+    x: &[f32; I],
+) -> [f32; O] {
+    let mut y = *b;
+    for (yo, row) in y.iter_mut().zip(w) {
+        for (wi, xi) in row.iter().zip(x) {
+            *yo = wi.mul_add(*xi, *yo);
+        }
+    }
+    y
 }
 
 /// Outputs computed together in [`dense_lanes`]: four independent accumulator chains per lane
@@ -281,7 +278,7 @@ fn dense_lanes<const I: usize, const O: usize>(
     x: &[[f32; LANES]; I],
     out: &mut [[f32; LANES]; O],
 ) {
-    const { assert!(O % BLOCK == 0) };
+    const { assert!(O.is_multiple_of(BLOCK)) };
     for ob in (0..O).step_by(BLOCK) {
         let mut acc = [[0.0f32; LANES]; BLOCK];
         for (k, a) in acc.iter_mut().enumerate() {
@@ -324,6 +321,7 @@ impl Dynamics for NeuralDynamics {
     }
 
     #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // lanes indexed across several arrays at once
     fn step_lanes(&self, s: &mut LaneState, u: &LaneControl, dt: f32) {
         // Inputs, standardised, one array per input: the loops below run over the lanes.
         let mut x = [[0.0f32; LANES]; IN];
