@@ -143,20 +143,7 @@ fn flat_circle(name: &str, radius: f64) -> Arc<Track> {
     )
 }
 
-/// An Ornstein-Uhlenbeck process: smooth random excitation.
-struct Ou {
-    x: f64,
-    tau: f64,
-    std: f64,
-}
-
-impl Ou {
-    fn step(&mut self, dt: f64, rng: &mut SplitMix64) -> f64 {
-        let a = (-dt / self.tau).exp();
-        self.x = a * self.x + self.std * (1.0 - a * a).sqrt() * rng.next_normal();
-        self.x
-    }
-}
+use crate::sysid::Ou;
 
 /// Drives the car around the pad with a pure-pursuit steering law and a speed controller, both
 /// perturbed by smooth random excitation and random speed targets, and logs samples at 50 Hz.
@@ -180,16 +167,8 @@ pub fn collect(plan: &CollectionPlan) -> Result<Vec<Vec<Sample>>, RallyError> {
         error,
     })?;
     let mut rng = SplitMix64::new(derive_seed(plan.seed, "identify.excitation"));
-    let mut steer_noise = Ou {
-        x: 0.0,
-        tau: 0.4,
-        std: 0.35,
-    };
-    let mut throttle_noise = Ou {
-        x: 0.0,
-        tau: 0.5,
-        std: 0.35,
-    };
+    let mut steer_noise = Ou::new(0.4, 0.35);
+    let mut throttle_noise = Ou::new(0.5, 0.35);
     let per_sample = (sim.dt().recip() / 50.0).round() as usize;
     let samples = (plan.seconds * 50.0) as usize;
     let mut runs = vec![Vec::new()];
@@ -218,18 +197,9 @@ pub fn collect(plan: &CollectionPlan) -> Result<Vec<Vec<Sample>>, RallyError> {
             steering: steer.clamp(-1.0, 1.0),
             throttle: throttle.clamp(plan.throttle_limits[0], plan.throttle_limits[1]),
         };
-        runs.last_mut().unwrap().push(Sample {
-            state: [
-                s.pose.x as f32,
-                s.pose.y as f32,
-                s.pose.yaw as f32,
-                s.vx as f32,
-                s.vy as f32,
-                s.yaw_rate as f32,
-                s.steering as f32,
-            ],
-            control: [u.steering as f32, u.throttle as f32],
-        });
+        runs.last_mut()
+            .unwrap()
+            .push(crate::sysid::SysidSample::of(0.0, s, u).identify_sample());
         let mut crashed = false;
         for _ in 0..per_sample {
             crashed |= !sim.step(u).is_empty();

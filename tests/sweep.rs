@@ -221,3 +221,33 @@ fn a_sweep_names_its_failing_runs_and_fails_only_when_asked() {
         "{text}"
     );
 }
+
+#[test]
+fn every_shipped_sweep_loads_and_every_run_of_it_resolves() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sweeps");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().and_then(|e| e.to_str()) != Some("yaml") {
+            continue;
+        }
+        let sweep = rally::sweep::Sweep::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        for p in &sweep.points {
+            sweep
+                .scenario(p)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        }
+        n += 1;
+    }
+    assert!(n >= 10, "{n} sweep files");
+    // The latency table was measured with the single-track model, which the vision race
+    // scenario no longer plans with by default: the sweep pins it.
+    let latency = rally::sweep::Sweep::load(&dir.join("latency-vision.yaml")).unwrap();
+    let s = latency.scenario(&latency.points[0]).unwrap();
+    assert!(matches!(s.model, stack::PlanningModel::SingleTrack(_)));
+    let race = rally::scenario::Scenario::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/gtarf-race-pf-edrs.yaml"),
+    )
+    .unwrap();
+    assert!(matches!(race.model, stack::PlanningModel::Network(_)));
+}

@@ -6,5 +6,8 @@ grid:
   latency.controller_ms: [0, 20, 40, 80, 120]
 seeds: 2
 overrides:
+  # The single-track model the table in docs/sweeps/latency-vision/ was measured with (the
+  # scenario's own default is now the learned network).
+  controller.model: ../vehicles/autorally-single-track.yaml
   laps: 2
   duration_s: 120

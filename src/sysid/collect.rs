@@ -271,20 +271,7 @@ fn drive(
         if s.speed() > 1.0 {
             max_slip = max_slip.max(s.body_slip().abs().to_degrees());
         }
-        samples.push(SysidSample {
-            t,
-            state: [
-                s.pose.x as f32,
-                s.pose.y as f32,
-                s.pose.yaw as f32,
-                s.vx as f32,
-                s.vy as f32,
-                s.yaw_rate as f32,
-                s.steering as f32,
-                s.roll as f32,
-            ],
-            control: [u.steering as f32, u.throttle as f32],
-        });
+        samples.push(SysidSample::of(t, &s, u));
         let mut crashed = false;
         for _ in 0..per_sample {
             crashed |= !sim.step(u).is_empty();

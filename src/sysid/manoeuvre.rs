@@ -96,14 +96,20 @@ impl Driver {
 
 /// An Ornstein-Uhlenbeck process: smooth random excitation.
 #[derive(Debug, Clone)]
-struct Ou {
+pub(crate) struct Ou {
     x: f64,
     tau: f64,
     std: f64,
 }
 
 impl Ou {
-    fn step(&mut self, dt: f64, rng: &mut SplitMix64) -> f64 {
+    /// A process at 0 with time constant `tau` (s) and standard deviation `std`.
+    pub(crate) fn new(tau: f64, std: f64) -> Ou {
+        Ou { x: 0.0, tau, std }
+    }
+
+    /// Advances by `dt` seconds and returns the new value.
+    pub(crate) fn step(&mut self, dt: f64, rng: &mut SplitMix64) -> f64 {
         let a = (-dt / self.tau).exp();
         self.x = a * self.x + self.std * (1.0 - a * a).sqrt() * rng.next_normal();
         self.x
@@ -166,16 +172,8 @@ impl Manoeuvre {
     ) -> Manoeuvre {
         let noise = (kind == ManoeuvreKind::RandomDrive).then(|| {
             (
-                Ou {
-                    x: 0.0,
-                    tau: 0.4,
-                    std: 0.35,
-                },
-                Ou {
-                    x: 0.0,
-                    tau: 0.5,
-                    std: 0.35,
-                },
+                Ou::new(0.4, 0.35),
+                Ou::new(0.5, 0.35),
                 SplitMix64::new(seed),
             )
         });

@@ -12,6 +12,7 @@ mod manoeuvre;
 
 pub use collect::{collect, SysidPlan};
 pub use evaluate::{evaluate, prediction_table, ModelUnderTest, PredictionRow, HORIZONS_S};
+pub(crate) use manoeuvre::Ou;
 pub use manoeuvre::{Manoeuvre, ManoeuvreKind};
 
 use crate::RallyError;
@@ -60,6 +61,24 @@ pub struct SysidSample {
 }
 
 impl SysidSample {
+    /// The sample of the state `s` at `t` under the command `u`.
+    pub fn of(t: f64, s: &msgs::VehicleState, u: msgs::Control) -> SysidSample {
+        SysidSample {
+            t,
+            state: [
+                s.pose.x as f32,
+                s.pose.y as f32,
+                s.pose.yaw as f32,
+                s.vx as f32,
+                s.vy as f32,
+                s.yaw_rate as f32,
+                s.steering as f32,
+                s.roll as f32,
+            ],
+            control: [u.steering as f32, u.throttle as f32],
+        }
+    }
+
     /// The state as the planning models take it.
     pub fn model_state(&self) -> stack::ModelState {
         let s = self.state;
