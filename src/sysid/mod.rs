@@ -81,16 +81,9 @@ impl SysidSample {
 
     /// The state as the planning models take it.
     pub fn model_state(&self) -> stack::ModelState {
-        let s = self.state;
         stack::ModelState {
-            x: s[0],
-            y: s[1],
-            yaw: s[2],
-            vx: s[3],
-            vy: s[4],
-            yaw_rate: s[5],
-            steer: s[6],
-            roll: s[7],
+            roll: self.state[7],
+            ..self.identify_sample().model_state()
         }
     }
 
