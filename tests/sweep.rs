@@ -246,7 +246,7 @@ fn every_shipped_sweep_loads_and_every_run_of_it_resolves() {
     let s = latency.scenario(&latency.points[0]).unwrap();
     assert!(matches!(s.model, stack::PlanningModel::SingleTrack(_)));
     let race = rally::scenario::Scenario::load(
-        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/gtarf-race-pf-edrs.yaml"),
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/gtarf-race-pf-edrs.yaml"),
     )
     .unwrap();
     assert!(matches!(race.model, stack::PlanningModel::Network(_)));
