@@ -1,6 +1,7 @@
 //! `rally identify`: collects driving data from the simulator on a flat skid pad and fits the
 //! planning model's parameters to it (the fit itself is `stack::identify`).
 
+use crate::sysid::Ou;
 use crate::RallyError;
 use msgs::{derive_seed, Control, Pose2, SplitMix64};
 use serde::{Deserialize, Serialize};
@@ -130,20 +131,25 @@ pub fn skid_pad() -> Arc<Track> {
 
 /// A flat circular pad 14 m wide whose centreline has `radius`, with barriers 0.5 m beyond it.
 fn flat_circle(name: &str, radius: f64) -> Arc<Track> {
-    let pad = CircleSpec {
-        radius,
-        width: 14.0,
-        points: 40,
-        barrier_offset: 0.5,
-    };
-    let file = TrackFile::circle(name, "flat circular pad (built in)", pad);
+    flat_pad(
+        name,
+        CircleSpec {
+            radius,
+            width: 14.0,
+            points: 40,
+            barrier_offset: 0.5,
+        },
+    )
+}
+
+/// A flat circular pad of the shape `spec`, built in (friction 0.9).
+pub(crate) fn flat_pad(name: &str, spec: CircleSpec) -> Arc<Track> {
+    let file = TrackFile::circle(name, "flat circular pad (built in)", spec);
     Arc::new(
         Track::from_file(file, Path::new(&format!("{name} (built in)")), "")
             .expect("a built-in pad is valid"),
     )
 }
-
-use crate::sysid::Ou;
 
 /// Drives the car around the pad with a pure-pursuit steering law and a speed controller, both
 /// perturbed by smooth random excitation and random speed targets, and logs samples at 50 Hz.

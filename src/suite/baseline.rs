@@ -141,6 +141,17 @@ pub struct CheckRow {
     pub detail: Vec<String>,
 }
 
+/// Whether `k` of `n` runs is a worse rate of `what` than `base`: the rate is higher and so is
+/// the low end of its Wilson 95% interval; and the comparison as the check prints it.
+fn rate_regression(what: &str, k: usize, n: usize, base: f64) -> (bool, String) {
+    let rate = k as f64 / n.max(1) as f64;
+    let low = wilson(k, n)[0];
+    (
+        rate > base && low > base,
+        format!("{what} rate {rate:.2} ({k}/{n}; 95% interval from {low:.2}) vs {base:.2}"),
+    )
+}
+
 /// Compares a suite's results with a baseline.
 pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow> {
     let mut rows = Vec::new();
@@ -229,25 +240,13 @@ pub fn check_against(report: &SuiteReport, baseline: &Baseline) -> Vec<CheckRow>
                 s.lost_runs, st.runs, b.lost_runs, b.runs
             ),
         );
-        // A crash rate is worse when even the low end of its 95% interval exceeds the baseline's.
-        let low = wilson(st.crashed_runs, st.runs)[0];
-        compare(
-            st.crash_rate > b.crash_rate && low > b.crash_rate,
-            format!(
-                "crash rate {:.2} ({}/{}; 95% interval from {low:.2}) vs {:.2}",
-                st.crash_rate, st.crashed_runs, st.runs, b.crash_rate
-            ),
-        );
-        // Stalls likewise, apart from crashes.
+        // A crash rate is worse when even the low end of its 95% interval exceeds the baseline's;
+        // stalls likewise, apart from crashes.
+        let (worse, text) = rate_regression("crash", st.crashed_runs, st.runs, b.crash_rate);
+        compare(worse, text);
         let base_stall = b.stalled_runs as f64 / b.runs.max(1) as f64;
-        let low = wilson(st.stalled_runs, st.runs)[0];
-        compare(
-            st.stall_rate > base_stall && low > base_stall,
-            format!(
-                "stall rate {:.2} ({}/{}; 95% interval from {low:.2}) vs {:.2}",
-                st.stall_rate, st.stalled_runs, st.runs, base_stall
-            ),
-        );
+        let (worse, text) = rate_regression("stall", st.stalled_runs, st.runs, base_stall);
+        compare(worse, text);
         rows.push(CheckRow {
             scenario: s.scenario.clone(),
             verdict: if regressed {

@@ -7,7 +7,7 @@ use msgs::{derive_seed, Pose2};
 use sim::{MudPatch, SimConfig, Simulator, VehicleParams};
 use std::path::Path;
 use std::sync::Arc;
-use tracks::{CircleSpec, Track, TrackFile};
+use tracks::{CircleSpec, Track};
 
 /// Radius of the pad's centreline, m.
 const PAD_RADIUS: f64 = 30.0;
@@ -39,16 +39,14 @@ struct RunSpec {
 }
 
 fn pad() -> Arc<Track> {
-    let spec = CircleSpec {
-        radius: PAD_RADIUS,
-        width: PAD_WIDTH,
-        points: 64,
-        barrier_offset: 0.5,
-    };
-    let file = TrackFile::circle("sysid-pad", "flat identification pad (built in)", spec);
-    Arc::new(
-        Track::from_file(file, Path::new("sysid-pad (built in)"), "")
-            .expect("the built-in pad is valid"),
+    crate::identify::flat_pad(
+        "sysid-pad",
+        CircleSpec {
+            radius: PAD_RADIUS,
+            width: PAD_WIDTH,
+            points: 64,
+            barrier_offset: 0.5,
+        },
     )
 }
 

@@ -222,6 +222,11 @@ impl Manoeuvre {
         }
     }
 
+    /// Whether the run-up is over: the entry speed held after 2 s, or 12 s gone.
+    fn settled(&self, s: &VehicleState, t: f64) -> bool {
+        (s.vx - self.speed).abs() < 0.3 && t > 2.0 || t > 12.0
+    }
+
     /// The commands for the state `s` at time `t` (s since the run's start), or `None` when the
     /// manoeuvre is over.
     pub fn command(&mut self, d: &Driver, s: &VehicleState, t: f64) -> Option<Control> {
@@ -265,7 +270,7 @@ impl Manoeuvre {
                 Phase::Settle => {
                     let steer = d.on_circle(s, &self.circle);
                     let thr = d.hold_speed(s, self.speed);
-                    if (s.vx - self.speed).abs() < 0.3 && t > 2.0 || t > 12.0 {
+                    if self.settled(s, t) {
                         self.phase = Phase::Act {
                             since: t,
                             held: [self.direction * self.level, thr],
@@ -281,7 +286,7 @@ impl Manoeuvre {
             ManoeuvreKind::PowerSlide => match self.phase {
                 Phase::Settle => {
                     let steer = d.on_circle(s, &self.circle);
-                    if (s.vx - self.speed).abs() < 0.3 && t > 2.0 || t > 12.0 {
+                    if self.settled(s, t) {
                         self.phase = Phase::Act {
                             since: t,
                             held: [steer, d.throttle_limits[1]],
@@ -302,7 +307,7 @@ impl Manoeuvre {
             ManoeuvreKind::BrakeInTurn => match self.phase {
                 Phase::Settle => {
                     let steer = d.on_circle(s, &self.circle);
-                    if (s.vx - self.speed).abs() < 0.3 && t > 2.0 || t > 12.0 {
+                    if self.settled(s, t) {
                         self.phase = Phase::Act {
                             since: t,
                             held: [steer, -self.level],

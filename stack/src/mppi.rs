@@ -618,4 +618,66 @@ mod tests {
             "noise_correlation_s"
         );
     }
+
+    /// A running cost of zero: the rollout's total is then the control cost alone.
+    struct NoCost;
+    impl Cost for NoCost {
+        fn running(&self, _: &ModelState, _: ModelControl, _: usize) -> f32 {
+            0.0
+        }
+    }
+
+    #[test]
+    fn the_control_cost_is_lambda_times_u_sigma_inverse_eps_and_off_means_none() {
+        let cfg = |on: bool| MppiConfig {
+            rollouts: 32,
+            horizon: 10,
+            control_cost: on,
+            ..MppiConfig::default()
+        };
+        let model = crate::SingleTrack::new(crate::SingleTrackParams::nominal());
+        let x0 = ModelState {
+            vx: 5.0,
+            ..Default::default()
+        };
+        let nominal = ModelControl {
+            steering: 0.3,
+            throttle: -0.2,
+        };
+        let run = |on: bool| {
+            let c = cfg(on);
+            let sampler = crate::GaussianSampler::for_config(&c);
+            let mut m = Mppi::new(c, model.clone(), NoCost, sampler, 7).unwrap();
+            m.nominal.iter_mut().for_each(|u| *u = nominal);
+            m.optimise(&x0);
+            m
+        };
+        let off = run(false);
+        assert!(off.costs[..32].iter().all(|&c| c == 0.0));
+        let on = run(true);
+        let c = cfg(true);
+        let lambda = 1.0 / c.gamma as f64;
+        let (vs, vt) = (
+            (c.steering_std * c.steering_std) as f64,
+            (c.throttle_std * c.throttle_std) as f64,
+        );
+        let h = c.horizon;
+        for k in 0..32 {
+            let (g, l) = (k / LANES, k % LANES);
+            let block = &on.noise[g * 2 * h * LANES..(g + 1) * 2 * h * LANES];
+            let want: f64 = (0..h)
+                .map(|t| {
+                    let es = block[2 * t * LANES + l] as f64;
+                    let et = block[(2 * t + 1) * LANES + l] as f64;
+                    lambda * (nominal.steering as f64 * es / vs + nominal.throttle as f64 * et / vt)
+                })
+                .sum();
+            let got = on.costs[k] as f64;
+            assert!(
+                (got - want).abs() < 1e-3 * (1.0 + want.abs()),
+                "rollout {k}: {got} vs {want}"
+            );
+        }
+        assert!(on.costs[..32].iter().any(|&c| c.abs() > 1.0));
+    }
 }
