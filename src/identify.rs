@@ -80,6 +80,7 @@ impl ModelFile {
             ("params.no_load_speed", p.no_load_speed),
             ("params.max_steer", p.max_steer),
             ("params.steer_rate", p.steer_rate),
+            ("params.reverse_speed", p.reverse_speed),
         ] {
             if !(v > 0.0 && v.is_finite()) {
                 return Err(RallyError::invalid(
@@ -89,6 +90,22 @@ impl ModelFile {
                     format!("must be positive, got {v}"),
                 ));
             }
+        }
+        if !(0.0..=1.0).contains(&p.reverse_share) {
+            return Err(RallyError::invalid(
+                path,
+                text,
+                "params.reverse_share",
+                format!("must be in 0..1, got {}", p.reverse_share),
+            ));
+        }
+        if p.reverse_below.is_nan() || p.reverse_below.abs() >= 5.0 {
+            return Err(RallyError::invalid(
+                path,
+                text,
+                "params.reverse_below",
+                format!("must be within +-5 m/s, got {}", p.reverse_below),
+            ));
         }
         // The magic formula's shape factor: at 2 or more the curve turns back on itself (and
         // the planning model's sine is evaluated without range reduction up to C pi / 2 < pi).
@@ -251,6 +268,11 @@ pub fn nominal_for(vehicle: &VehicleParams) -> SingleTrackParams {
     nominal.lr = (c.wheelbase - c.cg_to_front) as f32;
     nominal.cg_height = c.cg_height as f32;
     nominal.max_steer = (vehicle.steering.max_angle_deg as f32).to_radians();
+    // Identification driving never reverses: the reverse is the car's, as specified.
+    let m = &vehicle.motor;
+    nominal.reverse_below = m.reverse_below_speed as f32;
+    nominal.reverse_share = m.reverse_torque_share as f32;
+    nominal.reverse_speed = m.reverse_no_load_speed as f32;
     nominal
 }
 

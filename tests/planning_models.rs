@@ -180,9 +180,11 @@ fn mppi_with_the_learned_network_drives_a_lap_without_a_crash() {
 }
 
 #[test]
-fn feedback_along_the_plan_keeps_a_lagging_car_on_the_track_where_the_held_plan_does_not() {
+fn feedback_along_the_plan_drives_a_lagging_car_faster_than_the_held_plan() {
     // 80 ms between the state MPPI plans from and its command taking effect: the held plan
-    // slides and stalls at the first hairpin (seed 1), the tracked plan drives the lap.
+    // slides wide at the first hairpin (seed 1) and loses speed there; the tracked plan corrects
+    // between optimisations. (Before the planning model's low-speed fix the held plan's slide
+    // ended in a standstill it never left.)
     let run = |feedback: bool| {
         let text = format!(
             "track: ../tracks/gtarf.yaml\nseed: 1\nobjective: {{ race: 25.0 }}\noutput: {{ plot: false }}\nlaps: 1\nduration_s: 60\nlatency: {{ controller_ms: 80 }}\ncontroller: {{ mppi: {{ noise_correlation_s: 0.1 }}, feedback: {{ enabled: {feedback} }} }}\nestimation: {{ mode: ground_truth }}\n"
@@ -191,13 +193,33 @@ fn feedback_along_the_plan_keeps_a_lagging_car_on_the_track_where_the_held_plan_
         common::run(&rally::scenario::Scenario::from_yaml_str(&text, &path).unwrap())
     };
     let (held, tracked) = (run(false), run(true));
-    assert_eq!(
-        tracked.outcome,
-        rally::runner::Outcome::Completed,
-        "{:?}",
-        tracked.scores.crashes
+    for r in [&held, &tracked] {
+        assert_eq!(
+            r.outcome,
+            rally::runner::Outcome::Completed,
+            "{:?} {:?}",
+            r.scores.crashes,
+            r.stalls
+        );
+    }
+    let lap = |r: &rally::runner::RunResult| r.scores.lap_times_s[0];
+    let slowest = |r: &rally::runner::RunResult| {
+        // After the first 3 s, which pull away from rest.
+        r.trace
+            .iter()
+            .filter(|t| t.t > 3.0)
+            .map(|t| t.speed)
+            .fold(f64::INFINITY, f64::min)
+    };
+    // Measured: held 35.32 s, slowest 2.74 m/s; tracked 34.06 s, slowest 3.71 m/s.
+    assert!(
+        lap(&tracked) < lap(&held) - 0.5 && slowest(&tracked) > slowest(&held) + 0.5,
+        "held {:.2} s, {:.2} m/s; tracked {:.2} s, {:.2} m/s",
+        lap(&held),
+        slowest(&held),
+        lap(&tracked),
+        slowest(&tracked)
     );
-    assert_ne!(held.outcome, rally::runner::Outcome::Completed);
 }
 
 #[test]

@@ -18,6 +18,10 @@ params:
   max_steer: 0.36651915
   steer_rate: 13.594476
   substeps: 2
+  # Reverse as the car's speed controller has it (the car's values, not identified).
+  reverse_below: 0.3
+  reverse_share: 0.5
+  reverse_speed: 4.0
 identification:
   command: rally identify --data data/sysid --seed 1 --evals 4000
   samples: 34481

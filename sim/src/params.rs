@@ -131,6 +131,15 @@ pub struct MotorParams {
     pub max_brake_torque: f64,
     /// Share of the brake torque on the front axle.
     pub brake_front_share: f64,
+    /// Reverse, as the car's speed controller has it: a brake command while the car rolls
+    /// forward slower than this (m/s, over the ground) drives it backwards instead. Without reverse a
+    /// car that stops nose to a barrier, or across the track, can never get away (set a
+    /// negative value to leave the car without reverse).
+    pub reverse_below_speed: f64,
+    /// Drive torque in reverse at full command, as a share of `max_torque`.
+    pub reverse_torque_share: f64,
+    /// Wheel surface speed backwards at which the reverse torque falls to zero, m/s.
+    pub reverse_no_load_speed: f64,
 }
 
 impl Default for MotorParams {
@@ -141,6 +150,11 @@ impl Default for MotorParams {
             coast_drag: 0.004,
             max_brake_torque: 22.0,
             brake_front_share: 0.6,
+            // A hobby-grade speed controller's reverse: engaged from (near) standstill, with
+            // part of the forward power and a low top speed.
+            reverse_below_speed: 0.3,
+            reverse_torque_share: 0.5,
+            reverse_no_load_speed: 4.0,
         }
     }
 }

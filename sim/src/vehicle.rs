@@ -130,14 +130,12 @@ impl Vehicle {
         let ray_len = self.rest_length + p.tire.radius as f32;
         let filter = QueryFilter::default().exclude_rigid_body(self.body);
 
-        let throttle = control.throttle as f32;
-        let (drive_cmd, brake_cmd) = if throttle >= 0.0 {
-            (throttle, 0.0)
-        } else {
-            (0.0, -throttle)
-        };
         let r = p.tire.radius as f32;
         let rear_speed = 0.5 * (self.omega[2] + self.omega[3]) * r;
+        // Reverse engages by the car's motion over the ground, not the wheels': a wheel locked
+        // under braking at speed reads zero.
+        let forward_speed = body.linvel().dot(body_fwd);
+        let (drive_cmd, brake_cmd) = self.motor.split(control.throttle as f32, forward_speed);
         let drive =
             self.motor
                 .drive_torque(drive_cmd, rear_speed, 0.5 * (self.omega[2] + self.omega[3]));

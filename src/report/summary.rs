@@ -34,6 +34,9 @@ pub struct Summary {
     pub crashes: Vec<CrashEvent>,
     /// Stalls: the car at a standstill with laps to drive (`stall:`).
     pub stalls: Vec<crate::scoring_stall::StallEvent>,
+    /// Recoveries from a standstill across the track (`controller.recovery`): when each started
+    /// and ended, and where.
+    pub recoveries: Vec<crate::runner::RecoveryEvent>,
     /// Highest speed, m/s.
     pub top_speed_mps: f64,
     /// Mean speed, m/s.
@@ -156,6 +159,7 @@ impl Summary {
             mean_lap_s,
             crashes: s.crashes.clone(),
             stalls: r.stalls.clone(),
+            recoveries: r.recoveries.clone(),
             top_speed_mps: s.top_speed_mps,
             mean_speed_mps: s.mean_speed_mps,
             max_body_slip_deg: s.max_body_slip_deg,

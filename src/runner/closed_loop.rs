@@ -154,6 +154,8 @@ pub struct RunResult {
     pub record: Option<RecordFigures>,
     /// Every stall.
     pub stalls: Vec<crate::scoring_stall::StallEvent>,
+    /// Every recovery from a standstill across the track.
+    pub recoveries: Vec<super::RecoveryEvent>,
 }
 
 /// Where camera frames go as they are taken (for example PNG files); an error ends the run.
@@ -360,6 +362,16 @@ impl ClosedLoop {
                 if f.controller.feedback.enabled {
                     task = task.with_feedback(f.controller.feedback.clone());
                 }
+                if f.controller.recovery.enabled
+                    && f.controller.planning_map == crate::scenario::PlanningMap::Global
+                {
+                    let (_, _, sign) = start_pose(&self.scenario);
+                    task = task.with_recovery(super::Recovery::new(
+                        f.controller.recovery.clone(),
+                        self.scenario.track.clone(),
+                        sign,
+                    ));
+                }
                 // A recording draws the plan and 8 rollouts every 5th optimisation (10 Hz).
                 if recording {
                     task.with_previews(5, 8)
@@ -378,8 +390,13 @@ impl ClosedLoop {
         let mut record_truth_rate = Rate::new(50.0);
         let mut record_cloud_rate = Rate::new(10.0);
         let mut laps_seen = 0usize;
-        let mut stall = crate::scoring_stall::StallDetector::new(f.stall.clone());
+        let mut stall = crate::scoring_stall::StallDetector::new(
+            f.stall.clone(),
+            self.scenario.track.centreline().length(),
+            self.scenario.track.progress_sign(self.scenario.direction),
+        );
         let mut stalls = Vec::new();
+        let mut recoveries: Vec<super::RecoveryEvent> = Vec::new();
         let mut estimate_rate = Rate::new(f.estimation.rate_hz);
         let mut plan_rate = Rate::new(f.controller.rate_hz);
         let mut trace_rate = Rate::new(f.output.trace_hz);
@@ -662,6 +679,15 @@ impl ClosedLoop {
                 if let (Some(r), Some(p)) = (&mut recorder, &out.preview) {
                     timer.time(Stage::Record, || r.plan(now, p));
                 }
+                match out.recovery {
+                    Some(super::RecoveryChange::Started(e)) => recoveries.push(e),
+                    Some(super::RecoveryChange::Ended(t)) => {
+                        if let Some(last) = recoveries.last_mut() {
+                            last.end_s = Some(t);
+                        }
+                    }
+                    None => {}
+                }
                 applied = out.control;
                 stats = out.stats;
                 command_stamp = out.stamp;
@@ -810,6 +836,7 @@ impl ClosedLoop {
             pipelined,
             record,
             stalls,
+            recoveries,
         })
     }
 }
@@ -824,7 +851,7 @@ pub(crate) fn start_pose(scenario: &Scenario) -> (Pose2, f64, f64) {
     let s0 = c.wrap(track.start_s() + sign * f.start.offset_m);
     let p = c.point_at(s0);
     let t = c.tangent_at(s0);
-    let lateral = f.start.lateral_m * sign;
+    let lateral = f.start.lateral_at(c.width_at(s0) / 2.0) * sign;
     let yaw = c.heading_at(s0)
         + if sign < 0.0 {
             std::f64::consts::PI

@@ -14,6 +14,7 @@ mod fault_state;
 mod map_delivery;
 mod pipeline;
 mod planner_task;
+mod recovery;
 mod stage_timer;
 mod threads;
 mod vision_task;
@@ -29,6 +30,7 @@ pub use fault_state::FaultState;
 pub use map_delivery::MapDelivery;
 pub use pipeline::{PipelinedStage, Task};
 pub use planner_task::{Controller, PlanJob, PlanOutput, PlannerTask};
+pub use recovery::{Recovery, RecoveryChange, RecoveryConfig, RecoveryEvent};
 pub use stage_timer::{Stage, StageTimer};
 pub use threads::{run_threads, set_run_threads, threads_per_run};
 /// Rate of the wheel encoders, Hz.

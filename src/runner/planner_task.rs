@@ -1,6 +1,7 @@
 //! MPPI as a stage of the loop: a state in, a command out.
 
 use super::pipeline::Task;
+use super::recovery::{Recovery, RecoveryChange};
 use msgs::Control;
 use stack::cost::MapView;
 use stack::{GaussianSampler, ModelState, Mppi, MppiPreview, MppiStats, PaperCost, PlanningModel};
@@ -41,6 +42,8 @@ pub struct PlanOutput {
     /// The plan's and some rollouts' paths, every [`PlannerTask::with_previews`]-th
     /// optimisation.
     pub preview: Option<MppiPreview>,
+    /// A recovery from a standstill that started or ended with this optimisation.
+    pub recovery: Option<RecoveryChange>,
 }
 
 /// MPPI with the thread pool its rollouts run on.
@@ -49,6 +52,7 @@ pub struct PlannerTask {
     pool: Arc<rayon::ThreadPool>,
     previews: Option<Previews>,
     feedback: Option<stack::FeedbackConfig>,
+    recovery: Option<Recovery>,
     optimisations: u64,
 }
 
@@ -67,6 +71,7 @@ impl PlannerTask {
             pool,
             previews: None,
             feedback: None,
+            recovery: None,
             optimisations: 0,
         }
     }
@@ -75,6 +80,12 @@ impl PlannerTask {
     /// the loop to track between optimisations ([`stack::tracking`]).
     pub fn with_feedback(mut self, cfg: stack::FeedbackConfig) -> Self {
         self.feedback = Some(cfg);
+        self
+    }
+
+    /// Recovers from standstills across the track with `recovery` ([`super::recovery`]).
+    pub fn with_recovery(mut self, recovery: Recovery) -> Self {
+        self.recovery = Some(recovery);
         self
     }
 
@@ -97,6 +108,11 @@ impl Task for PlannerTask {
         if let Some(map) = &job.direct_map {
             self.mppi.cost_mut().set_map(MapView::new(map));
         }
+        let recovery = self.recovery.as_mut().and_then(|r| {
+            let (objective, change) = r.update(job.effect, &job.state);
+            self.mppi.cost_mut().set_align(objective);
+            change
+        });
         let t0 = Instant::now();
         let mppi = &mut self.mppi;
         let (u, stats) = self.pool.install(|| mppi.compute(&job.state));
@@ -121,6 +137,7 @@ impl Task for PlannerTask {
             stats,
             wall,
             preview,
+            recovery,
         }
     }
 }

@@ -218,10 +218,21 @@ pub struct StartFile {
     pub offset_m: f64,
     /// Lateral offset from the centreline, metres (positive left of the driving direction).
     pub lateral_m: f64,
+    /// Lateral offset as a share of the half-width where the car starts (positive left, below
+    /// 1 in size), instead of `lateral_m`: the same place relative to the edges on any track.
+    pub lateral_fraction: Option<f64>,
     /// Initial forward speed, m/s.
     pub speed_mps: f64,
     /// Heading relative to the driving direction, degrees (positive: turned left).
     pub heading_deg: f64,
+}
+
+impl StartFile {
+    /// The lateral offset in metres where the track's half-width is `half_width`.
+    pub fn lateral_at(&self, half_width: f64) -> f64 {
+        self.lateral_fraction
+            .map_or(self.lateral_m, |f| f * half_width)
+    }
 }
 
 impl Default for StartFile {
@@ -229,6 +240,7 @@ impl Default for StartFile {
         StartFile {
             offset_m: -2.0,
             lateral_m: 0.0,
+            lateral_fraction: None,
             speed_mps: 0.0,
             heading_deg: 0.0,
         }
@@ -251,6 +263,9 @@ pub struct ControllerFile {
     pub costs: CostWeights,
     /// State feedback along the plan between optimisations (off by default).
     pub feedback: stack::FeedbackConfig,
+    /// Recovery from a standstill across the track (on by default; with `planning_map: global`
+    /// only, since it needs the schematic map's driving direction).
+    pub recovery: crate::runner::RecoveryConfig,
     /// Planning model file (identified single-track parameters), relative to the scenario;
     /// defaults to the model shipped in `vehicles/`.
     pub model: Option<PathBuf>,
@@ -281,6 +296,7 @@ impl Default for ControllerFile {
             mppi: MppiConfig::default(),
             costs: CostWeights::default(),
             feedback: stack::FeedbackConfig::default(),
+            recovery: crate::runner::RecoveryConfig::default(),
             model: None,
             steering_dither: 0.0,
             planning_map: PlanningMap::Global,

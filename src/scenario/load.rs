@@ -144,6 +144,9 @@ impl Scenario {
         if let Err(stack::MppiError::Config { field, message }) = file.controller.mppi.validate() {
             return Err(invalid(&format!("controller.mppi.{field}"), message));
         }
+        if let Err((field, message)) = file.controller.recovery.validate() {
+            return Err(invalid(&format!("controller.recovery.{field}"), message));
+        }
         if let Err((field, message)) = file.controller.feedback.validate() {
             return Err(invalid(&format!("controller.feedback.{field}"), message));
         }
@@ -184,6 +187,17 @@ impl Scenario {
             file.estimation.velocity_noise_mps,
         )?;
         positive("output.trace_hz", file.output.trace_hz)?;
+        positive(
+            "vehicle.motor.reverse_no_load_speed",
+            file.vehicle.motor.reverse_no_load_speed,
+        )?;
+        let share = file.vehicle.motor.reverse_torque_share;
+        if !(0.0..=1.0).contains(&share) {
+            return Err(invalid(
+                "vehicle.motor.reverse_torque_share",
+                format!("must be in 0..1, got {share}"),
+            ));
+        }
         positive("stall.speed_mps", file.stall.speed_mps)?;
         positive("stall.after_s", file.stall.after_s)?;
         let e = &file.estimation;
@@ -293,11 +307,35 @@ impl Scenario {
             return Err(invalid("output.frames_every", "must be at least 1".into()));
         }
         not_negative("start.speed_mps", file.start.speed_mps)?;
-        if file.start.lateral_m.abs() > track.centreline().min_width() / 2.0 {
-            return Err(invalid(
-                "start.lateral_m",
-                format!("{} m puts the car off the track", file.start.lateral_m),
-            ));
+        let start_half_width = {
+            let sign = track.progress_sign(direction);
+            let c = track.centreline();
+            c.width_at(c.wrap(track.start_s() + sign * file.start.offset_m)) / 2.0
+        };
+        match file.start.lateral_fraction {
+            Some(_) if file.start.lateral_m != 0.0 => {
+                return Err(invalid(
+                    "start.lateral_fraction",
+                    "give either start.lateral_m or start.lateral_fraction, not both".into(),
+                ))
+            }
+            Some(f) if f.is_nan() || f.abs() >= 1.0 => {
+                return Err(invalid(
+                    "start.lateral_fraction",
+                    format!("must be within -1 to 1 (the track's edges), got {f}"),
+                ))
+            }
+            Some(_) => {}
+            None if file.start.lateral_m.abs() >= start_half_width => {
+                return Err(invalid(
+                    "start.lateral_m",
+                    format!(
+                    "{} m puts the car off the track (half-width {start_half_width:.2} m there)",
+                    file.start.lateral_m
+                ),
+                ))
+            }
+            None => {}
         }
         if file.start.heading_deg.is_nan() || file.start.heading_deg.abs() > 180.0 {
             return Err(invalid(

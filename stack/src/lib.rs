@@ -23,7 +23,7 @@ mod sampling;
 pub mod simd;
 pub mod tracking;
 
-pub use cost::{Cost, CostWeights, PaperCost, SpeedObjective};
+pub use cost::{AlignObjective, Cost, CostWeights, PaperCost, SpeedObjective};
 pub use dynamics::{Dynamics, NeuralDynamics, PlanningModel, SingleTrack, SingleTrackParams};
 pub use forward::ImuForward;
 pub use lanes::{LaneControl, LaneState, LANES};

@@ -230,6 +230,7 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
     /// nominal sequence by one step for the next call.
     pub fn compute(&mut self, state: &ModelState) -> (ModelControl, MppiStats) {
         let mut stats = MppiStats::default();
+        self.cost.start(state);
         for _ in 0..self.config.iterations {
             stats = self.optimise(state);
         }

@@ -4,8 +4,8 @@
 use stack::cost::MapView;
 use stack::simd::{available, run_on, Kernel};
 use stack::{
-    Cost, CostWeights, Dynamics, LaneControl, LaneState, ModelControl, ModelState, PaperCost,
-    SingleTrack, SingleTrackParams, SpeedObjective, LANES,
+    AlignObjective, Cost, CostWeights, Dynamics, LaneControl, LaneState, ModelControl, ModelState,
+    PaperCost, SingleTrack, SingleTrackParams, SpeedObjective, LANES,
 };
 use tracks::{GlobalCostMap, Track};
 
@@ -81,8 +81,25 @@ fn the_lane_step_and_cost_equal_the_scalar_ones_bit_for_bit() {
         .into_iter()
         .flat_map(|o| available().into_iter().map(move |isa| (o, isa)))
     {
-        let cost = PaperCost::new(map.clone(), CostWeights::default(), objective, 100);
-        for group in all.chunks_exact(LANES) {
+        // The paper's cost, with the recovery's heading term, and started beyond the crash
+        // threshold.
+        let plain = PaperCost::new(map.clone(), CostWeights::default(), objective, 100);
+        let mut aligned = plain.clone();
+        aligned.set_align(Some(AlignObjective {
+            heading: 2.0,
+            weight: 400.0,
+        }));
+        let mut started = plain.clone();
+        let p = track.centreline().point_at(10.0);
+        started.start(&ModelState {
+            x: p[0] as f32,
+            y: p[1] as f32 + 1.9,
+            ..Default::default()
+        });
+        for (cost, group) in [plain, aligned, started]
+            .iter()
+            .flat_map(|c| all.chunks_exact(LANES).map(move |g| (c, g)))
+        {
             let mut lanes = LaneState::default();
             let mut u = LaneControl::default();
             for (i, (s, c)) in group.iter().enumerate() {
@@ -95,7 +112,7 @@ fn the_lane_step_and_cost_equal_the_scalar_ones_bit_for_bit() {
                 isa,
                 Rollout {
                     model: &m,
-                    cost: &cost,
+                    cost,
                     lanes: &mut lanes,
                     u: &u,
                     totals: &mut totals,

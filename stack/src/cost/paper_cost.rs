@@ -54,6 +54,23 @@ impl Default for CostWeights {
     }
 }
 
+/// Forward speed below which a car beyond the crash threshold is judged from where it starts,
+/// m/s (the planning model's low-speed regime, `dynamics::single_track`'s `LOW_SPEED`).
+const WALKING_PACE: f32 = 1.5;
+
+/// What the cost adds while the car recovers from a standstill: a term for turning towards the
+/// driving direction. The paper's cost has no notion of direction: at speed its horizon spans 10 to 20 m
+/// of track, and the map's shape tells which way the track goes; at a standstill the horizon
+/// spans a metre or two, every rollout pays the same speed term, and any move towards an edge
+/// costs more than standing still. The heading error gives the planner the gradient it lacks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AlignObjective {
+    /// The driving direction to turn to, rad (map frame).
+    pub heading: f32,
+    /// Cost per step of a heading opposite to it (the term is weight * (1 - cos error) / 2).
+    pub weight: f32,
+}
+
 /// The paper's running cost: q(x) = track + speed + discounted crash indicator + slip.
 #[derive(Debug, Clone)]
 pub struct PaperCost {
@@ -61,6 +78,10 @@ pub struct PaperCost {
     weights: CostWeights,
     speed: SpeedObjective,
     discount: Vec<f32>,
+    align: Option<AlignObjective>,
+    /// The track cost above which a rollout's state counts as a crash in this optimisation:
+    /// the threshold, or where the car starts when it is already beyond it.
+    track_crash: f32,
 }
 
 impl PaperCost {
@@ -70,11 +91,23 @@ impl PaperCost {
             .map(|t| weights.crash_discount.powi(t as i32))
             .collect();
         PaperCost {
+            track_crash: weights.track_crash_threshold,
             map,
             weights,
             speed,
             discount,
+            align: None,
         }
+    }
+
+    /// Adds the heading term `align` from now on (`None`: the paper's cost alone again).
+    pub fn set_align(&mut self, align: Option<AlignObjective>) {
+        self.align = align;
+    }
+
+    /// The heading term added to the paper's cost, if any.
+    pub fn align(&self) -> Option<AlignObjective> {
+        self.align
     }
 
     /// Plans on `map` from now on (the `direct` mode replaces it with each new egocentric map).
@@ -102,17 +135,24 @@ impl PaperCost {
             SpeedObjective::Target(v) => (v, false),
             SpeedObjective::Race(v) => (v, true),
         };
+        let (align_sin, align_cos) = self.align.map_or((0.0, 1.0), |a| {
+            fastmath::sin_cos_pi(fastmath::wrap_pi(a.heading))
+        });
         Terms {
             track: w.track,
             speed_weight: w.speed,
             crash: w.crash,
             slip: w.slip,
-            track_crash: w.track_crash_threshold,
+            track_crash: self.track_crash,
             slip_crash: w.slip_crash_threshold,
             roll_crash: w.roll_crash_threshold,
             probe: w.map_probe_distance,
             speed,
             race,
+            aligning: self.align.is_some(),
+            align_half_weight: 0.5 * self.align.map_or(0.0, |a| a.weight),
+            align_sin,
+            align_cos,
         }
     }
 }
@@ -130,12 +170,22 @@ struct Terms {
     probe: f32,
     speed: f32,
     race: bool,
+    aligning: bool,
+    align_half_weight: f32,
+    align_sin: f32,
+    align_cos: f32,
 }
 
 /// The mean of the map `d` ahead of and behind the centre of mass.
 #[inline(always)]
 fn track_cost(map: MapReader<'_>, d: f32, s: &ModelState) -> f32 {
     let (sy, cy) = fastmath::sin_cos_pi(fastmath::wrap_pi(s.yaw));
+    track_cost_at(map, d, s, sy, cy)
+}
+
+/// [`track_cost`] with the heading's sine and cosine given.
+#[inline(always)]
+fn track_cost_at(map: MapReader<'_>, d: f32, s: &ModelState, sy: f32, cy: f32) -> f32 {
     let front = map.bilinear(s.x + d * cy, s.y + d * sy);
     let back = map.bilinear(s.x - d * cy, s.y - d * sy);
     0.5 * (front + back)
@@ -146,17 +196,36 @@ fn track_cost(map: MapReader<'_>, d: f32, s: &ModelState) -> f32 {
 /// so that the lane loop vectorises.
 #[inline(always)]
 fn stage(map: MapReader<'_>, w: Terms, s: &ModelState, discount: f32) -> f32 {
-    let track = track_cost(map, w.probe, s);
+    let (sy, cy) = fastmath::sin_cos_pi(fastmath::wrap_pi(s.yaw));
+    let track = track_cost_at(map, w.probe, s, sy, cy);
     let dv = s.vx - w.speed;
-    let speed = if w.race { dv.abs() } else { dv * dv };
+    let speed = w.speed_weight * if w.race { dv.abs() } else { dv * dv };
+    let misalignment = w.align_half_weight * (1.0 - (cy * w.align_cos + sy * w.align_sin));
+    let objective = speed + if w.aligning { misalignment } else { 0.0 };
     let beta = -fastmath::atan(s.vy / s.vx.abs().max(0.1));
     let crashed =
         (track > w.track_crash) | (beta.abs() > w.slip_crash) | (s.roll.abs() > w.roll_crash);
     let crash = if crashed { discount } else { 0.0 };
-    w.track * track + w.speed_weight * speed + w.crash * crash + w.slip * beta * beta
+    w.track * track + objective + w.crash * crash + w.slip * beta * beta
 }
 
 impl Cost for PaperCost {
+    /// A car at walking pace beyond the track-cost crash threshold (stopped after a slide wide,
+    /// or placed there) is not judged crashed for being where it is, only for going further
+    /// out: it cannot get back inside within the indicator's horizon, so with the fixed
+    /// threshold every rollout is "crashed" from its first step, the indicator no longer tells
+    /// them apart, and nothing keeps the car from driving on into the barrier (the map
+    /// saturates at the edge). At speed, or inside the threshold, this is the paper's
+    /// indicator: a moving car can return inside at once, and should.
+    fn start(&mut self, x0: &ModelState) {
+        let threshold = self.weights.track_crash_threshold;
+        self.track_crash = if x0.vx.abs() < WALKING_PACE {
+            threshold.max(self.track_cost(x0))
+        } else {
+            threshold
+        };
+    }
+
     #[inline(always)]
     fn running(&self, s: &ModelState, _u: ModelControl, t: usize) -> f32 {
         stage(self.map.reader(), self.terms(), s, self.discount_at(t))

@@ -49,6 +49,32 @@ pub struct SingleTrackParams {
     pub steer_rate: f32,
     /// Internal integration substeps per model step (keeps the stiff tyre dynamics stable).
     pub substeps: u32,
+    /// Reverse, as the car's speed controller has it: a brake command below this forward speed
+    /// (m/s) drives backwards instead (a negative value: no reverse). Taken from the vehicle,
+    /// not identified; files without it get the simulated car's value.
+    #[serde(default = "default_reverse_below")]
+    pub reverse_below: f32,
+    /// Drive force in reverse at full command, as a share of `drive_force`.
+    #[serde(default = "default_reverse_share")]
+    pub reverse_share: f32,
+    /// Backward speed at which the reverse drive force falls to zero, m/s.
+    #[serde(default = "default_reverse_speed")]
+    pub reverse_speed: f32,
+}
+
+/// The simulated car's reverse threshold (sim's `MotorParams::reverse_below_speed`).
+fn default_reverse_below() -> f32 {
+    0.3
+}
+
+/// The simulated car's reverse torque share.
+fn default_reverse_share() -> f32 {
+    0.5
+}
+
+/// The simulated car's reverse top speed.
+fn default_reverse_speed() -> f32 {
+    4.0
 }
 
 impl SingleTrackParams {
@@ -73,6 +99,9 @@ impl SingleTrackParams {
             max_steer: 21f32.to_radians(),
             steer_rate: 11.0,
             substeps: 2,
+            reverse_below: default_reverse_below(),
+            reverse_share: default_reverse_share(),
+            reverse_speed: default_reverse_speed(),
         }
     }
 }
@@ -93,11 +122,27 @@ struct Reciprocals {
     yaw_inertia: f32,
     wheelbase: f32,
     no_load_speed: f32,
+    reverse_speed: f32,
 }
 
 /// Speed below which slip angles are computed against this floor (keeps the tyre equations
 /// well conditioned at standstill).
 const LOW_SPEED: f32 = 1.5;
+/// Wheel speed over the ground below which the motion is the kinematic bicycle's alone: rolling
+/// without slip, the yaw rate speed * tan(steer) / wheelbase. Between it and [`LOW_SPEED`] the
+/// two blend.
+///
+/// Why: with the slip angles against a floor, a steered front tyre at a standstill sees the
+/// full steering angle as its slip angle and pushes sideways with its whole grip, so the
+/// dynamic model alone turns a car on the spot (about 18 rad/s^2 of yaw at full lock) and
+/// brakes it (the tyre's force against the wheel's heading). MPPI then "turns" a car that
+/// stands still by steering alone, and the real car never moves.
+const KINEMATIC_SPEED: f32 = 0.5;
+/// 1 / (LOW_SPEED - KINEMATIC_SPEED).
+const INV_BLEND_SPAN: f32 = 1.0;
+/// Time constant with which the kinematic model's lateral velocity and yaw rate follow the
+/// steering, s (a few substeps: stable with explicit steps up to 0.02 s).
+const KINEMATIC_TAU: f32 = 0.05;
 
 impl SingleTrack {
     /// A model with these parameters.
@@ -115,6 +160,7 @@ impl SingleTrack {
             yaw_inertia: 1.0 / p.yaw_inertia,
             wheelbase: 1.0 / (p.lf + p.lr),
             no_load_speed: 1.0 / p.no_load_speed,
+            reverse_speed: 1.0 / p.reverse_speed,
         }
     }
 
@@ -123,16 +169,29 @@ impl SingleTrack {
         let p = &self.p;
         let delta = s.steer * p.max_steer;
         let inv_vx = 1.0 / s.vx.abs().max(LOW_SPEED);
-        // Longitudinal forces: drive at the rear, brakes on both axles (against the motion).
+        // Longitudinal forces: drive at the rear, brakes on both axles (against the motion). A
+        // brake command from (near) standstill is reverse drive instead, as in the car.
         let thr = u.throttle;
-        let drive = p.drive_force * thr.max(0.0) * (1.0 - s.vx * inv.no_load_speed).clamp(0.0, 1.0);
-        let brake = p.brake_force * (-thr).max(0.0) * (s.vx / 0.5).clamp(-1.0, 1.0);
+        let pedal = (-thr).max(0.0);
+        let forward =
+            p.drive_force * thr.max(0.0) * (1.0 - s.vx * inv.no_load_speed).clamp(0.0, 1.0);
+        let backward = p.drive_force
+            * p.reverse_share
+            * pedal
+            * (1.0 + s.vx * inv.reverse_speed).clamp(0.0, 1.0);
+        // Selects, not branches: the lanes vectorise.
+        let below = s.vx < p.reverse_below;
+        let drive = forward - if below { backward } else { 0.0 };
+        let brake_cmd = if below { 0.0 } else { pedal };
+        let brake = p.brake_force * brake_cmd * (s.vx / 0.5).clamp(-1.0, 1.0);
         let fx_f = -brake * p.brake_front_share;
         let fx_r = drive - brake * (1.0 - p.brake_front_share);
         // Loads with longitudinal transfer from the previous acceleration estimate (drive).
         let fz_f = (p.mass * G * p.lr - (fx_f + fx_r) * p.cg_height) * inv.wheelbase;
         let fz_r = p.mass * G - fz_f;
-        let alpha_f = fastmath::atan((s.vy + p.lf * s.yaw_rate) * inv_vx) - delta;
+        // Rolling backwards the steered wheel's slip angle has the steering angle the other way.
+        let steer_sign = if s.vx < 0.0 { -1.0 } else { 1.0 };
+        let alpha_f = fastmath::atan((s.vy + p.lf * s.yaw_rate) * inv_vx) - delta * steer_sign;
         let alpha_r = fastmath::atan((s.vy - p.lr * s.yaw_rate) * inv_vx);
         // C atan(B alpha) stays within C pi / 2 < pi for the shape factors the model allows.
         let shape = |alpha: f32| fastmath::sin_pi(p.tire_c * fastmath::atan(p.tire_b * alpha));
@@ -149,7 +208,26 @@ impl SingleTrack {
         let ax = (fx_r + fx_f * cd - fy_f * sd - drag) * inv.mass + s.vy * s.yaw_rate;
         let ay = (fy_r + fy_f * cd + fx_f * sd) * inv.mass - s.vx * s.yaw_rate;
         let yaw_acc = (p.lf * (fy_f * cd + fx_f * sd) - p.lr * fy_r) * inv.yaw_inertia;
-        [ax, ay, yaw_acc, 0.0]
+        // At walking pace the kinematic bicycle: no side forces, the yaw rate and the lateral
+        // velocity of the centre of mass those of rolling without slip. Above LOW_SPEED the
+        // weight of the dynamic terms is exactly 1 and of these exactly 0 (same bits as the
+        // dynamic model alone).
+        // Walking pace is judged by a bound on the fastest wheel's speed over the ground, so that
+        // a car sliding sideways or spinning on the spot is not taken for one at rest.
+        let wheel_speed = s.vx.abs() + s.vy.abs() + p.lf.max(p.lr) * s.yaw_rate.abs();
+        let dynamic = ((wheel_speed - KINEMATIC_SPEED) * INV_BLEND_SPAN).clamp(0.0, 1.0);
+        let kinematic = 1.0 - dynamic;
+        let yaw_rate_kin = s.vx * sd / cd * inv.wheelbase;
+        let inv_tau = 1.0 / KINEMATIC_TAU;
+        let ax_kin = (fx_r + fx_f * cd - drag) * inv.mass;
+        let ay_kin = (p.lr * yaw_rate_kin - s.vy) * inv_tau;
+        let yaw_acc_kin = (yaw_rate_kin - s.yaw_rate) * inv_tau;
+        [
+            dynamic * ax + kinematic * ax_kin,
+            dynamic * ay + kinematic * ay_kin,
+            dynamic * yaw_acc + kinematic * yaw_acc_kin,
+            0.0,
+        ]
     }
 }
 
@@ -270,5 +348,63 @@ mod tests {
         );
         // Lateral acceleration is bounded by mu * g.
         assert!(s.vx * s.yaw_rate < 0.9 * 9.81 * 1.15);
+    }
+
+    fn drive(
+        m: &SingleTrack,
+        mut s: ModelState,
+        steering: f32,
+        throttle: f32,
+        steps: usize,
+    ) -> ModelState {
+        for _ in 0..steps {
+            m.step(&mut s, ModelControl { steering, throttle }, 0.02);
+        }
+        s
+    }
+
+    #[test]
+    fn at_a_standstill_steering_alone_neither_turns_nor_brakes_the_car() {
+        let m = SingleTrack::new(SingleTrackParams::nominal());
+        let s = drive(&m, ModelState::default(), 1.0, 0.0, 50);
+        assert!(s.yaw.abs() < 1e-6 && s.vx.abs() < 1e-6, "{s:?}");
+        // Rolling at walking pace at full lock turns at the kinematic radius, wheelbase /
+        // tan(max steer).
+        let rolling = ModelState {
+            vx: 0.25,
+            steer: 1.0,
+            ..Default::default()
+        };
+        let s = drive(&m, rolling, 1.0, 0.0, 25);
+        let radius = s.vx / s.yaw_rate;
+        let kinematic = (m.p.lf + m.p.lr) / m.p.max_steer.tan();
+        assert!(s.vx > 0.2 && s.vx < 0.3, "still at walking pace: {s:?}");
+        assert!(
+            (radius / kinematic - 1.0).abs() < 0.05,
+            "radius {radius} vs {kinematic}"
+        );
+    }
+
+    #[test]
+    fn a_brake_command_from_rest_reverses_and_the_steering_turns_the_other_way() {
+        let m = SingleTrack::new(SingleTrackParams::nominal());
+        let s = drive(&m, ModelState::default(), 1.0, -1.0, 50);
+        assert!(s.vx < -0.5 && s.vx > -m.p.reverse_speed, "reversing: {s:?}");
+        assert!(
+            s.yaw < -0.05,
+            "left lock backwards turns the nose right: {s:?}"
+        );
+        // Rolling forward, the same command brakes.
+        let rolling = ModelState {
+            vx: 5.0,
+            ..Default::default()
+        };
+        let s = drive(&m, rolling, 0.0, -1.0, 10);
+        assert!(s.vx > 0.5 && s.vx < 4.5, "braking, not reversing: {s:?}");
+        // Without reverse the car stays put.
+        let mut p = SingleTrackParams::nominal();
+        p.reverse_below = -1.0;
+        let s = drive(&SingleTrack::new(p), ModelState::default(), 0.0, -1.0, 50);
+        assert!(s.vx.abs() < 1e-3, "{s:?}");
     }
 }
