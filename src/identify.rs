@@ -91,6 +91,14 @@ impl ModelFile {
                 ));
             }
         }
+        if p.max_steer >= std::f32::consts::FRAC_PI_2 {
+            return Err(RallyError::invalid(
+                path,
+                text,
+                "params.max_steer",
+                format!("must be below pi/2 rad, got {}", p.max_steer),
+            ));
+        }
         if !(0.0..=1.0).contains(&p.reverse_share) {
             return Err(RallyError::invalid(
                 path,

@@ -95,3 +95,33 @@ fn a_generated_track_loads_and_its_bad_settings_name_the_field() {
     let e = error("laps: 1\nobjective:\n  target_speed_mps: 6.0\ntrack: 5\n");
     assert!(e.contains("bad.yaml:4:") && e.contains("generate"), "{e}");
 }
+
+#[test]
+fn bad_start_reverse_and_recovery_settings_name_their_field() {
+    for (extra, field) in [
+        (
+            "start:\n  lateral_fraction: 1.2\n",
+            "start.lateral_fraction",
+        ),
+        (
+            "start:\n  lateral_m: 0.5\n  lateral_fraction: 0.5\n",
+            "start.lateral_fraction",
+        ),
+        ("start:\n  lateral_m: 9.0\n", "start.lateral_m"),
+        (
+            "vehicle:\n  motor:\n    reverse_below_speed: .nan\n",
+            "vehicle.motor.reverse_below_speed",
+        ),
+        (
+            "vehicle:\n  motor:\n    reverse_torque_share: 1.5\n",
+            "vehicle.motor.reverse_torque_share",
+        ),
+        (
+            "controller:\n  recovery:\n    exit_heading_deg: 45\n",
+            "controller.recovery.exit_heading_deg",
+        ),
+    ] {
+        let e = error(&format!("{GOOD}{extra}"));
+        assert!(e.contains("bad.yaml:") && e.contains(field), "{field}: {e}");
+    }
+}

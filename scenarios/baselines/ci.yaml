@@ -109,8 +109,8 @@ scenarios:
   oval-race-truth:
     runs: 2
     laps: 4
-    lap_time_mean_s: 11.471875
-    lap_time_sd_s: 0.40314583279503236
+    lap_time_mean_s: 11.51875
+    lap_time_sd_s: 0.37227621913484255
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0

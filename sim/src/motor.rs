@@ -16,7 +16,13 @@ impl Motor {
     /// and a brake command in [0, 1], given the car's forward speed over the ground: a negative
     /// command brakes while the car rolls forward and drives backwards from (near) standstill.
     pub fn split(&self, throttle: f32, forward_speed: f32) -> (f32, f32) {
-        if throttle >= 0.0 || forward_speed < self.p.reverse_below_speed as f32 {
+        let p = &self.p;
+        // Reverse from (near) standstill to its own top speed backwards; a car sliding backwards
+        // faster than that brakes, and a negative threshold means no reverse at all.
+        let reversing = p.reverse_below_speed >= 0.0
+            && forward_speed < p.reverse_below_speed as f32
+            && forward_speed > -(p.reverse_no_load_speed as f32);
+        if throttle >= 0.0 || reversing {
             (throttle, 0.0)
         } else {
             (0.0, -throttle)

@@ -108,8 +108,8 @@ pub enum RecoveryChange {
     Ended(f64),
 }
 
-/// The recovery's state machine: fed the state of each plan, it says what the cost's speed term
-/// is to be.
+/// The recovery's state machine: fed the state of each plan, it says which heading term the cost
+/// gains.
 pub struct Recovery {
     cfg: RecoveryConfig,
     track: Arc<Track>,
@@ -149,8 +149,8 @@ impl Recovery {
         (c.heading_at(proj.s) + forward, proj)
     }
 
-    /// Updates with the state a plan starts from (stamped `stamp`); returns the objective that
-    /// replaces the speed term for this plan (`None`: the paper's cost) and what changed.
+    /// Updates with the state a plan starts from (stamped `stamp`); returns the heading term
+    /// added to the cost for this plan (`None`: the paper's cost) and what changed.
     pub fn update(
         &mut self,
         stamp: SimTime,

@@ -191,6 +191,13 @@ impl Scenario {
             "vehicle.motor.reverse_no_load_speed",
             file.vehicle.motor.reverse_no_load_speed,
         )?;
+        let below = file.vehicle.motor.reverse_below_speed;
+        if !(below.is_finite() && below.abs() < 5.0) {
+            return Err(invalid(
+                "vehicle.motor.reverse_below_speed",
+                format!("must be within +-5 m/s (negative: no reverse), got {below}"),
+            ));
+        }
         let share = file.vehicle.motor.reverse_torque_share;
         if !(0.0..=1.0).contains(&share) {
             return Err(invalid(
@@ -411,6 +418,18 @@ impl Scenario {
                 )?
                 .params,
             )),
+        };
+        // The reverse is the car's (`vehicle.motor`), not the model file's: a scenario that
+        // changes or removes its car's reverse plans with that.
+        let model = match model {
+            stack::PlanningModel::SingleTrack(mut st) => {
+                let m = &file.vehicle.motor;
+                st.p.reverse_below = m.reverse_below_speed as f32;
+                st.p.reverse_share = m.reverse_torque_share as f32;
+                st.p.reverse_speed = m.reverse_no_load_speed as f32;
+                stack::PlanningModel::SingleTrack(st)
+            }
+            other => other,
         };
         let name = file.name.clone().unwrap_or_else(|| {
             path.file_stem()

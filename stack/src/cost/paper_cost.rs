@@ -57,6 +57,9 @@ impl Default for CostWeights {
 /// Forward speed below which a car beyond the crash threshold is judged from where it starts,
 /// m/s (the planning model's low-speed regime, `dynamics::single_track`'s `LOW_SPEED`).
 const WALKING_PACE: f32 = 1.5;
+/// Distance from the centre of mass to the farther axle of the car the cost is for, m, for the
+/// wheel-speed bound (AutoRally: 0.31 m).
+const WHEEL_ARM: f32 = 0.31;
 
 /// What the cost adds while the car recovers from a standstill: a term for turning towards the
 /// driving direction. The paper's cost has no notion of direction: at speed its horizon spans 10 to 20 m
@@ -219,7 +222,10 @@ impl Cost for PaperCost {
     /// indicator: a moving car can return inside at once, and should.
     fn start(&mut self, x0: &ModelState) {
         let threshold = self.weights.track_crash_threshold;
-        self.track_crash = if x0.vx.abs() < WALKING_PACE {
+        // The same bound on the fastest wheel's speed as the planning model's walking pace: a
+        // car sliding sideways or spinning is not at rest.
+        let wheel_speed = x0.vx.abs() + x0.vy.abs() + WHEEL_ARM * x0.yaw_rate.abs();
+        self.track_crash = if wheel_speed < WALKING_PACE {
             threshold.max(self.track_cost(x0))
         } else {
             threshold

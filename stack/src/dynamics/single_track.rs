@@ -50,8 +50,9 @@ pub struct SingleTrackParams {
     /// Internal integration substeps per model step (keeps the stiff tyre dynamics stable).
     pub substeps: u32,
     /// Reverse, as the car's speed controller has it: a brake command below this forward speed
-    /// (m/s) drives backwards instead (a negative value: no reverse). Taken from the vehicle,
-    /// not identified; files without it get the simulated car's value.
+    /// (m/s) drives backwards instead (a negative value: no reverse). The car's, not identified:
+    /// a scenario plans with its own `vehicle.motor.reverse_*`; files without it get the
+    /// simulated car's value.
     #[serde(default = "default_reverse_below")]
     pub reverse_below: f32,
     /// Drive force in reverse at full command, as a share of `drive_force`.
@@ -123,6 +124,9 @@ struct Reciprocals {
     wheelbase: f32,
     no_load_speed: f32,
     reverse_speed: f32,
+    /// Rate at which the kinematic terms relax, 1/s: 1 / KINEMATIC_TAU, or 1 / h for substeps
+    /// longer than that (explicit steps stay stable for any step length).
+    kinematic_rate: f32,
 }
 
 /// Speed below which slip angles are computed against this floor (keeps the tyre equations
@@ -141,7 +145,7 @@ const KINEMATIC_SPEED: f32 = 0.5;
 /// 1 / (LOW_SPEED - KINEMATIC_SPEED).
 const INV_BLEND_SPAN: f32 = 1.0;
 /// Time constant with which the kinematic model's lateral velocity and yaw rate follow the
-/// steering, s (a few substeps: stable with explicit steps up to 0.02 s).
+/// steering, s (a few substeps; a longer substep relaxes in one step).
 const KINEMATIC_TAU: f32 = 0.05;
 
 impl SingleTrack {
@@ -161,6 +165,7 @@ impl SingleTrack {
             wheelbase: 1.0 / (p.lf + p.lr),
             no_load_speed: 1.0 / p.no_load_speed,
             reverse_speed: 1.0 / p.reverse_speed,
+            kinematic_rate: 1.0 / KINEMATIC_TAU,
         }
     }
 
@@ -180,7 +185,9 @@ impl SingleTrack {
             * pedal
             * (1.0 + s.vx * inv.reverse_speed).clamp(0.0, 1.0);
         // Selects, not branches: the lanes vectorise.
-        let below = s.vx < p.reverse_below;
+        // From (near) standstill to reverse's own top speed backwards; a car sliding backwards
+        // faster brakes, and a negative threshold means no reverse.
+        let below = (s.vx < p.reverse_below) & (s.vx > -p.reverse_speed) & (p.reverse_below >= 0.0);
         let drive = forward - if below { backward } else { 0.0 };
         let brake_cmd = if below { 0.0 } else { pedal };
         let brake = p.brake_force * brake_cmd * (s.vx / 0.5).clamp(-1.0, 1.0);
@@ -218,7 +225,7 @@ impl SingleTrack {
         let dynamic = ((wheel_speed - KINEMATIC_SPEED) * INV_BLEND_SPAN).clamp(0.0, 1.0);
         let kinematic = 1.0 - dynamic;
         let yaw_rate_kin = s.vx * sd / cd * inv.wheelbase;
-        let inv_tau = 1.0 / KINEMATIC_TAU;
+        let inv_tau = inv.kinematic_rate;
         let ax_kin = (fx_r + fx_f * cd - drag) * inv.mass;
         let ay_kin = (p.lr * yaw_rate_kin - s.vy) * inv_tau;
         let yaw_acc_kin = (yaw_rate_kin - s.yaw_rate) * inv_tau;
@@ -285,7 +292,8 @@ impl Dynamics for SingleTrack {
     fn step(&self, s: &mut ModelState, u: ModelControl, dt: f32) {
         let n = self.p.substeps.max(1);
         let h = dt / n as f32;
-        let inv = self.reciprocals();
+        let mut inv = self.reciprocals();
+        inv.kinematic_rate = inv.kinematic_rate.min(1.0 / h);
         for _ in 0..n {
             self.substep(s, u, h, inv);
         }
@@ -295,7 +303,8 @@ impl Dynamics for SingleTrack {
     fn step_lanes(&self, states: &mut LaneState, u: &LaneControl, dt: f32) {
         let n = self.p.substeps.max(1);
         let h = dt / n as f32;
-        let inv = self.reciprocals();
+        let mut inv = self.reciprocals();
+        inv.kinematic_rate = inv.kinematic_rate.min(1.0 / h);
         // Substeps outside, lanes inside: the innermost loop is the one that vectorises.
         for _ in 0..n {
             for i in 0..LANES {
@@ -399,12 +408,26 @@ mod tests {
             vx: 5.0,
             ..Default::default()
         };
-        let s = drive(&m, rolling, 0.0, -1.0, 10);
-        assert!(s.vx > 0.5 && s.vx < 4.5, "braking, not reversing: {s:?}");
-        // Without reverse the car stays put.
         let mut p = SingleTrackParams::nominal();
         p.reverse_below = -1.0;
-        let s = drive(&SingleTrack::new(p), ModelState::default(), 0.0, -1.0, 50);
+        let no_reverse = SingleTrack::new(p);
+        let braked = drive(&m, rolling, 0.0, -1.0, 10);
+        assert!(braked.vx > 0.5 && braked.vx < 4.5, "{braked:?}");
+        assert_eq!(
+            braked,
+            drive(&no_reverse, rolling, 0.0, -1.0, 10),
+            "braking, not reversing"
+        );
+        // Sliding backwards faster than reverse's top speed, it brakes too.
+        let sliding = ModelState {
+            vx: -6.0,
+            ..Default::default()
+        };
+        let braked = drive(&m, sliding, 0.0, -1.0, 5);
+        assert!(braked.vx > -6.0, "{braked:?}");
+        assert_eq!(braked, drive(&no_reverse, sliding, 0.0, -1.0, 5));
+        // Without reverse the car stays put.
+        let s = drive(&no_reverse, ModelState::default(), 0.0, -1.0, 50);
         assert!(s.vx.abs() < 1e-3, "{s:?}");
     }
 }
