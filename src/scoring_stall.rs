@@ -61,18 +61,18 @@ pub struct StallEvent {
 
 /// How often the headway is sampled, s.
 const SAMPLE_S: f64 = 0.05;
+/// A step of progress longer than this between two updates is a jump (a teleport), not headway, m.
+const MAX_STEP_M: f64 = 5.0;
 
 /// Watches the car's headway for stalls; one event per standstill.
 #[derive(Debug, Clone)]
 pub struct StallDetector {
     rules: StallFile,
-    /// Track length, m, for unwrapping progress across the line.
+    /// Track length, m, and sign of progress in the driving direction.
     length: f64,
-    /// Sign of progress in the driving direction.
     sign: f64,
-    last_s: Option<f64>,
-    /// Headway made good since the start, m.
-    headway: f64,
+    /// Headway made good since the first update (started there).
+    progress: Option<tracks::ProgressTracker>,
     /// (time, headway) every [`SAMPLE_S`] over the last `after_s`, oldest first.
     history: std::collections::VecDeque<(f64, f64)>,
     reported: bool,
@@ -85,8 +85,7 @@ impl StallDetector {
             rules,
             length,
             sign,
-            last_s: None,
-            headway: 0.0,
+            progress: None,
             history: std::collections::VecDeque::new(),
             reported: false,
         }
@@ -100,18 +99,18 @@ impl StallDetector {
         truth: &TrueState,
         applied: &Control,
     ) -> Option<StallEvent> {
-        if let Some(last) = self.last_s {
-            let half = 0.5 * self.length;
-            let ds = (truth.s - last + half).rem_euclid(self.length) - half;
-            self.headway += ds * self.sign;
-        }
-        self.last_s = Some(truth.s);
+        let (length, sign) = (self.length, self.sign);
+        let progress = self
+            .progress
+            .get_or_insert_with(|| tracks::ProgressTracker::new(length, truth.s, sign, MAX_STEP_M));
+        progress.update(truth.s);
+        let headway = progress.progress();
         if self
             .history
             .back()
             .is_none_or(|&(t, _)| time_s - t >= SAMPLE_S - 1e-9)
         {
-            self.history.push_back((time_s, self.headway));
+            self.history.push_back((time_s, headway));
         }
         let after = self.rules.after_s;
         while self.history.len() >= 2 && time_s - self.history[1].0 >= after - 1e-9 {
@@ -121,7 +120,7 @@ impl StallDetector {
         if time_s - since < after - 1e-9 {
             return None;
         }
-        if self.headway - then >= self.rules.speed_mps * after {
+        if headway - then >= self.rules.speed_mps * after {
             self.reported = false;
             return None;
         }

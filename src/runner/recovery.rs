@@ -18,6 +18,9 @@ use stack::{AlignObjective, ModelState};
 use std::sync::Arc;
 use tracks::Track;
 
+/// A step of progress longer than this between two plans is a jump (a teleport), not headway, m.
+const MAX_STEP_M: f64 = 5.0;
+
 /// Settings of the recovery from a standstill (`controller.recovery`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -117,9 +120,8 @@ pub struct Recovery {
     sign: f64,
     /// Headway made good at each plan of the last `after_s`, oldest first.
     history: std::collections::VecDeque<(SimTime, f64)>,
-    /// Progress at the last plan, m, and the headway made good since the start, m.
-    last_s: Option<f64>,
-    headway: f64,
+    /// Headway made good since the first plan (started there).
+    progress: Option<tracks::ProgressTracker>,
     active: bool,
 }
 
@@ -131,8 +133,7 @@ impl Recovery {
             track,
             sign,
             history: std::collections::VecDeque::new(),
-            last_s: None,
-            headway: 0.0,
+            progress: None,
             active: false,
         }
     }
@@ -157,21 +158,21 @@ impl Recovery {
         state: &ModelState,
     ) -> (Option<AlignObjective>, Option<RecoveryChange>) {
         let (heading, proj) = self.driving_heading(state.x as f64, state.y as f64);
-        if let Some(last) = self.last_s {
-            let length = self.track.centreline().length();
-            let ds = (proj.s - last + 0.5 * length).rem_euclid(length) - 0.5 * length;
-            self.headway += ds * self.sign;
-        }
-        self.last_s = Some(proj.s);
+        let (length, sign) = (self.track.centreline().length(), self.sign);
+        let progress = self
+            .progress
+            .get_or_insert_with(|| tracks::ProgressTracker::new(length, proj.s, sign, MAX_STEP_M));
+        progress.update(proj.s);
+        let headway = progress.progress();
         let window = SimTime::ns_of_ms(self.cfg.after_s * 1e3);
         // Keep the newest sample at least `after_s` old, and everything after it.
         while self.history.len() >= 2 && stamp.0.saturating_sub(self.history[1].0 .0) >= window {
             self.history.pop_front();
         }
-        self.history.push_back((stamp, self.headway));
+        self.history.push_back((stamp, headway));
         let still = match self.history.front() {
             Some(&(then, made)) if stamp.0.saturating_sub(then.0) >= window => {
-                self.headway - made < self.cfg.below_speed_mps * self.cfg.after_s
+                headway - made < self.cfg.below_speed_mps * self.cfg.after_s
             }
             _ => false,
         };

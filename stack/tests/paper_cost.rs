@@ -10,6 +10,12 @@ fn gtarf() -> Track {
     Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../tracks/gtarf.yaml")).unwrap()
 }
 
+/// The paper's cost with its default weights on gtarf's map, for the 100-step horizon.
+fn cost_on_gtarf(objective: SpeedObjective) -> PaperCost {
+    let map = GlobalCostMap::from_track(&gtarf());
+    PaperCost::new(MapView::new(&map), CostWeights::default(), objective, 100)
+}
+
 /// A state at rest on gtarf's start straight (heading +x), `lateral` m left of the centreline.
 fn on_straight(lateral: f32, yaw: f32) -> ModelState {
     ModelState {
@@ -22,14 +28,7 @@ fn on_straight(lateral: f32, yaw: f32) -> ModelState {
 
 #[test]
 fn a_car_at_rest_beyond_the_crash_threshold_is_judged_crashed_only_for_going_further_out() {
-    let track = gtarf();
-    let map = GlobalCostMap::from_track(&track);
-    let mut cost = PaperCost::new(
-        MapView::new(&map),
-        CostWeights::default(),
-        SpeedObjective::Target(6.0),
-        100,
-    );
+    let mut cost = cost_on_gtarf(SpeedObjective::Target(6.0));
     let u = ModelControl::default();
     // Half-width 2.1 m there: 0.8 of it is 1.68 m, beyond the 0.65 threshold.
     let at = on_straight(1.68, 0.0);
@@ -55,14 +54,7 @@ fn a_car_at_rest_beyond_the_crash_threshold_is_judged_crashed_only_for_going_fur
 
 #[test]
 fn the_heading_term_rises_with_the_error_from_its_heading() {
-    let track = gtarf();
-    let map = GlobalCostMap::from_track(&track);
-    let mut cost = PaperCost::new(
-        MapView::new(&map),
-        CostWeights::default(),
-        SpeedObjective::Race(25.0),
-        100,
-    );
+    let mut cost = cost_on_gtarf(SpeedObjective::Race(25.0));
     let at = |cost: &PaperCost, deg: f32| {
         cost.running(
             &on_straight(0.0, deg.to_radians()),
