@@ -15,3 +15,10 @@ estimation:
   mode: particle_filter
   particle_filter:
     particles: 6400
+    # Hard braking at the limit: the front wheels slip and read slow by metres a second. The
+    # one-sided wheel likelihood keeps the estimate from falling behind the car under the brakes
+    # (scenarios/README.md; docs/sweeps/filter-wheels-vision-race/: the vision stack lost the
+    # car in 5 of 10 race runs on generated tracks with the paper's likelihood, in none with
+    # this one).
+    wheel_model: front_axle
+    wheel_slip_sigma: 10.0

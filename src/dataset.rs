@@ -1,5 +1,7 @@
 //! `rally dataset`: drives many runs under MPPI with the true state and writes camera frames with
-//! their true local cost maps and poses, for training perception networks.
+//! their true local cost maps and poses, for training perception networks. A dataset may span
+//! several tracks (track files and generated tracks); each track gets the same number of runs,
+//! split the same way, and each run names its track in the index.
 //!
 //! Layout (`training/README.md` reads it): `<out>/index.json` lists the runs, their settings,
 //! the array shapes and the splits; each run is a directory `<out>/<run>/` with
@@ -17,7 +19,7 @@
 
 use crate::report::write_atomic;
 use crate::runner::ClosedLoop;
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, TrackSource};
 use crate::RallyError;
 use msgs::{derive_seed, SplitMix64};
 use serde::{Deserialize, Serialize};
@@ -30,13 +32,13 @@ use tracks::{GlobalCostMap, LocalMapSpec, Track};
 /// What to collect.
 #[derive(Debug, Clone)]
 pub struct DatasetPlan {
-    /// The track file.
-    pub track: PathBuf,
-    /// Runs to drive.
+    /// The tracks: track files or generated tracks. Each track gets `runs` runs.
+    pub tracks: Vec<TrackSource>,
+    /// Runs to drive on each track.
     pub runs: usize,
     /// Simulated seconds per run.
     pub seconds: f64,
-    /// First seed (run k uses seed + k).
+    /// First seed (run k of track j uses seed + 10000 j + k).
     pub seed: u64,
     /// Keep every n-th camera frame (the camera runs at 20 Hz).
     pub frames_every: u32,
@@ -48,6 +50,8 @@ pub struct DatasetPlan {
 pub struct RunInfo {
     /// Directory name.
     pub name: String,
+    /// The track's name (`gtarf`, `generated-5001`, ...).
+    pub track: String,
     /// Frames.
     pub frames: usize,
     /// Driving direction.
@@ -68,10 +72,10 @@ pub struct RunInfo {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DatasetIndex {
-    /// Format version.
+    /// Format version (2: several tracks, each run names its own).
     pub format: u32,
-    /// Track name.
-    pub track: String,
+    /// The tracks' names, in the order of the plan.
+    pub tracks: Vec<String>,
     /// Shapes: frame [H, W, 3], small map [rows, cols], large map [rows, cols].
     pub frame_shape: [usize; 3],
     /// Small map shape.
@@ -105,13 +109,65 @@ fn split_of(k: usize) -> &'static str {
     }
 }
 
-/// Builds the scenario of run `k`: the scenario, its text and the run's index entry.
+/// Seeds between the first runs of two tracks of a plan.
+const SEEDS_PER_TRACK: u64 = 10_000;
+
+/// A plan's track, loaded, with the text that names it in a run's scenario.
+struct PlanTrack {
+    track: Track,
+    /// The scenario's `track:` value (an absolute path, or the generator's settings).
+    yaml: String,
+}
+
+impl PlanTrack {
+    fn load(source: &TrackSource) -> Result<PlanTrack, RallyError> {
+        match source {
+            TrackSource::File(path) => {
+                let track = Track::load(path)?;
+                let abs = std::fs::canonicalize(path).unwrap_or_else(|_| path.clone());
+                Ok(PlanTrack {
+                    track,
+                    yaml: abs.display().to_string(),
+                })
+            }
+            TrackSource::Generated { generate } => {
+                let track = tracks::generate::generate(&generate.spec())
+                    .map_err(|e| RallyError::Output {
+                        path: PathBuf::from(format!("generate: {{ seed: {} }}", generate.seed)),
+                        message: e.to_string(),
+                    })?
+                    .track;
+                // Flow-style YAML is JSON: the generator's settings as one line.
+                let yaml = format!(
+                    "{{ generate: {} }}",
+                    serde_json::to_string(generate).unwrap_or_default()
+                );
+                Ok(PlanTrack { track, yaml })
+            }
+        }
+    }
+}
+
+/// The name of run `k` on track `j`: `run007` when the plan has one track, `<track>-run007`
+/// when it has several.
+fn run_name(tracks: &[PlanTrack], j: usize, k: usize) -> String {
+    if tracks.len() == 1 {
+        format!("run{k:03}")
+    } else {
+        format!("{}-run{k:03}", tracks[j].track.name())
+    }
+}
+
+/// Builds the scenario of run `k` on track `j`: the scenario, its text and the run's index
+/// entry.
 fn run_scenario(
     plan: &DatasetPlan,
-    track: &Track,
+    tracks: &[PlanTrack],
+    j: usize,
     k: usize,
 ) -> Result<(Scenario, String, RunInfo), RallyError> {
-    let seed = plan.seed + k as u64;
+    let track = &tracks[j].track;
+    let seed = plan.seed + j as u64 * SEEDS_PER_TRACK + k as u64;
     let mut rng = SplitMix64::new(derive_seed(seed, "dataset.variant"));
     let direction = if k.is_multiple_of(2) {
         track.spec().nominal_direction
@@ -132,18 +188,18 @@ fn run_scenario(
         haze_m: 300.0 + 300.0 * rng.next_f64(),
     };
     let offset = (k as f64 * 37.3) % track.centreline().length();
-    let track_path = std::fs::canonicalize(&plan.track).unwrap_or_else(|_| plan.track.clone());
     let text = format!(
         "track: {}\nseed: {seed}\ndirection: {}\nduration_s: {}\nstart: {{ offset_m: {offset:.2} }}\nobjective: {{ target_speed_mps: {speed} }}\ncrash_policy: end\ncontroller: {{ steering_dither: {dither} }}\ncamera:\n  lighting: {}\noutput: {{ trace: false, plot: false, save_frames: true }}\n",
-        track_path.display(),
+        tracks[j].yaml,
         serde_yaml::to_string(&direction).unwrap_or_default().trim(),
         plan.seconds,
         serde_json::to_string(&lighting).unwrap_or_default(),
     );
-    let name = format!("run{k:03}");
+    let name = run_name(tracks, j, k);
     let scenario = Scenario::from_yaml_str(&text, Path::new(&format!("{name}.yaml")))?;
     let info = RunInfo {
         name,
+        track: track.name().to_owned(),
         frames: 0,
         direction,
         target_speed_mps: speed,
@@ -163,7 +219,7 @@ struct RunWriter {
     count: usize,
     seen: u64,
     every: u64,
-    map: GlobalCostMap,
+    map: Arc<GlobalCostMap>,
     stall: StallWatch,
 }
 
@@ -206,15 +262,38 @@ pub fn collect(
     out: &Path,
     done: &(dyn Fn(usize) + Sync),
 ) -> Result<DatasetIndex, RallyError> {
-    let track = Arc::new(Track::load(&plan.track)?);
+    if plan.tracks.is_empty() {
+        return Err(RallyError::Output {
+            path: out.to_owned(),
+            message: "a dataset needs at least one track".into(),
+        });
+    }
+    let tracks = plan
+        .tracks
+        .iter()
+        .map(PlanTrack::load)
+        .collect::<Result<Vec<_>, _>>()?;
+    // Runs are named by their track: two tracks of one name would write the same runs.
+    for (j, t) in tracks.iter().enumerate() {
+        if tracks[..j].iter().any(|o| o.track.name() == t.track.name()) {
+            return Err(RallyError::Output {
+                path: out.to_owned(),
+                message: format!("the track `{}` is in the plan twice", t.track.name()),
+            });
+        }
+    }
     std::fs::create_dir_all(out).map_err(io(out))?;
-    let map = GlobalCostMap::from_track(&track);
+    let maps: Vec<Arc<GlobalCostMap>> = tracks
+        .iter()
+        .map(|t| Arc::new(GlobalCostMap::from_track(&t.track)))
+        .collect();
     let (small, large) = (LocalMapSpec::SMALL, LocalMapSpec::LARGE);
     // Runs on plain threads, each with its share of the cores (crate::jobs::run_parallel).
     let jobs = crate::runner::run_threads();
     let infos: Vec<RunInfo> = {
-        crate::jobs::run_parallel(plan.runs, jobs, |k| {
-            let (scenario, text, mut info) = run_scenario(plan, &track, k)?;
+        crate::jobs::run_parallel(plan.runs * tracks.len(), jobs, |g| {
+            let (j, k) = (g / plan.runs, g % plan.runs);
+            let (scenario, text, mut info) = run_scenario(plan, &tracks, j, k)?;
             let dir = out.join(&info.name);
             // A run is kept only when it is complete and was driven from this very
             // scenario; anything else (other seconds, seed, settings) is driven again.
@@ -225,7 +304,7 @@ pub fn collect(
                 .and_then(|n| n.trim().parse::<usize>().ok());
             if let Some(n) = kept {
                 info.frames = n;
-                done(k);
+                done(g);
                 return Ok(info);
             }
             let tmp = out.join(format!("{}.partial", info.name));
@@ -245,7 +324,7 @@ pub fn collect(
                 count: 0,
                 seen: 0,
                 every: plan.frames_every.max(1) as u64,
-                map: map.clone(),
+                map: maps[j].clone(),
                 stall: StallWatch::default(),
             }));
             let w = writer.clone();
@@ -305,7 +384,7 @@ pub fn collect(
             info.frames = w.count;
             let _ = std::fs::remove_dir_all(&dir);
             std::fs::rename(&tmp, &dir).map_err(io(&dir))?;
-            done(k);
+            done(g);
             Ok(info)
         })?
     };
@@ -320,8 +399,8 @@ pub fn collect(
         .map(|r| r.name.clone())
         .collect();
     let index = DatasetIndex {
-        format: 1,
-        track: track.name().to_owned(),
+        format: 2,
+        tracks: tracks.iter().map(|t| t.track.name().to_owned()).collect(),
         frame_shape: [FRAME_HEIGHT, FRAME_WIDTH, 3],
         cost_small_shape: [small.rows, small.cols],
         cost_large_shape: [large.rows, large.cols],

@@ -9,7 +9,7 @@ use rally::identify::{
 };
 use rally::report::{draw_track, write_atomic, write_run, FrameWriter, Summary};
 use rally::runner::ClosedLoop;
-use rally::scenario::Scenario;
+use rally::scenario::{GenerateFile, Scenario, TrackSource};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -204,10 +204,18 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "data/gtarf")]
         out: PathBuf,
-        /// The track.
-        #[arg(long, default_value = "tracks/gtarf.yaml")]
-        track: PathBuf,
-        /// Runs (at most rally::limits::MAX_DATASET_RUNS).
+        /// A track file (repeat for several; tracks/gtarf.yaml when neither this nor
+        /// --generated is given).
+        #[arg(long)]
+        track: Vec<PathBuf>,
+        /// Generated tracks to drive as well: the generator's default settings, seeds
+        /// --generated-seed onwards (`rally track generate --seed N` shows each).
+        #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u64).range(0..=1000))]
+        generated: u64,
+        /// The first generated track's seed.
+        #[arg(long, default_value_t = 5001)]
+        generated_seed: u64,
+        /// Runs on each track (at most rally::limits::MAX_DATASET_RUNS in all).
         #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u64).range(1..=rally::limits::MAX_DATASET_RUNS as u64))]
         runs: u64,
         /// Simulated seconds per run (at most rally::limits::MAX_DATASET_SECONDS).
@@ -463,20 +471,43 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Dataset {
             out,
             track,
+            generated,
+            generated_seed,
             runs,
             seconds,
             seed,
             frames_every,
         }) => {
             let runs = runs as usize;
+            let mut tracks: Vec<TrackSource> = track.into_iter().map(TrackSource::File).collect();
+            let defaults = tracks::generate::GenerateSpec::default();
+            tracks.extend((0..generated).map(|i| TrackSource::Generated {
+                generate: GenerateFile {
+                    seed: generated_seed + i,
+                    length_m: defaults.length_m,
+                    width_m: defaults.width_m,
+                    twist: defaults.twist,
+                },
+            }));
+            if tracks.is_empty() {
+                tracks.push(TrackSource::File(PathBuf::from("tracks/gtarf.yaml")));
+            }
+            if runs * tracks.len() > rally::limits::MAX_DATASET_RUNS {
+                anyhow::bail!(
+                    "{runs} runs on each of {} tracks exceed the limit of {} runs",
+                    tracks.len(),
+                    rally::limits::MAX_DATASET_RUNS
+                );
+            }
+            let total = (runs * tracks.len()) as u64;
             let plan = rally::dataset::DatasetPlan {
-                track,
+                tracks,
                 runs,
                 seconds,
                 seed,
                 frames_every,
             };
-            let bar = progress_bar(runs as u64, false, "{spinner} dataset [{bar:40}] {pos}/{len} runs, {elapsed_precise} elapsed, about {eta} left");
+            let bar = progress_bar(total, false, "{spinner} dataset [{bar:40}] {pos}/{len} runs, {elapsed_precise} elapsed, about {eta} left");
             let index = rally::dataset::collect(&plan, &out, &|_| bar.inc(1));
             bar.finish_and_clear();
             let index = index?;

@@ -94,12 +94,14 @@ pub fn load_model(path: &Path) -> Result<OnnxPerception, RallyError> {
 }
 
 /// The markdown table of each model's accuracy (columns, headed by `names`) on the train, test
-/// and validation runs (rows), like the paper's Table I.
+/// and validation runs and on all of them (rows), like the paper's Table I. The last row serves a
+/// dataset that is held out whole (tracks no training run used).
 pub fn accuracy_table(
     runs: &[DatasetRun],
     names: &[String],
     models: &mut [OnnxPerception],
 ) -> Result<String, RallyError> {
+    let splits = ["train", "test", "val"];
     let mut md = String::from("| split |");
     for n in names {
         md.push_str(&format!(" {n} |"));
@@ -107,31 +109,45 @@ pub fn accuracy_table(
     md.push_str("\n| --- |");
     md.push_str(&" ---: |".repeat(names.len()));
     md.push('\n');
-    for split in ["train", "test", "val"] {
-        let subset: Vec<&DatasetRun> = runs.iter().filter(|r| r.split == split).collect();
+    // Per model, per split: the per-frame scores (each frame is scored once; "all" pools them).
+    let mut scores: Vec<Vec<Vec<f64>>> = Vec::new();
+    for model in models.iter_mut() {
+        let mut per_split = Vec::new();
+        for split in splits {
+            let subset: Vec<&DatasetRun> = runs.iter().filter(|r| r.split == split).collect();
+            per_split.push(frame_scores(model, &subset)?);
+        }
+        scores.push(per_split);
+    }
+    let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+    let cell = |a: Option<f64>| {
+        a.map(|v| format!(" {v:.2} |"))
+            .unwrap_or_else(|| " - |".into())
+    };
+    for (k, split) in splits.iter().enumerate() {
+        let subset: Vec<&DatasetRun> = runs.iter().filter(|r| r.split == *split).collect();
         let frames: usize = subset.iter().map(|r| r.frames.len()).sum();
         md.push_str(&format!(
             "| {split} ({} runs, {frames} frames) |",
             subset.len()
         ));
-        for model in models.iter_mut() {
-            let a = accuracy(model, &subset)?;
-            md.push_str(
-                &a.map(|v| format!(" {v:.2} |"))
-                    .unwrap_or_else(|| " - |".into()),
-            );
+        for per_split in &scores {
+            md.push_str(&cell(mean(&per_split[k])));
         }
         md.push('\n');
     }
+    let frames: usize = runs.iter().map(|r| r.frames.len()).sum();
+    md.push_str(&format!("| all ({} runs, {frames} frames) |", runs.len()));
+    for per_split in &scores {
+        md.push_str(&cell(mean(&per_split.concat())));
+    }
+    md.push('\n');
     Ok(md)
 }
 
-/// Mean over frames of 100 x (1 - mean absolute error) of `model` on `runs`, its state reset at
-/// the start of each run and carried through it.
-pub fn accuracy(
-    model: &mut OnnxPerception,
-    runs: &[&DatasetRun],
-) -> Result<Option<f64>, RallyError> {
+/// Each frame's 100 x (1 - mean absolute error), the model's state reset at the start of each
+/// run and carried through it.
+fn frame_scores(model: &mut OnnxPerception, runs: &[&DatasetRun]) -> Result<Vec<f64>, RallyError> {
     let mut scores = Vec::new();
     for r in runs {
         model.reset();
@@ -143,7 +159,7 @@ pub fn accuracy(
             scores.push(100.0 * (1.0 - mean_abs_difference(&y, truth) as f64));
         }
     }
-    Ok((!scores.is_empty()).then(|| scores.iter().sum::<f64>() / scores.len() as f64))
+    Ok(scores)
 }
 
 /// Fig. 3: for each of `frames` of `run`, a row of input frame, the single-frame network's map,

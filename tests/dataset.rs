@@ -1,6 +1,7 @@
 //! `rally dataset`: frames with their true local cost maps and poses, in the documented layout,
 //! the maps matching the poses, runs split whole.
 use rally::dataset::{collect, DatasetPlan};
+use rally::scenario::{GenerateFile, TrackSource};
 use std::path::Path;
 use tracks::{GlobalCostMap, LocalMapSpec, Track};
 
@@ -10,7 +11,7 @@ fn a_dataset_pairs_each_frame_with_the_true_map_of_its_pose() {
     let _ = std::fs::remove_dir_all(&out);
     let track_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tracks/oval.yaml");
     let plan = DatasetPlan {
-        track: track_path.clone(),
+        tracks: vec![TrackSource::File(track_path.clone())],
         runs: 2,
         seconds: 2.0,
         seed: 5,
@@ -102,6 +103,26 @@ fn a_dataset_pairs_each_frame_with_the_true_map_of_its_pose() {
     ]);
     assert_eq!(code, Some(0), "{err}");
     assert!(fig.exists());
+
+    // The accuracy table: a row per split and one over every run, which pools the splits'
+    // frames (both runs here are training runs, so the two rows agree).
+    let table = out.join("table.md");
+    let (code, err) = eval(&[r, s2, "--table", table.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{err}");
+    let md = std::fs::read_to_string(&table).unwrap();
+    let cell = |row: &str| {
+        md.lines()
+            .find(|l| l.starts_with(&format!("| {row} (")))
+            .unwrap_or_else(|| panic!("no {row} row in\n{md}"))
+            .split('|')
+            .nth(2)
+            .unwrap()
+            .trim()
+            .to_owned()
+    };
+    assert_eq!(cell("val"), "-", "{md}");
+    assert_eq!(cell("all"), cell("train"), "{md}");
+    assert!(cell("all").parse::<f64>().is_ok(), "{md}");
 }
 
 #[test]
@@ -109,7 +130,9 @@ fn a_dataset_grows_by_its_run_count_and_redrives_changed_runs() {
     let out = std::env::temp_dir().join(format!("rally-dataset-grow-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let mut plan = DatasetPlan {
-        track: Path::new(env!("CARGO_MANIFEST_DIR")).join("tracks/oval.yaml"),
+        tracks: vec![TrackSource::File(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("tracks/oval.yaml"),
+        )],
         runs: 1,
         seconds: 1.0,
         seed: 5,
@@ -138,5 +161,65 @@ fn a_dataset_grows_by_its_run_count_and_redrives_changed_runs() {
         index.runs
     );
     assert_ne!(stamp(&out.join("run000")), first, "run000 was driven again");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn a_dataset_over_several_tracks_names_each_run_s_track_and_draws_its_map() {
+    let out = std::env::temp_dir().join(format!("rally-dataset-tracks-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let generate = GenerateFile {
+        seed: 5001,
+        length_m: 110.0,
+        width_m: [2.8, 4.6],
+        twist: 0.4,
+    };
+    let plan = DatasetPlan {
+        tracks: vec![
+            TrackSource::File(Path::new(env!("CARGO_MANIFEST_DIR")).join("tracks/oval.yaml")),
+            TrackSource::Generated {
+                generate: generate.clone(),
+            },
+        ],
+        runs: 1,
+        seconds: 1.0,
+        seed: 5,
+        frames_every: 2,
+    };
+    let index = collect(&plan, &out, &|_| {}).unwrap();
+    assert_eq!(index.tracks, ["oval", "generated-5001"]);
+    let names: Vec<(&str, &str)> = index
+        .runs
+        .iter()
+        .map(|r| (r.name.as_str(), r.track.as_str()))
+        .collect();
+    assert_eq!(
+        names,
+        [
+            ("oval-run000", "oval"),
+            ("generated-5001-run000", "generated-5001")
+        ]
+    );
+    assert_ne!(
+        index.runs[0].seed, index.runs[1].seed,
+        "each run has its own seed"
+    );
+    // The generated run's maps are those of the generated track at the recorded poses.
+    let run = &index.runs[1];
+    let track = tracks::generate::generate(&generate.spec()).unwrap().track;
+    let map = GlobalCostMap::from_track(&track);
+    let d = out.join(&run.name);
+    let small = std::fs::read(d.join("cost_small.u8")).unwrap();
+    let poses = std::fs::read_to_string(d.join("poses.csv")).unwrap();
+    let last = poses.lines().nth(run.frames).unwrap();
+    let f: Vec<f64> = last.split(',').map(|v| v.parse().unwrap()).collect();
+    let expect = map.local_slice(&LocalMapSpec::SMALL, [f[2], f[3], f[4]]);
+    let got = &small[(run.frames - 1) * 56 * 40..];
+    let worst = expect
+        .iter()
+        .zip(got)
+        .map(|(e, &g)| (e.clamp(0.0, 1.0) * 255.0 - g as f32).abs())
+        .fold(0.0, f32::max);
+    assert!(worst <= 0.51, "map and pose disagree by {worst} levels");
     let _ = std::fs::remove_dir_all(&out);
 }

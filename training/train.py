@@ -4,6 +4,9 @@ carried through each run) on the train, test and validation runs, and exports it
 
     python training/train.py --data data/gtarf --net ed-s --epochs 8 --out models/ed-s
     python training/train.py --data data/gtarf --net ed-r-s --init models/ed-s/ed-s.pt --epochs 8 --out models/ed-r-s
+
+`--data` takes several datasets (trained on together, each split its own way); `--eval` names
+datasets held out whole (tracks no training run used), reported on all their runs.
 """
 import argparse
 import json
@@ -22,30 +25,35 @@ BURN_IN, SEQUENCE = 8, 16
 
 
 class Dataset:
-    """The runs of a `rally dataset` directory, memory-mapped."""
+    """The runs of one or more `rally dataset` directories, memory-mapped."""
 
-    def __init__(self, root, small):
-        self.root = root
-        with open(os.path.join(root, "index.json")) as f:
-            self.index = json.load(f)
-        h, w, _ = self.index["frame_shape"]
-        key = "cost_small" if small else "cost_large"
-        mh, mw = self.index[key + "_shape"]
+    def __init__(self, roots, small):
         self.runs = []
-        for r in self.index["runs"]:
-            n = r["frames"]
-            d = os.path.join(root, r["name"])
-            frames = np.memmap(os.path.join(d, "frames.u8"), np.uint8, "r", shape=(n, h, w, 3))
-            maps = np.memmap(os.path.join(d, key + ".u8"), np.uint8, "r", shape=(n, mh, mw))
-            self.runs.append((r, frames, maps))
+        self.lodo = {"train": set(), "test": set()}
+        key = "cost_small" if small else "cost_large"
+        for root in roots:
+            with open(os.path.join(root, "index.json")) as f:
+                index = json.load(f)
+            h, w, _ = index["frame_shape"]
+            mh, mw = index[key + "_shape"]
+            for r in index["runs"]:
+                n = r["frames"]
+                d = os.path.join(root, r["name"])
+                frames = np.memmap(os.path.join(d, "frames.u8"), np.uint8, "r", shape=(n, h, w, 3))
+                maps = np.memmap(os.path.join(d, key + ".u8"), np.uint8, "r", shape=(n, mh, mw))
+                self.runs.append(((root, r), frames, maps))
+            for part in ("train", "test"):
+                self.lodo[part] |= {(root, name) for name in index["leave_direction_out"][part]}
 
     def split(self, name, lodo=False):
-        """Runs of a split: `train`, `val`, `test`; with lodo, `train` is the clockwise runs and
-        `test` the counter-clockwise ones."""
+        """Runs of a split: `train`, `val`, `test`, or `all`; with lodo, `train` is the
+        clockwise runs and `test` the counter-clockwise ones."""
+        if name == "all":
+            return list(self.runs)
         if lodo:
-            names = set(self.index["leave_direction_out"]["train" if name == "train" else "test"])
-            return [r for r in self.runs if r[0]["name"] in names]
-        return [r for r in self.runs if r[0]["split"] == name]
+            names = self.lodo["train" if name == "train" else "test"]
+            return [r for r in self.runs if (r[0][0], r[0][1]["name"]) in names]
+        return [r for r in self.runs if r[0][1]["split"] == name]
 
 
 def to_input(frames, jitter):
@@ -166,7 +174,8 @@ def export(model, name, path, small):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--data", required=True)
+    p.add_argument("--data", required=True, nargs="+", help="dataset directories to train on")
+    p.add_argument("--eval", nargs="*", default=[], help="datasets held out whole: accuracy on all their runs")
     p.add_argument("--net", required=True, choices=["flat", "ed", "ed-s", "ed-r", "ed-r-s"])
     p.add_argument("--epochs", type=int, default=8)
     p.add_argument("--init", help="single-frame checkpoint to start a recurrent network from")
@@ -215,6 +224,9 @@ def main():
             "train": accuracy(model, train),
             "test": accuracy(model, data.split("test", a.lodo)),
             "val": accuracy(model, data.split("val") if not a.lodo else data.split("test", True)),
+        },
+        "held_out": {
+            root: accuracy(model, Dataset([root], small).split("all")) for root in a.eval
         },
     }
     log(json.dumps(results))

@@ -884,7 +884,8 @@ pub(crate) fn filter_stack(
         &scenario.track,
         [start.x, start.y, start.yaw, f.start.speed_mps],
         derive_seed(f.seed, "estimator.particle_filter"),
-    );
+    )
+    .with_front_axle(f.vehicle.chassis.cg_to_front as f32);
     let perception = match &scenario.perception_model {
         Some(model) => PerceptionSource::Network(Box::new(
             OnnxPerception::load(model, spec.rows, spec.cols).map_err(|error| {

@@ -235,6 +235,10 @@ impl Scenario {
             pf.wheel_sigma as f64,
         )?;
         positive(
+            "estimation.particle_filter.wheel_slip_sigma",
+            pf.wheel_slip_sigma as f64,
+        )?;
+        positive(
             "estimation.particle_filter.wheel_sigma_rate_hz",
             pf.wheel_sigma_rate_hz as f64,
         )?;

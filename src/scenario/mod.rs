@@ -11,4 +11,5 @@ pub use file::{
     ImageGuardFile, LatencyFile, ObjectiveFile, OutputFile, PerceptionMode, PlanningMap,
     ScenarioFile, StartFile,
 };
+pub use file::{GenerateFile, TrackSource};
 pub use load::Scenario;

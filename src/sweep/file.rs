@@ -277,13 +277,62 @@ fn what(e: &RallyError) -> String {
     }
 }
 
-/// A YAML value as short text (`1600`, `true`, `gl`).
+/// A YAML value as short text on one line (`1600`, `true`, `gl`, `race: 25.0`,
+/// `wheel_model: front_axle, wheel_slip_sigma: 10.0`, `[1, 2]`): a table cell or a plot label.
 pub fn yaml_scalar(v: &Value) -> String {
     match v {
+        // The top-level mapping without braces: a grid value like `{ race: 25.0 }` reads as the
+        // field it sets.
+        Value::Mapping(m) => flow_entries(m),
+        other => yaml_flow(other),
+    }
+}
+
+/// `v` in YAML's flow style, on one line.
+fn yaml_flow(v: &Value) -> String {
+    match v {
         Value::String(s) => s.clone(),
+        Value::Mapping(m) => format!("{{ {} }}", flow_entries(m)),
+        Value::Sequence(items) => format!(
+            "[{}]",
+            items.iter().map(yaml_flow).collect::<Vec<_>>().join(", ")
+        ),
+        Value::Tagged(t) => format!("!{} {}", t.tag, yaml_flow(&t.value)),
         other => serde_yaml::to_string(other)
             .unwrap_or_default()
             .trim()
             .to_owned(),
+    }
+}
+
+fn flow_entries(m: &serde_yaml::Mapping) -> String {
+    m.iter()
+        .map(|(k, v)| format!("{}: {}", yaml_flow(k), yaml_flow(v)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::yaml_scalar;
+
+    fn label(yaml: &str) -> String {
+        yaml_scalar(&serde_yaml::from_str(yaml).unwrap())
+    }
+
+    #[test]
+    fn grid_values_are_labelled_on_one_line() {
+        assert_eq!(label("1600"), "1600");
+        assert_eq!(label("gl"), "gl");
+        assert_eq!(label("{ race: 25.0 }"), "race: 25.0");
+        assert_eq!(
+            label("{ wheel_model: front_axle, wheel_slip_sigma: 10.0 }"),
+            "wheel_model: front_axle, wheel_slip_sigma: 10.0"
+        );
+        assert_eq!(
+            label("{ window: { rows: 35, cols: 25 }, lambda: 30 }"),
+            "window: { rows: 35, cols: 25 }, lambda: 30"
+        );
+        assert_eq!(label("[1, [2, 3]]"), "[1, [2, 3]]");
     }
 }

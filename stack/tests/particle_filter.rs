@@ -3,6 +3,7 @@
 use msgs::{ImuSample, SimTime, SplitMix64, WheelSpeeds};
 use stack::pf::{
     mean_abs_difference, InitMode, InitSpec, MapPatch, ParticleFilter, ParticleFilterConfig,
+    WheelModel,
 };
 use tracks::{GlobalCostMap, LocalMapSpec, Track};
 
@@ -103,7 +104,13 @@ fn diffusion_has_the_papers_spread() {
 #[test]
 fn wheel_likelihood_is_gaussian_in_the_front_wheel_speed() {
     let track = gtarf();
-    let (mut pf, _) = filter(&track, still(), [0.0, 0.0, 0.0, 0.0]);
+    // The paper's model.
+    let config = ParticleFilterConfig {
+        wheel_model: WheelModel::BodyForward,
+        wheel_slip_sigma: 2.5,
+        ..still()
+    };
+    let (mut pf, _) = filter(&track, config, [0.0, 0.0, 0.0, 0.0]);
     pf.set_particles(&[
         [0.0, 0.0, 0.0, 3.0, 0.0],
         [0.0, 0.0, 0.0, -3.0, 0.0],
@@ -122,6 +129,88 @@ fn wheel_likelihood_is_gaussian_in_the_front_wheel_speed() {
     );
     assert_eq!(lw[0], lw[1], "the model uses |v_x|");
     assert!(lw[2].abs() < 1e-9);
+}
+
+#[test]
+fn wheels_reading_slow_weigh_by_the_slip_sigma_and_fast_by_the_wheel_sigma() {
+    let track = gtarf();
+    let config = ParticleFilterConfig {
+        wheel_model: WheelModel::BodyForward,
+        wheel_slip_sigma: 10.0,
+        ..still()
+    };
+    let (mut pf, _) = filter(&track, config, [0.0, 0.0, 0.0, 0.0]);
+    pf.set_particles(&[[0.0, 0.0, 0.0, 7.5, 0.0], [0.0, 0.0, 0.0, 2.5, 0.0]]);
+    // W = 5: the first particle is 2.5 m/s faster than the wheels read (they may be slipping
+    // under the brakes), the second 2.5 m/s slower (the undriven wheels cannot read fast).
+    pf.update_wheels(&WheelSpeeds {
+        stamp: SimTime(0),
+        speeds: [5.0, 5.0, 0.0, 0.0],
+    });
+    let lw = pf.log_weights();
+    assert!(
+        (lw[0] - (-0.5 * (2.5f32 / 10.0).powi(2))).abs() < 1e-6,
+        "{}",
+        lw[0]
+    );
+    assert!((lw[1] - (-0.5f32)).abs() < 1e-6, "{}", lw[1]);
+}
+
+#[test]
+fn the_front_axle_wheel_model_reads_the_front_axle_s_speed_over_the_ground() {
+    let track = gtarf();
+    let config = ParticleFilterConfig {
+        wheel_model: WheelModel::FrontAxle,
+        wheel_slip_sigma: 2.5,
+        ..still()
+    };
+    let (pf, _) = filter(&track, config, [0.0, 0.0, 0.0, 0.0]);
+    let mut pf = pf.with_front_axle(0.3);
+    pf.set_particles(&[
+        // Sliding at 40 deg: forward 4, sideways -3.6 (so the axle's sideways speed is -3.0).
+        [0.0, 0.0, 0.0, 4.0, -3.6],
+        // The body-forward model's answer for the same wheels: v_x = W.
+        [0.0, 0.0, 0.0, 5.0, -3.6],
+        // Rolling backwards at 5 m/s reads -5, not 5.
+        [0.0, 0.0, 0.0, -4.0, -3.6],
+    ]);
+    // Yaw rate 2 rad/s (the latest IMU sample's): the front axle moves sideways at
+    // v_y + 0.3 * 2.
+    pf.propagate(&imu([0.0, 0.0], 2.0), 0.0);
+    pf.update_wheels(&WheelSpeeds {
+        stamp: SimTime(0),
+        speeds: [5.0, 5.0, 9.0, 9.0],
+    });
+    let lw = pf.log_weights();
+    // sqrt(4^2 + 3^2) = 5 = W: no penalty.
+    assert!(lw[0].abs() < 1e-6, "{}", lw[0]);
+    let e1 = (5.0f32 * 5.0 + 3.0 * 3.0).sqrt() - 5.0;
+    assert!(
+        (lw[1] - (-0.5 * (e1 / 2.5).powi(2))).abs() < 1e-6,
+        "{}",
+        lw[1]
+    );
+    assert!(
+        (lw[2] - (-0.5 * (10.0f32 / 2.5).powi(2))).abs() < 1e-5,
+        "{}",
+        lw[2]
+    );
+    // The paper's model weighs the sliding particle down and the one that matches |v_x| = W
+    // not at all.
+    let paper = ParticleFilterConfig {
+        wheel_model: WheelModel::BodyForward,
+        wheel_slip_sigma: 2.5,
+        ..still()
+    };
+    let (pf, _) = filter(&track, paper, [0.0, 0.0, 0.0, 0.0]);
+    let mut pf = pf.with_front_axle(0.3);
+    pf.set_particles(&[[0.0, 0.0, 0.0, 4.0, -3.6], [0.0, 0.0, 0.0, 5.0, -3.6]]);
+    pf.update_wheels(&WheelSpeeds {
+        stamp: SimTime(0),
+        speeds: [5.0, 5.0, 9.0, 9.0],
+    });
+    let lw = pf.log_weights();
+    assert!(lw[0] < -0.07 && lw[1].abs() < 1e-9, "{lw:?}");
 }
 
 #[test]

@@ -104,6 +104,21 @@ impl ImageWindow {
     }
 }
 
+/// What the wheel-speed likelihood compares the front wheels' mean speed with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WheelModel {
+    /// The paper's: the body's forward speed, |v_x|.
+    BodyForward,
+    /// The front axle's speed over the ground, sqrt(v_x^2 + (v_y + l_f r)^2), signed by v_x:
+    /// what a front wheel rolling at a small slip angle reads at any body slip angle. In a
+    /// slide the front wheels point along the front axle's motion, not along the body: at 40
+    /// deg of body slip |v_x| is a quarter below what they read, and the body-forward model
+    /// pulls every particle's speed up by that much. Rolling backwards the wheels read a
+    /// negative speed, as the signed model says.
+    FrontAxle,
+}
+
 /// Settings of the particle filter (the paper's values by default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -124,6 +139,15 @@ pub struct ParticleFilterConfig {
     /// the rate, its errors (wheel slip under power and braking) would pin the particles'
     /// speeds 3.5 times harder.
     pub wheel_sigma_rate_hz: f32,
+    /// What the front wheels' mean speed is compared with.
+    pub wheel_model: WheelModel,
+    /// Standard deviation of the wheel-speed likelihood where the front wheels read slower
+    /// than the particle's speed, m/s (for updates at `wheel_sigma_rate_hz`). The front wheels
+    /// are not driven: beyond their noise they never read fast, but under the brakes they slip
+    /// and read slow, by metres a second when they lock. A symmetric likelihood then pulls
+    /// every particle back by the slip, and the estimate falls behind the car under braking
+    /// (race mode: 0.3 to 1.5 m/s of along-track drift while the wheels read 2 to 4 m/s slow).
+    pub wheel_slip_sigma: f32,
     /// Sharpness lambda of the image likelihood lambda exp(-(lambda/N) sum |M - I|).
     pub lambda: f32,
     /// Start.
@@ -140,6 +164,8 @@ impl Default for ParticleFilterConfig {
             sigma_v: 0.75,
             wheel_sigma: 2.5,
             wheel_sigma_rate_hz: 20.0,
+            wheel_model: WheelModel::BodyForward,
+            wheel_slip_sigma: 2.5,
             lambda: 30.0,
             init: InitSpec::default(),
             window: ImageWindow::default(),

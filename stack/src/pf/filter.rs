@@ -1,5 +1,5 @@
 use super::image_likelihood::PARTICLE_LANES;
-use super::{InitMode, MapPatch, ParticleFilterConfig};
+use super::{InitMode, MapPatch, ParticleFilterConfig, WheelModel};
 use crate::fastmath;
 use crate::sampling::{hash32, irwin_hall_normal32, keyed_hash32};
 use crate::simd::Kernel;
@@ -45,6 +45,8 @@ pub struct ParticleFilter {
     log_w: Vec<f32>,
     patch: MapPatch,
     last_gyro_z: f32,
+    /// Centre of mass to the front axle, m (the front-axle wheel model's lever).
+    front_axle_m: f32,
     scratch: Vec<f32>,
     /// The normalised weights and their effective sample size, computed when first read after
     /// the log weights change (a wheel update at 70 Hz need not normalise; the estimate at the
@@ -96,6 +98,7 @@ impl ParticleFilter {
             log_w: vec![0.0; n],
             patch,
             last_gyro_z: 0.0,
+            front_axle_m: 0.0,
             scratch: vec![0.0; n],
             normalised: std::cell::OnceCell::new(),
             updates: UpdateCounts::default(),
@@ -105,6 +108,13 @@ impl ParticleFilter {
         };
         f.initialise(track, start);
         f
+    }
+
+    /// The filter for a car whose front axle is `metres` ahead of its centre of mass (the
+    /// lever of the yaw rate in [`WheelModel::FrontAxle`]; 0 until set).
+    pub fn with_front_axle(mut self, metres: f32) -> Self {
+        self.front_axle_m = metres;
+        self
     }
 
     /// The settings.
@@ -208,8 +218,8 @@ impl ParticleFilter {
             });
     }
 
-    /// Weights the particles by the front wheels' mean speed (Gaussian in |v_x| - W), for one
-    /// update at the rate `wheel_sigma` is meant for.
+    /// Weights the particles by the front wheels' mean speed W (Gaussian in the speed the
+    /// [`WheelModel`] predicts minus W), for one update at the rate `wheel_sigma` is meant for.
     pub fn update_wheels(&mut self, wheels: &WheelSpeeds) {
         let rate = self.config.wheel_sigma_rate_hz;
         self.update_wheels_at(wheels, rate);
@@ -226,15 +236,35 @@ impl ParticleFilter {
         } else {
             1.0
         };
-        let inv = temper / (self.config.wheel_sigma * self.config.wheel_sigma);
-        // On the calling thread, as the propagation (a multiply-add a particle).
-        self.log_w
-            .iter_mut()
-            .zip(self.vx.iter())
-            .for_each(|(lw, vx)| {
-                let e = vx.abs() - w;
-                *lw += -0.5 * e * e * inv;
-            });
+        // e = predicted - W: positive where the wheels read slower than the particle moves.
+        let inv_fast = temper / (self.config.wheel_sigma * self.config.wheel_sigma);
+        let inv_slow = temper / (self.config.wheel_slip_sigma * self.config.wheel_slip_sigma);
+        let inv_of = move |e: f32| if e > 0.0 { inv_slow } else { inv_fast };
+        // On the calling thread, as the propagation (a few multiply-adds a particle).
+        match self.config.wheel_model {
+            WheelModel::BodyForward => {
+                self.log_w
+                    .iter_mut()
+                    .zip(self.vx.iter())
+                    .for_each(|(lw, vx)| {
+                        let e = vx.abs() - w;
+                        *lw += -0.5 * e * e * inv_of(e);
+                    })
+            }
+            WheelModel::FrontAxle => {
+                // The yaw rate of the latest IMU sample: the front axle moves sideways at
+                // v_y + l_f r.
+                let lever = self.front_axle_m * self.last_gyro_z;
+                self.log_w
+                    .iter_mut()
+                    .zip(self.vx.iter().zip(self.vy.iter()))
+                    .for_each(|(lw, (vx, vy))| {
+                        let side = vy + lever;
+                        let e = (vx * vx + side * side).sqrt().copysign(*vx) - w;
+                        *lw += -0.5 * e * e * inv_of(e);
+                    })
+            }
+        }
     }
 
     /// Weights the particles by the local cost map `observed` (row-major, the patch's layout):

@@ -1,0 +1,21 @@
+# The particle filter's wheel-speed likelihood in race mode on the vision stack
+# (gtarf-race-pf-edrs.yaml), on 10 generated tracks kept for tuning (seeds 2001 to 2010; the
+# generality sweeps drive other seeds), two laps each (docs/sweeps/filter-wheels-vision-race/):
+# - the paper's: the front wheels' mean speed against |v_x|, Gaussian both ways;
+# - one-sided: the wheels may read slow (brake slip) with a sigma of 10 m/s, fast only as the
+#   paper's 2.5;
+# - one-sided, against the front axle's speed over the ground.
+description: The filter's wheel likelihood on the vision stack in race mode, 10 generated tracks.
+base: ../gtarf-race-pf-edrs.yaml
+grid:
+  estimation.particle_filter:
+    - { wheel_model: body_forward, wheel_slip_sigma: 2.5 }
+    - { wheel_model: body_forward, wheel_slip_sigma: 10.0 }
+    - { wheel_model: front_axle, wheel_slip_sigma: 10.0 }
+  track.generate.seed: [2001, 2002, 2003, 2004, 2005, 2006, 2007, 2008, 2009, 2010]
+seeds: 1
+overrides:
+  track: { generate: { seed: 2001 } }
+  laps: 2
+  duration_s: 90
+  output: { plot: false }
