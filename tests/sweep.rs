@@ -250,4 +250,15 @@ fn every_shipped_sweep_loads_and_every_run_of_it_resolves() {
     )
     .unwrap();
     assert!(matches!(race.model, stack::PlanningModel::Network(_)));
+    // ... and with the paper's wheel likelihood, which the race scenarios no longer use.
+    use stack::pf::WheelModel;
+    let wheels = |s: &rally::scenario::Scenario| {
+        let pf = &s.file.estimation.particle_filter;
+        (pf.wheel_model, pf.wheel_slip_sigma)
+    };
+    assert_eq!(wheels(&s), (WheelModel::BodyForward, 2.5));
+    assert_eq!(wheels(&race), (WheelModel::FrontAxle, 10.0));
+    let dynamics = rally::sweep::Sweep::load(&dir.join("dynamics-race-vision.yaml")).unwrap();
+    let d = dynamics.scenario(&dynamics.points[0]).unwrap();
+    assert_eq!(wheels(&d), (WheelModel::BodyForward, 2.5));
 }

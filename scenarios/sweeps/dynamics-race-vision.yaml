@@ -12,5 +12,9 @@ grid:
   direction: [counter_clockwise, clockwise]
 seeds: 5
 overrides:
+  # The paper's wheel likelihood the table was measured with (the race scenarios now let the
+  # front wheels read slow under the brakes: scenarios/README.md).
+  estimation.particle_filter.wheel_model: body_forward
+  estimation.particle_filter.wheel_slip_sigma: 2.5
   laps: 2
   duration_s: 120

@@ -9,5 +9,9 @@ overrides:
   # The single-track model the table in docs/sweeps/latency-vision/ was measured with (the
   # scenario's own default is now the learned network).
   controller.model: ../vehicles/autorally-single-track.yaml
+  # The paper's wheel likelihood the table was measured with (the race scenarios now let the
+  # front wheels read slow under the brakes: scenarios/README.md).
+  estimation.particle_filter.wheel_model: body_forward
+  estimation.particle_filter.wheel_slip_sigma: 2.5
   laps: 2
   duration_s: 120
