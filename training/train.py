@@ -75,10 +75,15 @@ def set_normalisation(model, runs):
         idx = rng.choice(len(frames), size=min(60, len(frames)), replace=False)
         sample.append(np.asarray(frames[np.sort(idx)], dtype=np.float32) / 255.0)
     s = np.concatenate(sample).reshape(-1, 3)
+    # In float64: a float32 sum down the strided axis stops growing at 2^24, so over more than
+    # about 30 million pixels every channel's "mean" came out as 2^24 / N (0.251 for the gtarf +
+    # generated datasets).
+    mean = s.mean(0, dtype=np.float64).astype(np.float32)
+    std = (s.std(0, dtype=np.float64) + 1e-3).astype(np.float32)
     norm = model.encoder.norm if hasattr(model, "encoder") else model.norm
-    norm.mean.copy_(torch.tensor(s.mean(0)).view(1, 3, 1, 1))
-    norm.std.copy_(torch.tensor(s.std(0) + 1e-3).view(1, 3, 1, 1))
-    return s.mean(0).tolist(), (s.std(0) + 1e-3).tolist()
+    norm.mean.copy_(torch.tensor(mean).view(1, 3, 1, 1))
+    norm.std.copy_(torch.tensor(std).view(1, 3, 1, 1))
+    return mean.tolist(), std.tolist()
 
 
 @torch.no_grad()
