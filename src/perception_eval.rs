@@ -109,13 +109,16 @@ pub fn accuracy_table(
     md.push_str("\n| --- |");
     md.push_str(&" ---: |".repeat(names.len()));
     md.push('\n');
+    let subsets: Vec<Vec<&DatasetRun>> = splits
+        .iter()
+        .map(|split| runs.iter().filter(|r| r.split == *split).collect())
+        .collect();
     // Per model, per split: the per-frame scores (each frame is scored once; "all" pools them).
     let mut scores: Vec<Vec<Vec<f64>>> = Vec::new();
     for model in models.iter_mut() {
         let mut per_split = Vec::new();
-        for split in splits {
-            let subset: Vec<&DatasetRun> = runs.iter().filter(|r| r.split == split).collect();
-            per_split.push(frame_scores(model, &subset)?);
+        for subset in &subsets {
+            per_split.push(frame_scores(model, subset)?);
         }
         scores.push(per_split);
     }
@@ -124,8 +127,7 @@ pub fn accuracy_table(
         a.map(|v| format!(" {v:.2} |"))
             .unwrap_or_else(|| " - |".into())
     };
-    for (k, split) in splits.iter().enumerate() {
-        let subset: Vec<&DatasetRun> = runs.iter().filter(|r| r.split == *split).collect();
+    for (k, (split, subset)) in splits.iter().zip(&subsets).enumerate() {
         let frames: usize = subset.iter().map(|r| r.frames.len()).sum();
         md.push_str(&format!(
             "| {split} ({} runs, {frames} frames) |",

@@ -5,6 +5,23 @@ use rally::scenario::{GenerateFile, TrackSource};
 use std::path::Path;
 use tracks::{GlobalCostMap, LocalMapSpec, Track};
 
+/// How far, in map levels (0..255), the last frame's stored small map of run `dir` (`frames`
+/// frames) is from `map`'s slice at the pose `poses.csv` records for it.
+fn last_map_error(map: &GlobalCostMap, dir: &Path, frames: usize) -> f32 {
+    let small = std::fs::read(dir.join("cost_small.u8")).unwrap();
+    assert_eq!(small.len(), frames * 56 * 40);
+    let poses = std::fs::read_to_string(dir.join("poses.csv")).unwrap();
+    let last = poses.lines().nth(frames).unwrap();
+    let f: Vec<f64> = last.split(',').map(|v| v.parse().unwrap()).collect();
+    let expect = map.local_slice(&LocalMapSpec::SMALL, [f[2], f[3], f[4]]);
+    let got = &small[(frames - 1) * 56 * 40..];
+    expect
+        .iter()
+        .zip(got)
+        .map(|(e, &g)| (e.clamp(0.0, 1.0) * 255.0 - g as f32).abs())
+        .fold(0.0, f32::max)
+}
+
 #[test]
 fn a_dataset_pairs_each_frame_with_the_true_map_of_its_pose() {
     let out = std::env::temp_dir().join(format!("rally-dataset-test-{}", std::process::id()));
@@ -38,18 +55,7 @@ fn a_dataset_pairs_each_frame_with_the_true_map_of_its_pose() {
             std::fs::metadata(d.join("cost_large.u8")).unwrap().len() as usize,
             n * 128 * 160
         );
-        let small = std::fs::read(d.join("cost_small.u8")).unwrap();
-        assert_eq!(small.len(), n * 56 * 40);
-        let poses = std::fs::read_to_string(d.join("poses.csv")).unwrap();
-        let last = poses.lines().nth(n).unwrap();
-        let f: Vec<f64> = last.split(',').map(|v| v.parse().unwrap()).collect();
-        let expect = map.local_slice(&LocalMapSpec::SMALL, [f[2], f[3], f[4]]);
-        let got = &small[(n - 1) * 56 * 40..];
-        let worst = expect
-            .iter()
-            .zip(got)
-            .map(|(e, &g)| (e.clamp(0.0, 1.0) * 255.0 - g as f32).abs())
-            .fold(0.0, f32::max);
+        let worst = last_map_error(&map, &d, n);
         assert!(worst <= 0.51, "map and pose disagree by {worst} levels");
     }
     let json: serde_json::Value =
@@ -105,7 +111,12 @@ fn a_dataset_pairs_each_frame_with_the_true_map_of_its_pose() {
     assert!(fig.exists());
 
     // The accuracy table: a row per split and one over every run, which pools the splits'
-    // frames (both runs here are training runs, so the two rows agree).
+    // frames. Relabel the second run a validation run, so that "all" has two splits to pool.
+    let index_path = out.join("index.json");
+    let mut json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&index_path).unwrap()).unwrap();
+    json["runs"][1]["split"] = "val".into();
+    std::fs::write(&index_path, serde_json::to_vec(&json).unwrap()).unwrap();
     let table = out.join("table.md");
     let (code, err) = eval(&[r, s2, "--table", table.to_str().unwrap()]);
     assert_eq!(code, Some(0), "{err}");
@@ -120,9 +131,13 @@ fn a_dataset_pairs_each_frame_with_the_true_map_of_its_pose() {
             .trim()
             .to_owned()
     };
-    assert_eq!(cell("val"), "-", "{md}");
-    assert_eq!(cell("all"), cell("train"), "{md}");
-    assert!(cell("all").parse::<f64>().is_ok(), "{md}");
+    let value = |row: &str| cell(row).parse::<f64>().unwrap_or_else(|_| panic!("{md}"));
+    assert_eq!(cell("test"), "-", "{md}");
+    let (n0, n1) = (index.runs[0].frames as f64, index.runs[1].frames as f64);
+    let pooled = (value("train") * n0 + value("val") * n1) / (n0 + n1);
+    // Each cell is rounded to 0.01.
+    assert!((value("all") - pooled).abs() <= 0.011, "{md}");
+    assert_ne!(value("train"), value("val"), "two runs, two scores: {md}");
 }
 
 #[test]
@@ -208,18 +223,7 @@ fn a_dataset_over_several_tracks_names_each_run_s_track_and_draws_its_map() {
     let run = &index.runs[1];
     let track = tracks::generate::generate(&generate.spec()).unwrap().track;
     let map = GlobalCostMap::from_track(&track);
-    let d = out.join(&run.name);
-    let small = std::fs::read(d.join("cost_small.u8")).unwrap();
-    let poses = std::fs::read_to_string(d.join("poses.csv")).unwrap();
-    let last = poses.lines().nth(run.frames).unwrap();
-    let f: Vec<f64> = last.split(',').map(|v| v.parse().unwrap()).collect();
-    let expect = map.local_slice(&LocalMapSpec::SMALL, [f[2], f[3], f[4]]);
-    let got = &small[(run.frames - 1) * 56 * 40..];
-    let worst = expect
-        .iter()
-        .zip(got)
-        .map(|(e, &g)| (e.clamp(0.0, 1.0) * 255.0 - g as f32).abs())
-        .fold(0.0, f32::max);
+    let worst = last_map_error(&map, &out.join(&run.name), run.frames);
     assert!(worst <= 0.51, "map and pose disagree by {worst} levels");
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -36,6 +36,23 @@ fn still() -> ParticleFilterConfig {
     }
 }
 
+/// `still()` with the wheel likelihood `model` and slow-side sigma `slip_sigma`.
+fn still_with_wheels(model: WheelModel, slip_sigma: f32) -> ParticleFilterConfig {
+    ParticleFilterConfig {
+        wheel_model: model,
+        wheel_slip_sigma: slip_sigma,
+        ..still()
+    }
+}
+
+/// A wheel-speed sample with both front wheels at `front` (rear wheels are ignored).
+fn front_wheels(front: f64) -> WheelSpeeds {
+    WheelSpeeds {
+        stamp: SimTime(0),
+        speeds: [front, front, 9.0, 9.0],
+    }
+}
+
 fn imu(accel: [f64; 2], gyro_z: f64) -> ImuSample {
     ImuSample {
         stamp: SimTime(0),
@@ -105,11 +122,7 @@ fn diffusion_has_the_papers_spread() {
 fn wheel_likelihood_is_gaussian_in_the_front_wheel_speed() {
     let track = gtarf();
     // The paper's model.
-    let config = ParticleFilterConfig {
-        wheel_model: WheelModel::BodyForward,
-        wheel_slip_sigma: 2.5,
-        ..still()
-    };
+    let config = still_with_wheels(WheelModel::BodyForward, 2.5);
     let (mut pf, _) = filter(&track, config, [0.0, 0.0, 0.0, 0.0]);
     pf.set_particles(&[
         [0.0, 0.0, 0.0, 3.0, 0.0],
@@ -134,19 +147,12 @@ fn wheel_likelihood_is_gaussian_in_the_front_wheel_speed() {
 #[test]
 fn wheels_reading_slow_weigh_by_the_slip_sigma_and_fast_by_the_wheel_sigma() {
     let track = gtarf();
-    let config = ParticleFilterConfig {
-        wheel_model: WheelModel::BodyForward,
-        wheel_slip_sigma: 10.0,
-        ..still()
-    };
+    let config = still_with_wheels(WheelModel::BodyForward, 10.0);
     let (mut pf, _) = filter(&track, config, [0.0, 0.0, 0.0, 0.0]);
     pf.set_particles(&[[0.0, 0.0, 0.0, 7.5, 0.0], [0.0, 0.0, 0.0, 2.5, 0.0]]);
     // W = 5: the first particle is 2.5 m/s faster than the wheels read (they may be slipping
     // under the brakes), the second 2.5 m/s slower (the undriven wheels cannot read fast).
-    pf.update_wheels(&WheelSpeeds {
-        stamp: SimTime(0),
-        speeds: [5.0, 5.0, 0.0, 0.0],
-    });
+    pf.update_wheels(&front_wheels(5.0));
     let lw = pf.log_weights();
     assert!(
         (lw[0] - (-0.5 * (2.5f32 / 10.0).powi(2))).abs() < 1e-6,
@@ -159,11 +165,7 @@ fn wheels_reading_slow_weigh_by_the_slip_sigma_and_fast_by_the_wheel_sigma() {
 #[test]
 fn the_front_axle_wheel_model_reads_the_front_axle_s_speed_over_the_ground() {
     let track = gtarf();
-    let config = ParticleFilterConfig {
-        wheel_model: WheelModel::FrontAxle,
-        wheel_slip_sigma: 2.5,
-        ..still()
-    };
+    let config = still_with_wheels(WheelModel::FrontAxle, 2.5);
     let (pf, _) = filter(&track, config, [0.0, 0.0, 0.0, 0.0]);
     let mut pf = pf.with_front_axle(0.3);
     pf.set_particles(&[
@@ -177,10 +179,7 @@ fn the_front_axle_wheel_model_reads_the_front_axle_s_speed_over_the_ground() {
     // Yaw rate 2 rad/s (the latest IMU sample's): the front axle moves sideways at
     // v_y + 0.3 * 2.
     pf.propagate(&imu([0.0, 0.0], 2.0), 0.0);
-    pf.update_wheels(&WheelSpeeds {
-        stamp: SimTime(0),
-        speeds: [5.0, 5.0, 9.0, 9.0],
-    });
+    pf.update_wheels(&front_wheels(5.0));
     let lw = pf.log_weights();
     // sqrt(4^2 + 3^2) = 5 = W: no penalty.
     assert!(lw[0].abs() < 1e-6, "{}", lw[0]);
@@ -197,18 +196,11 @@ fn the_front_axle_wheel_model_reads_the_front_axle_s_speed_over_the_ground() {
     );
     // The paper's model weighs the sliding particle down and the one that matches |v_x| = W
     // not at all.
-    let paper = ParticleFilterConfig {
-        wheel_model: WheelModel::BodyForward,
-        wheel_slip_sigma: 2.5,
-        ..still()
-    };
+    let paper = still_with_wheels(WheelModel::BodyForward, 2.5);
     let (pf, _) = filter(&track, paper, [0.0, 0.0, 0.0, 0.0]);
     let mut pf = pf.with_front_axle(0.3);
     pf.set_particles(&[[0.0, 0.0, 0.0, 4.0, -3.6], [0.0, 0.0, 0.0, 5.0, -3.6]]);
-    pf.update_wheels(&WheelSpeeds {
-        stamp: SimTime(0),
-        speeds: [5.0, 5.0, 9.0, 9.0],
-    });
+    pf.update_wheels(&front_wheels(5.0));
     let lw = pf.log_weights();
     assert!(lw[0] < -0.07 && lw[1].abs() < 1e-9, "{lw:?}");
 }
