@@ -1,4 +1,4 @@
-//! Network inference per frame through ort, one thread: the shipped ED-S and ED-R-S on a
+//! Network inference per frame, one thread: the shipped ED-S and ED-R-S on a
 //! rendered gtarf frame, with the backend of the build in the name (tract by default;
 //! `--features stack/onnxruntime` with `ORT_DYLIB_PATH` for ONNX Runtime).
 use criterion::{criterion_group, criterion_main, Criterion};

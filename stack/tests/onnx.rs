@@ -1,4 +1,5 @@
-//! The shipped networks through ort (tract backend): interfaces checked at load, recurrent state
+//! The shipped networks through the build's engine (tract by default): the same bits as tract's
+//! own ONNX translation, interfaces checked at load, recurrent state
 //! carried and reset, clear errors for models that do not fit.
 use msgs::{CameraFrame, SimTime};
 use stack::perception::{OnnxPerception, PerceptionError};
@@ -88,4 +89,70 @@ fn models_that_do_not_fit_are_clear_errors() {
         n.infer(&small),
         Err(PerceptionError::FrameSize { .. })
     ));
+}
+
+/// The default engine's one-pass `Elu` and its long-lived run state change no bit: ten frames
+/// through the recurrent network give exactly what tract's stock ONNX translation gives (its
+/// five-pass `Elu`, a fresh state per run), map and carried state alike.
+#[cfg(not(feature = "onnxruntime"))]
+#[test]
+fn the_engine_gives_the_bits_of_tracts_own_translation() {
+    use tract_onnx::prelude::*;
+    let path = model("ed-r-s.onnx");
+    let stock = tract_onnx::onnx()
+        .model_for_path(&path)
+        .unwrap()
+        .with_input_fact(0, f32::fact([1, 3, 128, 160]).into())
+        .unwrap()
+        .with_input_fact(1, f32::fact([1, 256]).into())
+        .unwrap()
+        .with_input_fact(2, f32::fact([1, 256]).into())
+        .unwrap()
+        .into_optimized()
+        .unwrap()
+        .into_runnable()
+        .unwrap();
+    let mut net = OnnxPerception::load(&path, 56, 40).unwrap();
+    let (mut h, mut c) = (vec![0f32; 256], vec![0f32; 256]);
+    let plane = 160 * 128;
+    let plain = |t: &TValue| {
+        t.try_as_plain_ram()
+            .unwrap()
+            .as_slice::<f32>()
+            .unwrap()
+            .to_vec()
+    };
+    for k in 0..10 {
+        let f = frame(k * 3);
+        let mine = net.infer(&f).unwrap();
+        let mut image = vec![0f32; 3 * plane];
+        for (i, px) in f.rgb.chunks_exact(3).enumerate() {
+            for (ch, &v) in px.iter().enumerate() {
+                image[ch * plane + i] = v as f32 * (1.0 / 255.0);
+            }
+        }
+        let out = stock
+            .run(tvec!(
+                Tensor::from_shape(&[1, 3, 128, 160], &image)
+                    .unwrap()
+                    .into(),
+                Tensor::from_shape(&[1, 256], &h).unwrap().into(),
+                Tensor::from_shape(&[1, 256], &c).unwrap().into()
+            ))
+            .unwrap();
+        assert!(
+            out[0]
+                .try_as_plain_ram()
+                .unwrap()
+                .as_slice::<f32>()
+                .unwrap()
+                == &mine[..],
+            "frame {k}: the map differs from tract's own translation"
+        );
+        assert!(
+            mine.iter().any(|&v| v < 0.5) && mine.iter().any(|&v| v > 0.5),
+            "frame {k}: a map with free and costly cells, not a constant"
+        );
+        (h, c) = (plain(&out[1]), plain(&out[2]));
+    }
 }

@@ -1,9 +1,10 @@
 use msgs::CameraFrame;
-use ort::session::builder::GraphOptimizationLevel;
-use ort::session::Session;
-use ort::value::{Tensor, ValueType};
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
+
+#[cfg(feature = "onnxruntime")]
+use super::ort_engine::OrtEngine as Engine;
+#[cfg(not(feature = "onnxruntime"))]
+use super::tract_engine::TractEngine as Engine;
 
 /// Frame width the networks take, pixels.
 pub const FRAME_WIDTH: usize = 160;
@@ -21,7 +22,7 @@ pub enum PerceptionError {
     Load {
         /// The model file.
         path: PathBuf,
-        /// What ort said.
+        /// What the engine said.
         message: String,
     },
     /// The model's inputs or outputs do not fit.
@@ -37,7 +38,7 @@ pub enum PerceptionError {
     Run {
         /// The model file.
         path: PathBuf,
-        /// What ort said.
+        /// What the engine said.
         message: String,
     },
     /// A frame of the wrong size.
@@ -50,77 +51,19 @@ pub enum PerceptionError {
     },
 }
 
-/// The inference backend this build runs networks with: `tract` (pure Rust, the default) or
-/// `onnxruntime` (the `onnxruntime` feature).
+/// The inference backend this build runs networks with: `tract` (pure Rust, called directly;
+/// the default) or `onnxruntime` (through ort, the `onnxruntime` feature).
 pub const BACKEND: &str = if cfg!(feature = "onnxruntime") {
     "onnxruntime"
 } else {
     "tract"
 };
 
-fn environment() -> Result<&'static ort::environment::Environment, PerceptionError> {
-    static ENV: OnceLock<Result<ort::environment::Environment, String>> = OnceLock::new();
-    ENV.get_or_init(|| {
-        #[cfg(not(feature = "onnxruntime"))]
-        ort::set_api(ort_tract::api());
-        #[cfg(feature = "onnxruntime")]
-        ort::set_api(onnxruntime_api()?);
-        ort::init()
-            .with_name("rally")
-            .build()
-            .map_err(|e| e.to_string())
-    })
-    .as_ref()
-    .map_err(|e| PerceptionError::Runtime(e.clone()))
-}
-
-/// The API of the ONNX Runtime library at `ORT_DYLIB_PATH`, loaded once and kept for the
-/// process. (ort's own `load-dynamic` is ignored while its `alternative-backend` feature, which
-/// the tract backend needs, is on: the library is loaded here instead.)
-#[cfg(feature = "onnxruntime")]
-fn onnxruntime_api() -> Result<ort::sys::OrtApi, String> {
-    let path = std::env::var("ORT_DYLIB_PATH")
-        .ok()
-        .filter(|p| !p.is_empty())
-        .ok_or("the `onnxruntime` feature needs ORT_DYLIB_PATH, the path of libonnxruntime.so")?;
-    // SAFETY: loading a shared library runs its initialisers; ONNX Runtime's are sound, and the
-    // library is leaked so that the API's function pointers stay valid for the process.
-    let lib = unsafe { libloading::Library::new(&path) }
-        .map_err(|e| format!("ORT_DYLIB_PATH {path}: {e}"))?;
-    let lib: &'static libloading::Library = Box::leak(Box::new(lib));
-    // SAFETY: `OrtGetApiBase` has this signature in every ONNX Runtime release.
-    let base = unsafe {
-        let get: libloading::Symbol<unsafe extern "C" fn() -> *const ort::sys::OrtApiBase> = lib
-            .get(b"OrtGetApiBase")
-            .map_err(|e| format!("ORT_DYLIB_PATH {path}: no OrtGetApiBase: {e}"))?;
-        get()
-    };
-    if base.is_null() {
-        return Err(format!(
-            "ORT_DYLIB_PATH {path}: OrtGetApiBase returned null"
-        ));
-    }
-    // SAFETY: `base` is the library's static API base; GetApi returns null for a version the
-    // library does not offer.
-    let api = unsafe { ((*base).GetApi)(ort::sys::ORT_API_VERSION) };
-    if api.is_null() {
-        return Err(format!(
-            "ORT_DYLIB_PATH {path}: the library does not offer ONNX Runtime API version {}",
-            ort::sys::ORT_API_VERSION
-        ));
-    }
-    // SAFETY: a non-null API pointer from GetApi points at the library's static OrtApi table.
-    Ok(unsafe { std::ptr::read(api) })
-}
-
-/// The dimensions of a tensor outlet, or None when it is not a float tensor.
-fn dims(t: &ValueType) -> Option<Vec<i64>> {
-    match t {
-        ValueType::Tensor { ty, shape, .. } if *ty == ort::value::TensorElementType::Float32 => {
-            Some(shape.iter().copied().collect())
-        }
-        _ => None,
-    }
+/// What a loaded model takes and gives: each input's and output's name and dimensions (-1 where
+/// free; None when it is not a float tensor), in the model's order.
+pub(super) struct Interface {
+    pub(super) inputs: Vec<(String, Option<Vec<i64>>)>,
+    pub(super) outputs: Vec<(String, Option<Vec<i64>>)>,
 }
 
 /// Whether `got` (with -1 for dynamic dimensions) fits `want`.
@@ -133,7 +76,7 @@ fn fits(got: &[i64], want: &[i64]) -> bool {
 /// carried from frame to frame.
 pub struct OnnxPerception {
     path: PathBuf,
-    session: Session,
+    engine: Engine,
     recurrent: bool,
     hidden: usize,
     h: Vec<f32>,
@@ -141,53 +84,48 @@ pub struct OnnxPerception {
     rows: usize,
     cols: usize,
     input: Vec<f32>,
+    /// The model's inputs in its order (`image`, and `h_in`, `c_in` when recurrent).
+    input_names: Vec<String>,
 }
 
 impl OnnxPerception {
     /// Loads `path` and checks that it maps a 160x128 frame to a `rows` x `cols` cost map.
     pub fn load(path: &Path, rows: usize, cols: usize) -> Result<Self, PerceptionError> {
-        let env = environment()?;
         let load = |e: &dyn std::fmt::Display| PerceptionError::Load {
             path: path.to_owned(),
             message: e.to_string(),
         };
-        let bytes = std::fs::read(path).map_err(|e| load(&e))?;
-        let session = Session::builder(env)
-            .map_err(|e| load(&e))?
-            .with_optimization_level(GraphOptimizationLevel::Level3)
-            .map_err(|e| load(&e))?
-            .with_intra_threads(1)
-            .map_err(|e| load(&e))?
-            .commit_from_memory(&bytes)
-            .map_err(|e| load(&e))?;
-        let interface = |message: String| PerceptionError::Interface {
+        #[cfg(feature = "onnxruntime")]
+        Engine::start().map_err(PerceptionError::Runtime)?;
+        #[cfg(feature = "onnxruntime")]
+        let (engine, interface) = Engine::load(path).map_err(|e| load(&e))?;
+        #[cfg(not(feature = "onnxruntime"))]
+        let (model, interface) = Engine::read(path).map_err(|e| load(&e))?;
+        let mismatch = |message: String| PerceptionError::Interface {
             path: path.to_owned(),
             message,
         };
-        let find = |outlets: &[ort::value::Outlet], name: &str| {
-            outlets
-                .iter()
-                .find(|o| o.name() == name)
-                .map(|o| dims(o.dtype()))
+        let find = |outlets: &[(String, Option<Vec<i64>>)], name: &str| {
+            outlets.iter().find(|o| o.0 == name).map(|o| o.1.clone())
         };
-        let names = |outlets: &[ort::value::Outlet]| {
+        let names = |outlets: &[(String, Option<Vec<i64>>)]| {
             outlets
                 .iter()
-                .map(|o| o.name().to_owned())
+                .map(|o| o.0.clone())
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        let (inputs, outputs) = (session.inputs(), session.outputs());
+        let (inputs, outputs) = (&interface.inputs[..], &interface.outputs[..]);
         let want_image = [1, 3, FRAME_HEIGHT as i64, FRAME_WIDTH as i64];
         match find(inputs, "image") {
             Some(Some(d)) if fits(&d, &want_image) => {}
             Some(d) => {
-                return Err(interface(format!(
+                return Err(mismatch(format!(
                     "input `image` is {d:?}, expected a float tensor {want_image:?}"
                 )))
             }
             None => {
-                return Err(interface(format!(
+                return Err(mismatch(format!(
                     "no input `image` (inputs: {})",
                     names(inputs)
                 )))
@@ -196,8 +134,8 @@ impl OnnxPerception {
         let want_cost = [1, rows as i64, cols as i64];
         match find(outputs, "cost") {
             Some(Some(d)) if fits(&d, &want_cost) => {}
-            Some(d) => return Err(interface(format!("output `cost` is {d:?}, expected a float tensor {want_cost:?} (the local map of this scenario)"))),
-            None => return Err(interface(format!("no output `cost` (outputs: {})", names(outputs)))),
+            Some(d) => return Err(mismatch(format!("output `cost` is {d:?}, expected a float tensor {want_cost:?} (the local map of this scenario)"))),
+            None => return Err(mismatch(format!("no output `cost` (outputs: {})", names(outputs)))),
         }
         let recurrent = find(inputs, "h_in").is_some();
         let mut hidden = 0;
@@ -210,17 +148,33 @@ impl OnnxPerception {
             ] {
                 match find(set, name) {
                     Some(Some(d)) if d.len() == 2 && d[1] > 0 => hidden = d[1] as usize,
-                    Some(d) => return Err(interface(format!("recurrent state `{name}` is {d:?}, expected [1, hidden]"))),
-                    None => return Err(interface(format!("a recurrent model needs `h_in`, `c_in`, `h_out` and `c_out`; `{name}` is missing"))),
+                    Some(d) => return Err(mismatch(format!("recurrent state `{name}` is {d:?}, expected [1, hidden]"))),
+                    None => return Err(mismatch(format!("a recurrent model needs `h_in`, `c_in`, `h_out` and `c_out`; `{name}` is missing"))),
                 }
             }
         }
         if inputs.len() != if recurrent { 3 } else { 1 } {
-            return Err(interface(format!("unexpected inputs: {}", names(inputs))));
+            return Err(mismatch(format!("unexpected inputs: {}", names(inputs))));
         }
+        #[cfg(not(feature = "onnxruntime"))]
+        let engine = {
+            let shapes: Vec<Vec<usize>> = inputs
+                .iter()
+                .map(|(name, _)| {
+                    if name == "image" {
+                        vec![1, 3, FRAME_HEIGHT, FRAME_WIDTH]
+                    } else {
+                        vec![1, hidden]
+                    }
+                })
+                .collect();
+            Engine::build(model, &interface, &shapes).map_err(|e| load(&e))?
+        };
+        let input_names = inputs.iter().map(|(n, _)| n.clone()).collect();
         Ok(OnnxPerception {
             path: path.to_owned(),
-            session,
+            engine,
+            input_names,
             recurrent,
             hidden,
             h: vec![0.0; hidden],
@@ -261,42 +215,31 @@ impl OnnxPerception {
             path: self.path.clone(),
             message: e.to_string(),
         };
-        let image =
-            Tensor::from_array(([1usize, 3, FRAME_HEIGHT, FRAME_WIDTH], self.input.clone()))
-                .map_err(|e| run(&e))?;
-        let cost = if self.recurrent {
-            let h =
-                Tensor::from_array(([1usize, self.hidden], self.h.clone())).map_err(|e| run(&e))?;
-            let c =
-                Tensor::from_array(([1usize, self.hidden], self.c.clone())).map_err(|e| run(&e))?;
-            let out = self
-                .session
-                .run(ort::inputs!["image" => image, "h_in" => h, "c_in" => c])
-                .map_err(|e| run(&e))?;
-            let (_, hv) = out["h_out"]
-                .try_extract_tensor::<f32>()
-                .map_err(|e| run(&e))?;
-            let (_, cv) = out["c_out"]
-                .try_extract_tensor::<f32>()
-                .map_err(|e| run(&e))?;
-            let (h, c) = (hv.to_vec(), cv.to_vec());
-            let (_, m) = out["cost"]
-                .try_extract_tensor::<f32>()
-                .map_err(|e| run(&e))?;
-            let m = m.to_vec();
-            self.h = h;
-            self.c = c;
-            m
-        } else {
-            let out = self
-                .session
-                .run(ort::inputs!["image" => image])
-                .map_err(|e| run(&e))?;
-            let (_, m) = out["cost"]
-                .try_extract_tensor::<f32>()
-                .map_err(|e| run(&e))?;
-            m.to_vec()
+        let image_shape = [1usize, 3, FRAME_HEIGHT, FRAME_WIDTH];
+        let state_shape = [1usize, self.hidden];
+        let inputs: Vec<(&str, &[usize], &[f32])> = self
+            .input_names
+            .iter()
+            .map(|name| match name.as_str() {
+                "image" => ("image", &image_shape[..], &self.input[..]),
+                "h_in" => ("h_in", &state_shape[..], &self.h[..]),
+                _ => ("c_in", &state_shape[..], &self.c[..]),
+            })
+            .collect();
+        #[cfg(not(feature = "onnxruntime"))]
+        let inputs: Vec<(&[usize], &[f32])> = inputs.iter().map(|(_, s, d)| (*s, *d)).collect();
+        let mut out = self.engine.run(&inputs).map_err(|e| run(&e))?;
+        let mut take = |name: &str| {
+            out.iter_mut()
+                .find(|(n, _)| n == name)
+                .map(|(_, v)| std::mem::take(v))
+                .ok_or_else(|| run(&format!("no output `{name}`")))
         };
+        let cost = take("cost")?;
+        if self.recurrent {
+            self.h = take("h_out")?;
+            self.c = take("c_out")?;
+        }
         if cost.len() != self.rows * self.cols {
             return Err(run(&format!(
                 "`cost` has {} values, expected {}",

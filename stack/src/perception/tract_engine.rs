@@ -1,0 +1,165 @@
+//! The default inference engine: tract, called directly.
+//!
+//! Through ort's tract shim a network cost about a quarter more, for two reasons this file
+//! removes:
+//! - tract turns each ONNX `Elu` into five passes over the tensor (exp, subtract, multiply,
+//!   compare, select), each writing a tensor of its own: a quarter of ED-R-S's time. Here `Elu`
+//!   is one pass ([`FusedElu`]) that computes the same values bit for bit (tract's own
+//!   vectorised exp, then the same subtraction, product and choice).
+//! - the shim builds a fresh run state, with every intermediate tensor, on each call; here one
+//!   state lives as long as the network.
+
+use super::onnx::Interface;
+use std::path::Path;
+use tract_onnx::pb::NodeProto;
+use tract_onnx::prelude::*;
+use tract_onnx::tract_core::internal::*;
+use tract_onnx::tract_core::tract_linalg;
+use tract_onnx::tract_hir::infer::{Factoid, InferenceOp};
+use tract_onnx::tract_hir::ops::element_wise::ElementWiseOp as Elementwise;
+use tract_onnx::tract_hir::ops::expandable::expand;
+
+/// Elements of an `Elu` input handed to the exp kernel at a time (a buffer on the stack).
+const ELU_BLOCK: usize = 2048;
+
+tract_onnx::tract_core::element_wise!(fused_elu, FusedElu { alpha: f32 },
+    [f32] => |op, xs| {
+        let exp = tract_linalg::Func::Exp.ew_f32()?;
+        let mut buf = [0f32; ELU_BLOCK];
+        for block in xs.chunks_mut(ELU_BLOCK) {
+            let e = &mut buf[..block.len()];
+            e.copy_from_slice(block);
+            exp.run(e)?;
+            for (x, e) in block.iter_mut().zip(e.iter()) {
+                // As tract's expansion: iff(0 < x, x, alpha * (exp(x) - 1)).
+                *x = if 0.0 < *x { *x } else { op.alpha * (*e - 1.0) };
+            }
+        }
+        Ok(())
+    }
+);
+
+/// ONNX `Elu` as one [`FusedElu`] pass.
+fn elu(
+    _: &tract_onnx::model::ParsingContext,
+    node: &NodeProto,
+) -> TractResult<(Box<dyn InferenceOp>, Vec<String>)> {
+    let alpha = node.get_attr_opt("alpha")?.unwrap_or(1.0);
+    Ok((expand(Elementwise(Box::new(FusedElu { alpha }))), vec![]))
+}
+
+type Plan = TypedSimplePlan;
+
+/// A network loaded into tract, with its run state.
+pub(super) struct TractEngine {
+    state: TypedSimpleState,
+    /// The plan the state runs, kept alive with it.
+    _plan: std::sync::Arc<Plan>,
+    outputs: Vec<String>,
+}
+
+/// The dimensions an ONNX input declares (-1 where it is free), or None when it is not f32.
+fn declared_dims(fact: &InferenceFact) -> Option<Vec<i64>> {
+    if let Some(dt) = fact.datum_type.concretize() {
+        if dt != f32::datum_type() {
+            return None;
+        }
+    }
+    Some(
+        fact.shape
+            .dims()
+            .map(|d| d.concretize().and_then(|d| d.to_i64().ok()).unwrap_or(-1))
+            .collect(),
+    )
+}
+
+fn outlet_name(model: &InferenceModel, o: OutletId) -> String {
+    model
+        .outlet_label(o)
+        .map(str::to_owned)
+        .unwrap_or_else(|| model.node(o.node).name.clone())
+}
+
+impl TractEngine {
+    /// Reads the model at `path` and says what it takes and gives, as the file declares it;
+    /// [`TractEngine::build`] then fixes the input shapes and optimises.
+    pub(super) fn read(path: &Path) -> Result<(InferenceModel, Interface), String> {
+        let mut onnx = tract_onnx::onnx();
+        onnx.op_register.insert("Elu", elu);
+        // The outputs' declared shapes, so that a map of the wrong size is refused at load.
+        onnx.use_output_shapes = true;
+        let model = onnx.model_for_path(path).map_err(|e| format!("{e:#}"))?;
+        let inputs = model
+            .input_outlets()
+            .map_err(|e| e.to_string())?
+            .iter()
+            .map(|&o| {
+                let fact = model.outlet_fact(o).map_err(|e| e.to_string())?;
+                Ok((outlet_name(&model, o), declared_dims(fact)))
+            })
+            .collect::<Result<Vec<_>, String>>()?;
+        let outputs = model
+            .output_outlets()
+            .map_err(|e| e.to_string())?
+            .iter()
+            .map(|&o| {
+                let fact = model.outlet_fact(o).map_err(|e| e.to_string())?;
+                Ok((outlet_name(&model, o), declared_dims(fact)))
+            })
+            .collect::<Result<Vec<_>, String>>()?;
+        Ok((model, Interface { inputs, outputs }))
+    }
+
+    /// Fixes each input's shape (`shapes`, in the model's input order), optimises the model and
+    /// makes its run state.
+    pub(super) fn build(
+        mut model: InferenceModel,
+        interface: &Interface,
+        shapes: &[Vec<usize>],
+    ) -> Result<TractEngine, String> {
+        for (i, shape) in shapes.iter().enumerate() {
+            model = model
+                .with_input_fact(i, f32::fact(shape).into())
+                .map_err(|e| format!("{e:#}"))?;
+        }
+        let plan = model
+            .into_optimized()
+            .and_then(|m| m.into_runnable())
+            .map_err(|e| format!("{e:#}"))?;
+        let state = plan.spawn().map_err(|e| format!("{e:#}"))?;
+        Ok(TractEngine {
+            state,
+            _plan: plan,
+            outputs: interface.outputs.iter().map(|o| o.0.clone()).collect(),
+        })
+    }
+
+    /// Runs the network on `inputs` (each a shape and its values, in the model's input order)
+    /// and gives each output by name.
+    pub(super) fn run(
+        &mut self,
+        inputs: &[(&[usize], &[f32])],
+    ) -> Result<Vec<(String, Vec<f32>)>, String> {
+        let values = inputs
+            .iter()
+            .map(|(shape, data)| {
+                Tensor::from_shape(shape, data)
+                    .map(TValue::from)
+                    .map_err(|e| e.to_string())
+            })
+            .collect::<Result<TVec<_>, String>>()?;
+        let out = self.state.run(values).map_err(|e| format!("{e:#}"))?;
+        out.iter()
+            .zip(&self.outputs)
+            .map(|(t, name)| {
+                let plain = t
+                    .try_as_plain_ram()
+                    .map_err(|e| format!("output `{name}`: {e}"))?;
+                let v = plain
+                    .as_slice::<f32>()
+                    .map_err(|e| format!("output `{name}`: {e}"))?;
+                Ok((name.clone(), v.to_vec()))
+            })
+            .collect()
+    }
+}
