@@ -59,12 +59,9 @@ pub const BACKEND: &str = if cfg!(feature = "onnxruntime") {
     "tract"
 };
 
-/// What a loaded model takes and gives: each input's and output's name and dimensions (-1 where
-/// free; None when it is not a float tensor), in the model's order.
-pub(super) struct Interface {
-    pub(super) inputs: Vec<(String, Option<Vec<i64>>)>,
-    pub(super) outputs: Vec<(String, Option<Vec<i64>>)>,
-}
+/// One input or output of a model: its name and dimensions (-1 where free; None when it is not a
+/// float tensor).
+pub(super) type Port = (String, Option<Vec<i64>>);
 
 /// Whether `got` (with -1 for dynamic dimensions) fits `want`.
 fn fits(got: &[i64], want: &[i64]) -> bool {
@@ -95,29 +92,28 @@ impl OnnxPerception {
             path: path.to_owned(),
             message: e.to_string(),
         };
-        #[cfg(feature = "onnxruntime")]
-        Engine::start().map_err(PerceptionError::Runtime)?;
-        #[cfg(feature = "onnxruntime")]
-        let (engine, interface) = Engine::load(path).map_err(|e| load(&e))?;
-        #[cfg(not(feature = "onnxruntime"))]
-        let (model, interface) = Engine::read(path).map_err(|e| load(&e))?;
         let mismatch = |message: String| PerceptionError::Interface {
             path: path.to_owned(),
             message,
         };
-        let find = |outlets: &[(String, Option<Vec<i64>>)], name: &str| {
-            outlets.iter().find(|o| o.0 == name).map(|o| o.1.clone())
-        };
-        let names = |outlets: &[(String, Option<Vec<i64>>)]| {
-            outlets
+        let find =
+            |ports: &[Port], name: &str| ports.iter().find(|o| o.0 == name).map(|o| o.1.clone());
+        let names = |ports: &[Port]| {
+            ports
                 .iter()
                 .map(|o| o.0.clone())
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        let (inputs, outputs) = (&interface.inputs[..], &interface.outputs[..]);
+        #[cfg(feature = "onnxruntime")]
+        Engine::start().map_err(PerceptionError::Runtime)?;
+        #[cfg(feature = "onnxruntime")]
+        let (engine, inputs, outputs) = Engine::load(path).map_err(|e| load(&e))?;
+        #[cfg(not(feature = "onnxruntime"))]
+        let (model, inputs) = Engine::read(path).map_err(|e| load(&e))?;
+
         let want_image = [1, 3, FRAME_HEIGHT as i64, FRAME_WIDTH as i64];
-        match find(inputs, "image") {
+        match find(&inputs, "image") {
             Some(Some(d)) if fits(&d, &want_image) => {}
             Some(d) => {
                 return Err(mismatch(format!(
@@ -127,37 +123,37 @@ impl OnnxPerception {
             None => {
                 return Err(mismatch(format!(
                     "no input `image` (inputs: {})",
-                    names(inputs)
+                    names(&inputs)
                 )))
             }
         }
-        let want_cost = [1, rows as i64, cols as i64];
-        match find(outputs, "cost") {
-            Some(Some(d)) if fits(&d, &want_cost) => {}
-            Some(d) => return Err(mismatch(format!("output `cost` is {d:?}, expected a float tensor {want_cost:?} (the local map of this scenario)"))),
-            None => return Err(mismatch(format!("no output `cost` (outputs: {})", names(outputs)))),
-        }
-        let recurrent = find(inputs, "h_in").is_some();
+        let recurrent = find(&inputs, "h_in").is_some();
+        let state_dims = |d: &Option<Vec<i64>>| match d {
+            Some(d) if d.len() == 2 && d[1] > 0 => Some(d[1] as usize),
+            _ => None,
+        };
+        let missing = |name: &str| {
+            mismatch(format!(
+                "a recurrent model needs `h_in`, `c_in`, `h_out` and `c_out`; `{name}` is missing"
+            ))
+        };
+        let wrong_state = |name: &str, d: &Option<Vec<i64>>| {
+            mismatch(format!(
+                "recurrent state `{name}` is {d:?}, expected [1, hidden]"
+            ))
+        };
         let mut hidden = 0;
         if recurrent {
-            for (set, name) in [
-                (inputs, "h_in"),
-                (inputs, "c_in"),
-                (outputs, "h_out"),
-                (outputs, "c_out"),
-            ] {
-                match find(set, name) {
-                    Some(Some(d)) if d.len() == 2 && d[1] > 0 => hidden = d[1] as usize,
-                    Some(d) => return Err(mismatch(format!("recurrent state `{name}` is {d:?}, expected [1, hidden]"))),
-                    None => return Err(mismatch(format!("a recurrent model needs `h_in`, `c_in`, `h_out` and `c_out`; `{name}` is missing"))),
-                }
+            for name in ["h_in", "c_in"] {
+                let d = find(&inputs, name).ok_or_else(|| missing(name))?;
+                hidden = state_dims(&d).ok_or_else(|| wrong_state(name, &d))?;
             }
         }
         if inputs.len() != if recurrent { 3 } else { 1 } {
-            return Err(mismatch(format!("unexpected inputs: {}", names(inputs))));
+            return Err(mismatch(format!("unexpected inputs: {}", names(&inputs))));
         }
         #[cfg(not(feature = "onnxruntime"))]
-        let engine = {
+        let (engine, outputs) = {
             let shapes: Vec<Vec<usize>> = inputs
                 .iter()
                 .map(|(name, _)| {
@@ -168,8 +164,23 @@ impl OnnxPerception {
                     }
                 })
                 .collect();
-            Engine::build(model, &interface, &shapes).map_err(|e| load(&e))?
+            Engine::build(model, &shapes).map_err(|e| load(&e))?
         };
+
+        let want_cost = [1, rows as i64, cols as i64];
+        match find(&outputs, "cost") {
+            Some(Some(d)) if fits(&d, &want_cost) => {}
+            Some(d) => return Err(mismatch(format!("output `cost` is {d:?}, expected a float tensor {want_cost:?} (the local map of this scenario)"))),
+            None => return Err(mismatch(format!("no output `cost` (outputs: {})", names(&outputs)))),
+        }
+        if recurrent {
+            for name in ["h_out", "c_out"] {
+                let d = find(&outputs, name).ok_or_else(|| missing(name))?;
+                if state_dims(&d).is_none() {
+                    return Err(wrong_state(name, &d));
+                }
+            }
+        }
         let input_names = inputs.iter().map(|(n, _)| n.clone()).collect();
         Ok(OnnxPerception {
             path: path.to_owned(),
@@ -223,6 +234,7 @@ impl OnnxPerception {
             .map(|name| match name.as_str() {
                 "image" => ("image", &image_shape[..], &self.input[..]),
                 "h_in" => ("h_in", &state_shape[..], &self.h[..]),
+                // The only other input `load` lets through.
                 _ => ("c_in", &state_shape[..], &self.c[..]),
             })
             .collect();

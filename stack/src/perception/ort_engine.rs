@@ -1,7 +1,7 @@
 //! The optional inference engine: the real ONNX Runtime through ort (the `onnxruntime`
 //! feature), its library loaded at run time from `ORT_DYLIB_PATH`.
 
-use super::onnx::Interface;
+use super::onnx::Port;
 use ort::session::builder::GraphOptimizationLevel;
 use ort::session::Session;
 use ort::value::{Tensor, ValueType};
@@ -81,7 +81,7 @@ impl OrtEngine {
     }
 
     /// Loads the model at `path` (optimised, one thread) and says what it takes and gives.
-    pub(super) fn load(path: &Path) -> Result<(OrtEngine, Interface), String> {
+    pub(super) fn load(path: &Path) -> Result<(OrtEngine, Vec<Port>, Vec<Port>), String> {
         let env = environment()?;
         let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
         let session = Session::builder(env)
@@ -98,11 +98,8 @@ impl OrtEngine {
                 .map(|o| (o.name().to_owned(), dims(o.dtype())))
                 .collect::<Vec<_>>()
         };
-        let interface = Interface {
-            inputs: list(session.inputs()),
-            outputs: list(session.outputs()),
-        };
-        Ok((OrtEngine { session }, interface))
+        let (inputs, outputs) = (list(session.inputs()), list(session.outputs()));
+        Ok((OrtEngine { session }, inputs, outputs))
     }
 
     /// Runs the network on named inputs (each a shape and its values) and gives each output by

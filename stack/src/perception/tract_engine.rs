@@ -9,7 +9,7 @@
 //! - the shim builds a fresh run state, with every intermediate tensor, on each call; here one
 //!   state lives as long as the network.
 
-use super::onnx::Interface;
+use super::onnx::Port;
 use std::path::Path;
 use tract_onnx::pb::NodeProto;
 use tract_onnx::prelude::*;
@@ -39,26 +39,33 @@ tract_onnx::tract_core::element_wise!(fused_elu, FusedElu { alpha: f32 },
     }
 );
 
-/// ONNX `Elu` as one [`FusedElu`] pass.
+/// ONNX `Elu` as one [`FusedElu`] pass. (With alpha 0 tract's own translation is kept: it folds
+/// the product by zero into a constant +0, where the fused pass would give -0 for negative
+/// inputs. The fused pass is f32 only, as the networks here are; the interface check refuses
+/// other input types.)
 fn elu(
     _: &tract_onnx::model::ParsingContext,
     node: &NodeProto,
 ) -> TractResult<(Box<dyn InferenceOp>, Vec<String>)> {
     let alpha = node.get_attr_opt("alpha")?.unwrap_or(1.0);
-    Ok((expand(Elementwise(Box::new(FusedElu { alpha }))), vec![]))
+    if alpha == 0.0 {
+        return Ok((
+            expand(tract_onnx::tract_hir::ops::activations::Elu(alpha)),
+            vec![],
+        ));
+    }
+    Ok((expand(Elementwise(fused_elu(alpha).0)), vec![]))
 }
-
-type Plan = TypedSimplePlan;
 
 /// A network loaded into tract, with its run state.
 pub(super) struct TractEngine {
+    /// The run state (it holds its plan).
     state: TypedSimpleState,
-    /// The plan the state runs, kept alive with it.
-    _plan: std::sync::Arc<Plan>,
     outputs: Vec<String>,
 }
 
 /// The dimensions an ONNX input declares (-1 where it is free), or None when it is not f32.
+/// (Outputs are read from the built model instead: an ONNX file need not declare them.)
 fn declared_dims(fact: &InferenceFact) -> Option<Vec<i64>> {
     if let Some(dt) = fact.datum_type.concretize() {
         if dt != f32::datum_type() {
@@ -81,13 +88,11 @@ fn outlet_name(model: &InferenceModel, o: OutletId) -> String {
 }
 
 impl TractEngine {
-    /// Reads the model at `path` and says what it takes and gives, as the file declares it;
-    /// [`TractEngine::build`] then fixes the input shapes and optimises.
-    pub(super) fn read(path: &Path) -> Result<(InferenceModel, Interface), String> {
+    /// Reads the model at `path` and says what it takes, as the file declares it;
+    /// [`TractEngine::build`] then fixes the input shapes, optimises and says what it gives.
+    pub(super) fn read(path: &Path) -> Result<(InferenceModel, Vec<Port>), String> {
         let mut onnx = tract_onnx::onnx();
         onnx.op_register.insert("Elu", elu);
-        // The outputs' declared shapes, so that a map of the wrong size is refused at load.
-        onnx.use_output_shapes = true;
         let model = onnx.model_for_path(path).map_err(|e| format!("{e:#}"))?;
         let inputs = model
             .input_outlets()
@@ -98,40 +103,48 @@ impl TractEngine {
                 Ok((outlet_name(&model, o), declared_dims(fact)))
             })
             .collect::<Result<Vec<_>, String>>()?;
-        let outputs = model
-            .output_outlets()
-            .map_err(|e| e.to_string())?
-            .iter()
-            .map(|&o| {
-                let fact = model.outlet_fact(o).map_err(|e| e.to_string())?;
-                Ok((outlet_name(&model, o), declared_dims(fact)))
-            })
-            .collect::<Result<Vec<_>, String>>()?;
-        Ok((model, Interface { inputs, outputs }))
+        Ok((model, inputs))
     }
 
     /// Fixes each input's shape (`shapes`, in the model's input order), optimises the model and
-    /// makes its run state.
+    /// makes its run state; gives the outputs as the optimised model has them.
     pub(super) fn build(
         mut model: InferenceModel,
-        interface: &Interface,
         shapes: &[Vec<usize>],
-    ) -> Result<TractEngine, String> {
+    ) -> Result<(TractEngine, Vec<Port>), String> {
         for (i, shape) in shapes.iter().enumerate() {
             model = model
                 .with_input_fact(i, f32::fact(shape).into())
                 .map_err(|e| format!("{e:#}"))?;
         }
-        let plan = model
-            .into_optimized()
-            .and_then(|m| m.into_runnable())
-            .map_err(|e| format!("{e:#}"))?;
+        let names = model
+            .output_outlets()
+            .map_err(|e| e.to_string())?
+            .iter()
+            .map(|&o| outlet_name(&model, o))
+            .collect::<Vec<_>>();
+        let optimised = model.into_optimized().map_err(|e| format!("{e:#}"))?;
+        let outputs = names
+            .iter()
+            .enumerate()
+            .map(|(i, name)| {
+                let fact = optimised.output_fact(i).map_err(|e| e.to_string())?;
+                let dims = (fact.datum_type == f32::datum_type())
+                    .then(|| fact.shape.as_concrete())
+                    .flatten()
+                    .map(|d| d.iter().map(|&v| v as i64).collect());
+                Ok((name.clone(), dims))
+            })
+            .collect::<Result<Vec<Port>, String>>()?;
+        let plan = optimised.into_runnable().map_err(|e| format!("{e:#}"))?;
         let state = plan.spawn().map_err(|e| format!("{e:#}"))?;
-        Ok(TractEngine {
-            state,
-            _plan: plan,
-            outputs: interface.outputs.iter().map(|o| o.0.clone()).collect(),
-        })
+        Ok((
+            TractEngine {
+                state,
+                outputs: names,
+            },
+            outputs,
+        ))
     }
 
     /// Runs the network on `inputs` (each a shape and its values, in the model's input order)
