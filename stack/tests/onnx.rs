@@ -141,12 +141,7 @@ fn the_engine_gives_the_bits_of_tracts_own_translation() {
             ))
             .unwrap();
         assert!(
-            out[0]
-                .try_as_plain_ram()
-                .unwrap()
-                .as_slice::<f32>()
-                .unwrap()
-                == &mine[..],
+            plain(&out[0]) == mine,
             "frame {k}: the map differs from tract's own translation"
         );
         assert!(

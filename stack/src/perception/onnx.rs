@@ -238,8 +238,6 @@ impl OnnxPerception {
                 _ => ("c_in", &state_shape[..], &self.c[..]),
             })
             .collect();
-        #[cfg(not(feature = "onnxruntime"))]
-        let inputs: Vec<(&[usize], &[f32])> = inputs.iter().map(|(_, s, d)| (*s, *d)).collect();
         let mut out = self.engine.run(&inputs).map_err(|e| run(&e))?;
         let mut take = |name: &str| {
             out.iter_mut()

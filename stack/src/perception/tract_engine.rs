@@ -39,22 +39,24 @@ tract_onnx::tract_core::element_wise!(fused_elu, FusedElu { alpha: f32 },
     }
 );
 
-/// ONNX `Elu` as one [`FusedElu`] pass. (With alpha 0 tract's own translation is kept: it folds
-/// the product by zero into a constant +0, where the fused pass would give -0 for negative
-/// inputs. The fused pass is f32 only, as the networks here are; the interface check refuses
-/// other input types.)
+/// `Elu` as one [`FusedElu`] pass. (With alpha 0 tract's own translation is kept: it folds the
+/// product by zero into a constant +0, where the fused pass would give -0 for negative inputs.
+/// The fused pass is f32 only, as the networks here are; the interface check refuses other
+/// input types.)
+fn elu_op(alpha: f32) -> Box<dyn InferenceOp> {
+    if alpha == 0.0 {
+        expand(tract_onnx::tract_hir::ops::activations::Elu(alpha))
+    } else {
+        expand(Elementwise(fused_elu(alpha).0))
+    }
+}
+
+/// The ONNX `Elu` translation registered in place of tract's.
 fn elu(
     _: &tract_onnx::model::ParsingContext,
     node: &NodeProto,
 ) -> TractResult<(Box<dyn InferenceOp>, Vec<String>)> {
-    let alpha = node.get_attr_opt("alpha")?.unwrap_or(1.0);
-    if alpha == 0.0 {
-        return Ok((
-            expand(tract_onnx::tract_hir::ops::activations::Elu(alpha)),
-            vec![],
-        ));
-    }
-    Ok((expand(Elementwise(fused_elu(alpha).0)), vec![]))
+    Ok((elu_op(node.get_attr_opt("alpha")?.unwrap_or(1.0)), vec![]))
 }
 
 /// A network loaded into tract, with its run state.
@@ -147,15 +149,15 @@ impl TractEngine {
         ))
     }
 
-    /// Runs the network on `inputs` (each a shape and its values, in the model's input order)
-    /// and gives each output by name.
+    /// Runs the network on `inputs` (each a name, a shape and its values, in the model's input
+    /// order: tract takes them by position) and gives each output by name.
     pub(super) fn run(
         &mut self,
-        inputs: &[(&[usize], &[f32])],
+        inputs: &[(&str, &[usize], &[f32])],
     ) -> Result<Vec<(String, Vec<f32>)>, String> {
         let values = inputs
             .iter()
-            .map(|(shape, data)| {
+            .map(|(_, shape, data)| {
                 Tensor::from_shape(shape, data)
                     .map(TValue::from)
                     .map_err(|e| e.to_string())
@@ -174,5 +176,82 @@ impl TractEngine {
                 Ok((name.clone(), v.to_vec()))
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `op` on `x`, through a one-node model optimised as a network's would be.
+    fn apply(op: Box<dyn InferenceOp>, x: &[f32]) -> Vec<f32> {
+        let mut m = InferenceModel::default();
+        let source = m.add_source("x", f32::fact([x.len()]).into()).unwrap();
+        let y = m.wire_node("elu", op, &[source]).unwrap();
+        m.select_output_outlets(&y).unwrap();
+        let out = m
+            .into_optimized()
+            .unwrap()
+            .into_runnable()
+            .unwrap()
+            .run(tvec!(Tensor::from_shape(&[x.len()], x).unwrap().into()))
+            .unwrap();
+        out[0]
+            .try_as_plain_ram()
+            .unwrap()
+            .as_slice::<f32>()
+            .unwrap()
+            .to_vec()
+    }
+
+    /// The one-pass `Elu` gives the bits of tract's own, for the alphas a network may carry
+    /// (0 included) and the values where an `Elu` can go wrong: both zeros, the smallest
+    /// numbers, large negatives, infinities, NaN, and a run longer than one exp block.
+    #[test]
+    fn one_pass_elu_gives_the_bits_of_tracts_own() {
+        let mut x = vec![
+            0.0,
+            -0.0,
+            f32::MIN_POSITIVE,
+            -f32::MIN_POSITIVE,
+            1e-30,
+            -1e-30,
+            -1e-7,
+            -88.0,
+            -104.0,
+            -1e30,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            3.5,
+        ];
+        x.extend((0..3 * ELU_BLOCK + 7).map(|i| (i as f32 * 0.37).sin() * 6.0));
+        for alpha in [1.0, 0.5, 2.0, 0.0] {
+            let fused = apply(elu_op(alpha), &x);
+            let stock = apply(
+                expand(tract_onnx::tract_hir::ops::activations::Elu(alpha)),
+                &x,
+            );
+            for (i, (a, b)) in fused.iter().zip(&stock).enumerate() {
+                assert_eq!(
+                    a.to_bits(),
+                    b.to_bits(),
+                    "alpha {alpha}, x = {}: {a} against tract's {b}",
+                    x[i]
+                );
+            }
+            // And both are an Elu: far below zero it is -alpha (+0 for alpha 0), above zero x.
+            let at = |v: f32| fused[x.iter().position(|&y| y == v).unwrap()];
+            if alpha > 0.0 {
+                assert!(
+                    (at(-88.0) + alpha).abs() < 1e-6,
+                    "alpha {alpha}: {}",
+                    at(-88.0)
+                );
+            } else {
+                assert_eq!(at(-88.0).to_bits(), 0.0f32.to_bits());
+            }
+            assert_eq!(at(3.5), 3.5);
+        }
     }
 }
