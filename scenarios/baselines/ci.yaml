@@ -5,34 +5,34 @@ scenarios:
   gtarf-6ms-pf-edrs:
     runs: 4
     laps: 12
-    lap_time_mean_s: 31.785416666666663
-    lap_time_sd_s: 0.2837589272390894
+    lap_time_mean_s: 31.822500000000005
+    lap_time_sd_s: 0.1335315761091072
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.2717080401747612
-    position_error_sd_m: 0.012236943537771819
-    position_error_p95_m: 0.7480431206534993
-    position_error_p95_sd_m: 0.03113679455266254
+    position_error_mean_m: 0.2487729474823039
+    position_error_sd_m: 0.0037075256530332613
+    position_error_p95_m: 0.673244310135307
+    position_error_p95_sd_m: 0.03849690927046158
     lost_runs: 0
   gtarf-6ms-pf-oracle:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.86875
-    lap_time_sd_s: 0.17854446224959913
+    lap_time_mean_s: 31.745
+    lap_time_sd_s: 0.14495689014324104
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.12641480259240126
-    position_error_sd_m: 0.025126990481725467
-    position_error_p95_m: 0.3836455260064701
-    position_error_p95_sd_m: 0.13124117974591185
+    position_error_mean_m: 0.14503804304850842
+    position_error_sd_m: 0.013566657491887145
+    position_error_p95_m: 0.4388864439722398
+    position_error_p95_sd_m: 0.001767547481896795
     lost_runs: 0
   gtarf-6ms-truth:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.512500000000003
-    lap_time_sd_s: 0.07424621202459031
+    lap_time_mean_s: 31.56
+    lap_time_sd_s: 0.038890872965259914
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
@@ -44,34 +44,34 @@ scenarios:
   gtarf-blackout:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.53
-    lap_time_sd_s: 0.509116882454311
+    lap_time_mean_s: 31.77
+    lap_time_sd_s: 0.10960155108391567
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.14494212616282776
-    position_error_sd_m: 0.02851978710629286
-    position_error_p95_m: 0.41669905914360766
-    position_error_p95_sd_m: 0.15927454305267524
+    position_error_mean_m: 0.14100857773179984
+    position_error_sd_m: 0.028930921052310977
+    position_error_p95_m: 0.5508152537213298
+    position_error_p95_sd_m: 0.03536646027026412
     lost_runs: 0
   gtarf-blackout-vision-guard:
     runs: 4
     laps: 4
-    lap_time_mean_s: 31.91
-    lap_time_sd_s: 0.16463343119386806
+    lap_time_mean_s: 31.76125
+    lap_time_sd_s: 0.23309958529921365
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.2730878196656884
-    position_error_sd_m: 0.02532940158233435
-    position_error_p95_m: 0.73970633377381
-    position_error_p95_sd_m: 0.10933074396258058
+    position_error_mean_m: 0.28261965172033143
+    position_error_sd_m: 0.046937257909708784
+    position_error_p95_m: 0.8160682462354562
+    position_error_p95_sd_m: 0.21216009515963713
     lost_runs: 0
   gtarf-cw-6ms-truth:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.601249999999997
-    lap_time_sd_s: 0.061871843353821905
+    lap_time_mean_s: 31.48
+    lap_time_sd_s: 0.18384776310850096
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
@@ -83,21 +83,21 @@ scenarios:
   gtarf-kidnap-estimate:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.785000000000004
-    lap_time_sd_s: 0.07778174593051732
+    lap_time_mean_s: 31.71625
+    lap_time_sd_s: 0.2775394116157187
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.1446564607210853
-    position_error_sd_m: 0.008700883390176562
-    position_error_p95_m: 0.5410816615323436
-    position_error_p95_sd_m: 0.18330115086126142
+    position_error_mean_m: 0.15946670231627716
+    position_error_sd_m: 0.02003825858910757
+    position_error_p95_m: 0.4666557631650653
+    position_error_p95_sd_m: 0.11056577726342362
     lost_runs: 0
   oval-6ms-truth:
     runs: 3
     laps: 6
-    lap_time_mean_s: 11.852916666666665
-    lap_time_sd_s: 0.20342330659653185
+    lap_time_mean_s: 11.861666666666666
+    lap_time_sd_s: 0.13151679233720193
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
@@ -109,8 +109,8 @@ scenarios:
   oval-race-truth:
     runs: 2
     laps: 4
-    lap_time_mean_s: 11.51875
-    lap_time_sd_s: 0.37227621913484255
+    lap_time_mean_s: 11.421875
+    lap_time_sd_s: 0.09524912510534257
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0

@@ -246,14 +246,14 @@ impl<D: Dynamics, C: Cost, S: Sampler> Mppi<D, C, S> {
     /// ([`crate::tracking`]), from the state it planned from; `None` before the first.
     pub fn tracking_plan(&self, cfg: &crate::FeedbackConfig) -> Option<crate::TrackingPlan> {
         (self.iteration > 0).then(|| {
-            crate::tracking::tracking_plan(
-                &self.dynamics,
-                &self.last_x0,
-                &self.last_plan,
-                self.config.dt,
-                [self.config.steering_limits, self.config.throttle_limits],
+            crate::simd::run(TrackingKernel {
+                dynamics: &self.dynamics,
+                x0: &self.last_x0,
+                plan: &self.last_plan,
+                dt: self.config.dt,
+                limits: [self.config.steering_limits, self.config.throttle_limits],
                 cfg,
-            )
+            })
         })
     }
 
@@ -500,6 +500,32 @@ impl<D: Dynamics, C: Cost, S: Sampler> Kernel for GroupKernel<'_, '_, D, C, S> {
     }
 }
 
+/// [`crate::tracking::tracking_plan`] as a [`Kernel`]: the model's fused multiply-adds are then
+/// instructions, not library calls, on CPUs that have them.
+struct TrackingKernel<'a, D> {
+    dynamics: &'a D,
+    x0: &'a ModelState,
+    plan: &'a [ModelControl],
+    dt: f32,
+    limits: [[f32; 2]; 2],
+    cfg: &'a crate::FeedbackConfig,
+}
+
+impl<D: Dynamics> Kernel for TrackingKernel<'_, D> {
+    type Output = crate::TrackingPlan;
+    #[inline(always)]
+    fn run(self) -> crate::TrackingPlan {
+        crate::tracking::tracking_plan(
+            self.dynamics,
+            self.x0,
+            self.plan,
+            self.dt,
+            self.limits,
+            self.cfg,
+        )
+    }
+}
+
 /// Groups of rollouts whose weighted noise one task sums.
 const MEAN_GROUPS_PER_TASK: usize = 8;
 
@@ -523,9 +549,17 @@ impl Kernel for PartialMean<'_> {
         {
             let w: &[f32; LANES] = w.try_into().unwrap();
             for (a, e) in acc.chunks_exact_mut(LANES).zip(block.chunks_exact(LANES)) {
+                // Read into locals, summed, written back: with every lane read before any is
+                // written, the lanes vectorise (summed in place, the compiler cannot rule out
+                // that the accumulator overlaps the noise, and the loop stayed scalar: a load,
+                // multiply, add and store per element).
+                let a: &mut [f32; LANES] = a.try_into().unwrap();
+                let e: [f32; LANES] = e.try_into().unwrap();
+                let mut sum = *a;
                 for l in 0..LANES {
-                    a[l] += w[l] * e[l];
+                    sum[l] += w[l] * e[l];
                 }
+                *a = sum;
             }
         }
         acc

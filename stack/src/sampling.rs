@@ -99,18 +99,28 @@ impl Sampler for GaussianSampler {
     fn fill_lanes(&self, seed: u64, iteration: u64, first: usize, out: &mut [f32]) {
         let keys: [u64; LANES] =
             std::array::from_fn(|l| Self::rollout_key(seed, iteration, first + l));
+        // The keys' halves apart: the per-step hashing is then 32-bit lanes alone, twice as
+        // wide in a vector register as the 64-bit keys (the same numbers as `draw`).
+        let lo: [u32; LANES] = keys.map(|k| k as u32);
+        let hi: [u32; LANES] = keys.map(|k| (k >> 32) as u32);
+        let draw = |l: usize, counter: u32| {
+            irwin_hall_normal32(hash32(lo[l].wrapping_add(hash32(counter ^ hi[l]))))
+        };
         let a = self.correlation;
         let b = (1.0 - a * a).sqrt();
         let (sd_s, sd_t) = (self.steering_std, self.throttle_std);
-        let mut s: [f32; LANES] = std::array::from_fn(|l| Self::draw(keys[l], 0, 0));
-        let mut th: [f32; LANES] = std::array::from_fn(|l| Self::draw(keys[l], 0, 1));
+        let mut s: [f32; LANES] = std::array::from_fn(|l| draw(l, 0));
+        let mut th: [f32; LANES] = std::array::from_fn(|l| draw(l, 1));
         for (t, step) in out.chunks_exact_mut(2 * LANES).enumerate() {
             let (steer, throttle) = step.split_at_mut(LANES);
-            for l in 0..LANES {
-                if t > 0 {
-                    s[l] = a * s[l] + b * Self::draw(keys[l], t, 0);
-                    th[l] = a * th[l] + b * Self::draw(keys[l], t, 1);
+            if t > 0 {
+                let (cs, ct) = ((2 * t) as u32, (2 * t + 1) as u32);
+                for l in 0..LANES {
+                    s[l] = a * s[l] + b * draw(l, cs);
+                    th[l] = a * th[l] + b * draw(l, ct);
                 }
+            }
+            for l in 0..LANES {
                 steer[l] = s[l] * sd_s;
                 throttle[l] = th[l] * sd_t;
             }

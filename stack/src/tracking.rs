@@ -198,7 +198,9 @@ fn jacobians<D: Dynamics>(
 }
 
 /// The nominal trajectory of `controls` from `x0` on `model`, and its time-varying LQR gains
-/// for `cfg`'s weights (the terminal cost is the running state cost).
+/// for `cfg`'s weights (the terminal cost is the running state cost). Inlined, so that a
+/// caller compiled for a vector set (the controller's) compiles the model's steps for it too.
+#[inline(always)]
 pub fn tracking_plan<D: Dynamics>(
     model: &D,
     x0: &ModelState,

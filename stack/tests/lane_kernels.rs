@@ -14,7 +14,7 @@ fn model() -> SingleTrack {
 }
 
 /// A deterministic spread of states and commands: standstill, reversing, sliding sideways,
-/// spinning, full lock, off the map.
+/// spinning, full lock, off the map, and groups of LANES wholly at speed.
 fn cases(track: &Track) -> Vec<(ModelState, ModelControl)> {
     let c = track.centreline();
     let mut out = Vec::new();
@@ -25,16 +25,23 @@ fn cases(track: &Track) -> Vec<(ModelState, ModelControl)> {
         r ^= r << 5;
         r as f32 / u32::MAX as f32
     };
-    for k in 0..(8 * LANES) {
-        let s = c.length() * k as f64 / (8 * LANES) as f64;
+    for k in 0..(12 * LANES) {
+        let s = c.length() * k as f64 / (12 * LANES) as f64;
         let p = c.point_at(s);
         let off = if k % 7 == 0 { 50.0 } else { 0.0 };
+        // The last third of the groups wholly at speed (the lanes' form without the
+        // low-speed terms); the rest mixed, most of them with a lane at walking pace.
+        let vx = if k >= 8 * LANES {
+            2.0 + 12.0 * next()
+        } else {
+            16.0 * next() - 2.0
+        };
         out.push((
             ModelState {
                 x: p[0] as f32 + 3.0 * (next() - 0.5) + off,
                 y: p[1] as f32 + 3.0 * (next() - 0.5),
                 yaw: c.heading_at(s) as f32 + 2.0 * (next() - 0.5),
-                vx: 16.0 * next() - 2.0,
+                vx,
                 vy: 6.0 * (next() - 0.5),
                 yaw_rate: 8.0 * (next() - 0.5),
                 steer: 2.0 * next() - 1.0,

@@ -82,9 +82,9 @@ pub struct PaperCost {
     speed: SpeedObjective,
     discount: Vec<f32>,
     align: Option<AlignObjective>,
-    /// The track cost above which a rollout's state counts as a crash in this optimisation:
-    /// the threshold, or where the car starts when it is already beyond it.
-    track_crash: f32,
+    /// The weights and objectives as plain values, kept current by `new`, `start` and
+    /// `set_align`: every rollout step reads them, and building them costs a sine and a cosine.
+    terms: Terms,
 }
 
 impl PaperCost {
@@ -93,19 +93,22 @@ impl PaperCost {
         let discount = (0..horizon)
             .map(|t| weights.crash_discount.powi(t as i32))
             .collect();
-        PaperCost {
-            track_crash: weights.track_crash_threshold,
+        let mut cost = PaperCost {
+            terms: Terms::default(),
             map,
             weights,
             speed,
             discount,
             align: None,
-        }
+        };
+        cost.terms = cost.terms(cost.weights.track_crash_threshold);
+        cost
     }
 
     /// Adds the heading term `align` from now on (`None`: the paper's cost alone again).
     pub fn set_align(&mut self, align: Option<AlignObjective>) {
         self.align = align;
+        self.terms = self.terms(self.terms.track_crash);
     }
 
     /// The heading term added to the paper's cost, if any.
@@ -130,9 +133,9 @@ impl PaperCost {
         self.discount[t.min(self.discount.len() - 1)]
     }
 
-    /// The running cost's terms as plain values, for the lane loop's locals.
-    #[inline(always)]
-    fn terms(&self) -> Terms {
+    /// The running cost's terms as plain values, for the lane loop's locals, with the crash
+    /// threshold `track_crash`.
+    fn terms(&self, track_crash: f32) -> Terms {
         let w = &self.weights;
         let (speed, race) = match self.speed {
             SpeedObjective::Target(v) => (v, false),
@@ -146,7 +149,7 @@ impl PaperCost {
             speed_weight: w.speed,
             crash: w.crash,
             slip: w.slip,
-            track_crash: self.track_crash,
+            track_crash,
             slip_crash: w.slip_crash_threshold,
             roll_crash: w.roll_crash_threshold,
             probe: w.map_probe_distance,
@@ -161,12 +164,14 @@ impl PaperCost {
 }
 
 /// The weights and thresholds of [`PaperCost`] copied out of it.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 struct Terms {
     track: f32,
     speed_weight: f32,
     crash: f32,
     slip: f32,
+    /// The track cost above which a rollout's state counts as a crash in this optimisation:
+    /// the threshold, or where the car starts when it is already beyond it.
     track_crash: f32,
     slip_crash: f32,
     roll_crash: f32,
@@ -225,16 +230,17 @@ impl Cost for PaperCost {
         // The same bound on the fastest wheel's speed as the planning model's walking pace: a
         // car sliding sideways or spinning is not at rest.
         let wheel_speed = x0.vx.abs() + x0.vy.abs() + WHEEL_ARM * x0.yaw_rate.abs();
-        self.track_crash = if wheel_speed < WALKING_PACE {
+        let track_crash = if wheel_speed < WALKING_PACE {
             threshold.max(self.track_cost(x0))
         } else {
             threshold
         };
+        self.terms = self.terms(track_crash);
     }
 
     #[inline(always)]
     fn running(&self, s: &ModelState, _u: ModelControl, t: usize) -> f32 {
-        stage(self.map.reader(), self.terms(), s, self.discount_at(t))
+        stage(self.map.reader(), self.terms, s, self.discount_at(t))
     }
 
     #[inline(always)]
@@ -245,7 +251,7 @@ impl Cost for PaperCost {
         t: usize,
         totals: &mut [f32; LANES],
     ) {
-        let (map, w, discount) = (self.map.reader(), self.terms(), self.discount_at(t));
+        let (map, w, discount) = (self.map.reader(), self.terms, self.discount_at(t));
         for (i, total) in totals.iter_mut().enumerate() {
             *total += stage(map, w, &states.get(i), discount);
         }

@@ -169,8 +169,42 @@ impl SingleTrack {
         }
     }
 
+    /// Whether a state may reverse: a brake command from (near) standstill up to reverse's own
+    /// top speed backwards drives backwards (a negative threshold: never).
     #[inline(always)]
-    fn derivatives(&self, s: &ModelState, u: ModelControl, inv: Reciprocals) -> [f32; 4] {
+    fn may_reverse(&self, s: &ModelState) -> bool {
+        let p = &self.p;
+        (s.vx < p.reverse_below) & (s.vx > -p.reverse_speed) & (p.reverse_below >= 0.0)
+    }
+
+    /// The weight of the dynamic model against the kinematic bicycle's: 1 above walking pace,
+    /// judged by a bound on the fastest wheel's speed over the ground, so that a car sliding
+    /// sideways or spinning on the spot is not taken for one at rest.
+    #[inline(always)]
+    fn dynamic_weight(&self, s: &ModelState) -> f32 {
+        let p = &self.p;
+        let wheel_speed = s.vx.abs() + s.vy.abs() + p.lf.max(p.lr) * s.yaw_rate.abs();
+        ((wheel_speed - KINEMATIC_SPEED) * INV_BLEND_SPAN).clamp(0.0, 1.0)
+    }
+
+    /// Whether a state is in the regime where the reverse and walking-pace terms contribute
+    /// nothing, so that `derivatives::<false>` gives the bits of `derivatives::<true>`: every
+    /// rollout at speed, which is nearly every step of every iteration.
+    #[inline(always)]
+    fn at_speed(&self, s: &ModelState) -> bool {
+        !self.may_reverse(s) & (self.dynamic_weight(s) == 1.0)
+    }
+
+    /// The accelerations (v_x, v_y, yaw rate) at `s` under `u`. `LOW_SPEED_TERMS = false` leaves
+    /// out reverse and the kinematic blend, and is only called where [`Self::at_speed`] holds:
+    /// there both select the dynamic model's values exactly (x - 0 and 1 * x + 0 * y are x).
+    #[inline(always)]
+    fn derivatives<const LOW_SPEED_TERMS: bool>(
+        &self,
+        s: &ModelState,
+        u: ModelControl,
+        inv: Reciprocals,
+    ) -> [f32; 4] {
         let p = &self.p;
         let delta = s.steer * p.max_steer;
         let inv_vx = 1.0 / s.vx.abs().max(LOW_SPEED);
@@ -187,7 +221,7 @@ impl SingleTrack {
         // Selects, not branches: the lanes vectorise.
         // From (near) standstill to reverse's own top speed backwards; a car sliding backwards
         // faster brakes, and a negative threshold means no reverse.
-        let below = (s.vx < p.reverse_below) & (s.vx > -p.reverse_speed) & (p.reverse_below >= 0.0);
+        let below = LOW_SPEED_TERMS && self.may_reverse(s);
         let drive = forward - if below { backward } else { 0.0 };
         let brake_cmd = if below { 0.0 } else { pedal };
         let brake = p.brake_force * brake_cmd * (s.vx / 0.5).clamp(-1.0, 1.0);
@@ -215,24 +249,31 @@ impl SingleTrack {
         let ax = (fx_r + fx_f * cd - fy_f * sd - drag) * inv.mass + s.vy * s.yaw_rate;
         let ay = (fy_r + fy_f * cd + fx_f * sd) * inv.mass - s.vx * s.yaw_rate;
         let yaw_acc = (p.lf * (fy_f * cd + fx_f * sd) - p.lr * fy_r) * inv.yaw_inertia;
+        if !LOW_SPEED_TERMS {
+            return [ax, ay, yaw_acc, 0.0];
+        }
         // At walking pace the kinematic bicycle: no side forces, the yaw rate and the lateral
         // velocity of the centre of mass those of rolling without slip. Above LOW_SPEED the
-        // weight of the dynamic terms is exactly 1 and of these exactly 0 (same bits as the
-        // dynamic model alone).
-        // Walking pace is judged by a bound on the fastest wheel's speed over the ground, so that
-        // a car sliding sideways or spinning on the spot is not taken for one at rest.
-        let wheel_speed = s.vx.abs() + s.vy.abs() + p.lf.max(p.lr) * s.yaw_rate.abs();
-        let dynamic = ((wheel_speed - KINEMATIC_SPEED) * INV_BLEND_SPAN).clamp(0.0, 1.0);
+        // dynamic model's values are selected as they are (a blend with weights 1 and 0 could
+        // still turn a -0 into +0), the same bits as the dynamic model alone.
+        let dynamic = self.dynamic_weight(s);
         let kinematic = 1.0 - dynamic;
         let yaw_rate_kin = s.vx * sd / cd * inv.wheelbase;
         let inv_tau = inv.kinematic_rate;
         let ax_kin = (fx_r + fx_f * cd - drag) * inv.mass;
         let ay_kin = (p.lr * yaw_rate_kin - s.vy) * inv_tau;
         let yaw_acc_kin = (yaw_rate_kin - s.yaw_rate) * inv_tau;
+        let blend = |d: f32, k: f32| {
+            if dynamic == 1.0 {
+                d
+            } else {
+                dynamic * d + kinematic * k
+            }
+        };
         [
-            dynamic * ax + kinematic * ax_kin,
-            dynamic * ay + kinematic * ay_kin,
-            dynamic * yaw_acc + kinematic * yaw_acc_kin,
+            blend(ax, ax_kin),
+            blend(ay, ay_kin),
+            blend(yaw_acc, yaw_acc_kin),
             0.0,
         ]
     }
@@ -269,12 +310,18 @@ impl SingleTrack {
         (long, lat)
     }
 
-    /// One explicit Euler substep of `h` seconds.
+    /// One explicit Euler substep of `h` seconds (`LOW_SPEED_TERMS` as in `derivatives`).
     #[inline(always)]
-    fn substep(&self, s: &mut ModelState, u: ModelControl, h: f32, inv: Reciprocals) {
+    fn substep<const LOW_SPEED_TERMS: bool>(
+        &self,
+        s: &mut ModelState,
+        u: ModelControl,
+        h: f32,
+        inv: Reciprocals,
+    ) {
         let max_step = self.p.steer_rate * h;
         s.steer += (u.steering - s.steer).clamp(-max_step, max_step);
-        let [ax, ay, yaw_acc, _] = self.derivatives(s, u, inv);
+        let [ax, ay, yaw_acc, _] = self.derivatives::<LOW_SPEED_TERMS>(s, u, inv);
         // Wrapped first, so that sine and cosine need no range reduction of their own.
         let yaw = fastmath::wrap_pi(s.yaw);
         let (sy, cy) = fastmath::sin_cos_pi(yaw);
@@ -295,7 +342,12 @@ impl Dynamics for SingleTrack {
         let mut inv = self.reciprocals();
         inv.kinematic_rate = inv.kinematic_rate.min(1.0 / h);
         for _ in 0..n {
-            self.substep(s, u, h, inv);
+            // The servo step does not change what `at_speed` reads.
+            if self.at_speed(s) {
+                self.substep::<false>(s, u, h, inv);
+            } else {
+                self.substep::<true>(s, u, h, inv);
+            }
         }
     }
 
@@ -307,10 +359,24 @@ impl Dynamics for SingleTrack {
         inv.kinematic_rate = inv.kinematic_rate.min(1.0 / h);
         // Substeps outside, lanes inside: the innermost loop is the one that vectorises.
         for _ in 0..n {
+            // One choice for all lanes (a per-lane branch would keep them scalar): the form
+            // without the low-speed terms when every lane is at speed.
+            let mut at_speed = true;
             for i in 0..LANES {
-                let mut s = states.get(i);
-                self.substep(&mut s, u.get(i), h, inv);
-                states.set(i, s);
+                at_speed &= self.at_speed(&states.get(i));
+            }
+            if at_speed {
+                for i in 0..LANES {
+                    let mut s = states.get(i);
+                    self.substep::<false>(&mut s, u.get(i), h, inv);
+                    states.set(i, s);
+                }
+            } else {
+                for i in 0..LANES {
+                    let mut s = states.get(i);
+                    self.substep::<true>(&mut s, u.get(i), h, inv);
+                    states.set(i, s);
+                }
             }
         }
     }
@@ -392,6 +458,50 @@ mod tests {
             (radius / kinematic - 1.0).abs() < 0.05,
             "radius {radius} vs {kinematic}"
         );
+    }
+
+    #[test]
+    fn at_speed_the_form_without_low_speed_terms_gives_the_same_bits() {
+        // States round the regime's edges (walking pace by each of the three speeds, reverse's
+        // threshold, sliding backwards) and well inside it, under every kind of command.
+        let m = SingleTrack::new(SingleTrackParams::nominal());
+        let inv = m.reciprocals();
+        let speeds = [
+            -6.0, -4.0, -1.49, -0.2, 0.0, 0.29, 0.31, 1.0, 1.4999, 1.5, 1.5001, 3.0, 12.0,
+        ];
+        let (mut fast, mut slow) = (0, 0);
+        for &vx in &speeds {
+            for &vy in &[-2.0, -0.7, 0.0, 0.3, 1.6] {
+                for &yaw_rate in &[-4.0, -0.5, 0.0, 2.0, 5.0] {
+                    for &steer in &[-1.0, -0.2, 0.0, 0.6] {
+                        for &throttle in &[-1.0, -0.3, 0.0, 0.5, 1.0] {
+                            let s = ModelState {
+                                vx,
+                                vy,
+                                yaw_rate,
+                                steer,
+                                roll: 0.0,
+                                ..Default::default()
+                            };
+                            let u = ModelControl {
+                                steering: -steer,
+                                throttle,
+                            };
+                            let full = m.derivatives::<true>(&s, u, inv).map(f32::to_bits);
+                            if m.at_speed(&s) {
+                                fast += 1;
+                                let short = m.derivatives::<false>(&s, u, inv).map(f32::to_bits);
+                                assert_eq!(short, full, "{s:?} {u:?}");
+                            } else {
+                                slow += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // Both regimes are covered.
+        assert!(fast > 1000 && slow > 1000, "{fast} at speed, {slow} not");
     }
 
     #[test]

@@ -462,17 +462,14 @@ impl ParticleFilter {
     /// The weighted mean state (circular mean for the heading).
     pub fn estimate(&self) -> Estimate {
         let (w, ess) = self.weights();
-        let (mut x, mut y, mut s, mut c, mut vx, mut vy) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        for (i, wi) in w.iter().enumerate() {
-            // The polynomial sine and cosine (about 1e-6): the mean heading needs no more.
-            let (sp, cp) = fastmath::sin_cos_pi(fastmath::wrap_pi(self.psi[i]));
-            x += wi * self.px[i] as f64;
-            y += wi * self.py[i] as f64;
-            s += wi * sp as f64;
-            c += wi * cp as f64;
-            vx += wi * self.vx[i] as f64;
-            vy += wi * self.vy[i] as f64;
-        }
+        let [x, y, s, c, vx, vy] = crate::simd::run(WeightedMeans {
+            w,
+            px: &self.px,
+            py: &self.py,
+            psi: &self.psi,
+            vx: &self.vx,
+            vy: &self.vy,
+        });
         Estimate {
             x,
             y,
@@ -582,6 +579,37 @@ fn image_sums(
         yaw,
         observed,
     })
+}
+
+/// The weighted sums of the particles' position, heading sine and cosine and velocity, in
+/// particle order, as a [`Kernel`] (the polynomial sine's fused multiply-adds are then
+/// instructions, not library calls).
+struct WeightedMeans<'a> {
+    w: &'a [f64],
+    px: &'a [f32],
+    py: &'a [f32],
+    psi: &'a [f32],
+    vx: &'a [f32],
+    vy: &'a [f32],
+}
+
+impl Kernel for WeightedMeans<'_> {
+    type Output = [f64; 6];
+    #[inline(always)]
+    fn run(self) -> [f64; 6] {
+        let (mut x, mut y, mut s, mut c, mut vx, mut vy) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for (i, wi) in self.w.iter().enumerate() {
+            // The polynomial sine and cosine (about 1e-6): the mean heading needs no more.
+            let (sp, cp) = fastmath::sin_cos_pi(fastmath::wrap_pi(self.psi[i]));
+            x += wi * self.px[i] as f64;
+            y += wi * self.py[i] as f64;
+            s += wi * sp as f64;
+            c += wi * cp as f64;
+            vx += wi * self.vx[i] as f64;
+            vy += wi * self.vy[i] as f64;
+        }
+        [x, y, s, c, vx, vy]
+    }
 }
 
 /// [`MapPatch::abs_difference_lanes`] as a [`Kernel`].
