@@ -1,11 +1,13 @@
-//! Polynomial approximations for the rollout loops: accurate to about 1e-5, branch-light, and
-//! several times cheaper than libm, which keeps the rollouts vectorisable.
+//! Polynomial approximations for the rollout loops: accurate to about 1e-5, branch-light, and,
+//! inside the vector kernels, several times cheaper than libm, which keeps the rollouts
+//! vectorisable.
 //!
 //! The polynomials' Horner steps are fused multiply-adds (`mul_add`): one instruction and one
 //! rounding where two were, which took a tenth off an MPPI iteration. IEEE 754 defines the
 //! fused result exactly, so every vector set gives the same bits: the AVX2 and AVX-512 kernels
-//! use the instruction, and code built for baseline x86-64 calls libm's `fmaf` (slower, same
-//! result). Hot callers therefore run inside [`crate::simd::run`].
+//! use the instruction, and code built for baseline x86-64 calls glibc's `fmaf`, which is
+//! correctly rounded (slower, same result). Hot callers therefore run inside
+//! [`crate::simd::run`]; the offline ones (identification, the cornering limit) do not.
 
 /// atan(x) for any x, max error about 1e-5 rad.
 #[inline(always)]

@@ -155,7 +155,9 @@ const CONTROL_STEP: [f32; NU] = [0.002, 0.002];
 
 type Mat = [[f64; NX]; NX];
 
-/// The linearisation of one step at (x, u): A (NX x NX) and B (NX x NU).
+/// The linearisation of one step at (x, u): A (NX x NX) and B (NX x NU). Inlined into
+/// [`tracking_plan`], so that its steps are compiled for the caller's vector set.
+#[inline(always)]
 fn jacobians<D: Dynamics>(
     model: &D,
     x: &ModelState,

@@ -197,7 +197,8 @@ impl SingleTrack {
 
     /// The accelerations (v_x, v_y, yaw rate) at `s` under `u`. `LOW_SPEED_TERMS = false` leaves
     /// out reverse and the kinematic blend, and is only called where [`Self::at_speed`] holds:
-    /// there both select the dynamic model's values exactly (x - 0 and 1 * x + 0 * y are x).
+    /// there reverse's select is x - 0, which is x, and the blend selects the dynamic model's
+    /// value itself.
     #[inline(always)]
     fn derivatives<const LOW_SPEED_TERMS: bool>(
         &self,
