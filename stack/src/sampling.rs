@@ -99,12 +99,11 @@ impl Sampler for GaussianSampler {
     fn fill_lanes(&self, seed: u64, iteration: u64, first: usize, out: &mut [f32]) {
         let keys: [u64; LANES] =
             std::array::from_fn(|l| Self::rollout_key(seed, iteration, first + l));
-        // The keys' halves apart: the per-step hashing is then 32-bit lanes alone, twice as
-        // wide in a vector register as the 64-bit keys (the same numbers as `draw`).
+        // The keys split once (the same numbers as `draw`).
         let lo: [u32; LANES] = keys.map(|k| k as u32);
         let hi: [u32; LANES] = keys.map(|k| (k >> 32) as u32);
         let draw = |l: usize, counter: u32| {
-            irwin_hall_normal32(hash32(lo[l].wrapping_add(hash32(counter ^ hi[l]))))
+            irwin_hall_normal32(keyed_hash32_halves(lo[l], hi[l], counter))
         };
         let a = self.correlation;
         let b = (1.0 - a * a).sqrt();
@@ -131,7 +130,15 @@ impl Sampler for GaussianSampler {
 /// Two rounds of [`hash32`]: the bits of `counter` in the stream `key`.
 #[inline(always)]
 pub(crate) fn keyed_hash32(key: u64, counter: u32) -> u32 {
-    hash32((key as u32).wrapping_add(hash32(counter ^ (key >> 32) as u32)))
+    keyed_hash32_halves(key as u32, (key >> 32) as u32, counter)
+}
+
+/// [`keyed_hash32`] with the key's low and high halves apart: lanes that hash many counters
+/// of one key split it once, and their hashing is then 32-bit alone (twice as many lanes to a
+/// vector register as with the 64-bit key).
+#[inline(always)]
+pub(crate) fn keyed_hash32_halves(lo: u32, hi: u32, counter: u32) -> u32 {
+    hash32(lo.wrapping_add(hash32(counter ^ hi)))
 }
 
 /// A 32-bit integer hash with full avalanche (Wellons' lowbias32).

@@ -3,8 +3,8 @@
 //! with AVX2 + FMA and with AVX-512 enabled, so that a portable binary still gets the CPU's
 //! vector gathers. Every path computes the same bits: the kernels use only IEEE-exact operations
 //! (fused multiply-adds only where the code asks for one with `mul_add`, which glibc's
-//! correctly rounded `fmaf` computes where the set has no FMA), and Rust never contracts `a * b + c` into a fused
-//! multiply-add on its own.
+//! correctly rounded `fmaf` computes where the set has no FMA), and Rust never contracts
+//! `a * b + c` into a fused multiply-add on its own.
 
 use std::sync::OnceLock;
 

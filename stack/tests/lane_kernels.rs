@@ -29,11 +29,11 @@ fn cases(track: &Track) -> Vec<(ModelState, ModelControl)> {
         let s = c.length() * k as f64 / (12 * LANES) as f64;
         let p = c.point_at(s);
         let off = if k % 7 == 0 { 50.0 } else { 0.0 };
-        // The last third of the groups start wholly at speed, with margin (the lanes then
-        // take the form without the low-speed terms, as does the scalar step of each state:
-        // that form across vector sets; it against the full form is the unit test's, and the
-        // mixed groups', whose lanes take the full form where the scalar step of an at-speed
-        // state does not); the rest mixed, most of them with a lane at walking pace.
+        // The last third of the groups start wholly at speed, with margin: their lanes take the
+        // model's form without the low-speed terms, which is then checked on every vector set.
+        // The rest are mixed, most with a lane at walking pace: their lanes take the full form,
+        // which the scalar step of each of their at-speed states does not (the two forms
+        // against each other; the model's unit test compares them on a grid).
         let vx = if k >= 8 * LANES {
             5.0 + 9.0 * next()
         } else {

@@ -93,22 +93,20 @@ impl PaperCost {
         let discount = (0..horizon)
             .map(|t| weights.crash_discount.powi(t as i32))
             .collect();
-        let mut cost = PaperCost {
-            terms: Terms::default(),
+        PaperCost {
+            terms: Terms::new(&weights, speed, None, weights.track_crash_threshold),
             map,
             weights,
             speed,
             discount,
             align: None,
-        };
-        cost.terms = cost.terms(cost.weights.track_crash_threshold);
-        cost
+        }
     }
 
     /// Adds the heading term `align` from now on (`None`: the paper's cost alone again).
     pub fn set_align(&mut self, align: Option<AlignObjective>) {
         self.align = align;
-        self.terms = self.terms(self.terms.track_crash);
+        self.terms = Terms::new(&self.weights, self.speed, align, self.terms.track_crash);
     }
 
     /// The heading term added to the paper's cost, if any.
@@ -132,39 +130,10 @@ impl PaperCost {
     fn discount_at(&self, t: usize) -> f32 {
         self.discount[t.min(self.discount.len() - 1)]
     }
-
-    /// The running cost's terms as plain values, for the lane loop's locals, with the crash
-    /// threshold `track_crash`.
-    fn terms(&self, track_crash: f32) -> Terms {
-        let w = &self.weights;
-        let (speed, race) = match self.speed {
-            SpeedObjective::Target(v) => (v, false),
-            SpeedObjective::Race(v) => (v, true),
-        };
-        let (align_sin, align_cos) = self.align.map_or((0.0, 1.0), |a| {
-            fastmath::sin_cos_pi(fastmath::wrap_pi(a.heading))
-        });
-        Terms {
-            track: w.track,
-            speed_weight: w.speed,
-            crash: w.crash,
-            slip: w.slip,
-            track_crash,
-            slip_crash: w.slip_crash_threshold,
-            roll_crash: w.roll_crash_threshold,
-            probe: w.map_probe_distance,
-            speed,
-            race,
-            aligning: self.align.is_some(),
-            align_half_weight: 0.5 * self.align.map_or(0.0, |a| a.weight),
-            align_sin,
-            align_cos,
-        }
-    }
 }
 
 /// The weights and thresholds of [`PaperCost`] copied out of it.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 struct Terms {
     track: f32,
     speed_weight: f32,
@@ -182,6 +151,41 @@ struct Terms {
     align_half_weight: f32,
     align_sin: f32,
     align_cos: f32,
+}
+
+impl Terms {
+    /// The running cost's terms as plain values, for the lane loop's locals, with the crash
+    /// threshold `track_crash`.
+    fn new(
+        w: &CostWeights,
+        speed: SpeedObjective,
+        align: Option<AlignObjective>,
+        track_crash: f32,
+    ) -> Terms {
+        let (speed, race) = match speed {
+            SpeedObjective::Target(v) => (v, false),
+            SpeedObjective::Race(v) => (v, true),
+        };
+        let (align_sin, align_cos) = align.map_or((0.0, 1.0), |a| {
+            fastmath::sin_cos_pi(fastmath::wrap_pi(a.heading))
+        });
+        Terms {
+            track: w.track,
+            speed_weight: w.speed,
+            crash: w.crash,
+            slip: w.slip,
+            track_crash,
+            slip_crash: w.slip_crash_threshold,
+            roll_crash: w.roll_crash_threshold,
+            probe: w.map_probe_distance,
+            speed,
+            race,
+            aligning: align.is_some(),
+            align_half_weight: 0.5 * align.map_or(0.0, |a| a.weight),
+            align_sin,
+            align_cos,
+        }
+    }
 }
 
 /// The mean of the map `d` ahead of and behind the centre of mass.
@@ -235,7 +239,7 @@ impl Cost for PaperCost {
         } else {
             threshold
         };
-        self.terms = self.terms(track_crash);
+        self.terms = Terms::new(&self.weights, self.speed, self.align, track_crash);
     }
 
     #[inline(always)]

@@ -311,6 +311,22 @@ impl SingleTrack {
         (long, lat)
     }
 
+    /// [`Self::substep`] for every lane, lanes innermost (the loop that vectorises).
+    #[inline(always)]
+    fn substep_lanes<const LOW_SPEED_TERMS: bool>(
+        &self,
+        states: &mut LaneState,
+        u: &LaneControl,
+        h: f32,
+        inv: Reciprocals,
+    ) {
+        for i in 0..LANES {
+            let mut s = states.get(i);
+            self.substep::<LOW_SPEED_TERMS>(&mut s, u.get(i), h, inv);
+            states.set(i, s);
+        }
+    }
+
     /// One explicit Euler substep of `h` seconds (`LOW_SPEED_TERMS` as in `derivatives`).
     #[inline(always)]
     fn substep<const LOW_SPEED_TERMS: bool>(
@@ -367,17 +383,9 @@ impl Dynamics for SingleTrack {
                 at_speed &= self.at_speed(&states.get(i));
             }
             if at_speed {
-                for i in 0..LANES {
-                    let mut s = states.get(i);
-                    self.substep::<false>(&mut s, u.get(i), h, inv);
-                    states.set(i, s);
-                }
+                self.substep_lanes::<false>(states, u, h, inv);
             } else {
-                for i in 0..LANES {
-                    let mut s = states.get(i);
-                    self.substep::<true>(&mut s, u.get(i), h, inv);
-                    states.set(i, s);
-                }
+                self.substep_lanes::<true>(states, u, h, inv);
             }
         }
     }
