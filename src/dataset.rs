@@ -42,7 +42,15 @@ pub struct DatasetPlan {
     pub seed: u64,
     /// Keep every n-th camera frame (the camera runs at 20 Hz).
     pub frames_every: u32,
+    /// Drive every run in race mode (the speed cost of `objective: { race: RACE_REFERENCE_MPS }`)
+    /// instead of at a 4 to 8 m/s target: frames at the grip limit, with the body slip, pitch and
+    /// roll that race mode has and the speed targets do not.
+    pub race: bool,
 }
+
+/// The reference speed of a race-mode run, m/s: the shipped race scenarios' (far above what
+/// the car reaches on these tracks, so that MPPI drives at the limit).
+pub const RACE_REFERENCE_MPS: f64 = 25.0;
 
 /// One run of the dataset.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -56,8 +64,11 @@ pub struct RunInfo {
     pub frames: usize,
     /// Driving direction.
     pub direction: tracks::Direction,
-    /// Speed target, m/s.
+    /// Speed target, m/s (in race mode, the race's reference speed).
     pub target_speed_mps: f64,
+    /// Driven in race mode (`--race`); absent in indices written before race mode.
+    #[serde(default)]
+    pub race: bool,
     /// Steering dither.
     pub steering_dither: f64,
     /// The run's seed (also its scene seed).
@@ -174,7 +185,21 @@ fn run_scenario(
     } else {
         track.spec().nominal_direction.reversed()
     };
-    let speed = [4.0, 5.0, 6.0, 7.0, 8.0][(k / 2) % 5];
+    let speed = if plan.race {
+        RACE_REFERENCE_MPS
+    } else {
+        [4.0, 5.0, 6.0, 7.0, 8.0][(k / 2) % 5]
+    };
+    // Race mode as the shipped race scenarios drive it (scenarios/gtarf-race-truth.yaml): smooth
+    // exploration, without which MPPI hardly tries a committed slide.
+    let (objective, mppi) = if plan.race {
+        (
+            format!("race: {speed}"),
+            ", mppi: { noise_correlation_s: 0.1 }",
+        )
+    } else {
+        (format!("target_speed_mps: {speed}"), "")
+    };
     // The dither is a wandering steering offset MPPI does not know about: larger offsets than
     // these put the car into the barriers within seconds.
     let dither = [0.03, 0.06, 0.09][k % 3];
@@ -189,7 +214,7 @@ fn run_scenario(
     };
     let offset = (k as f64 * 37.3) % track.centreline().length();
     let text = format!(
-        "track: {}\nseed: {seed}\ndirection: {}\nduration_s: {}\nstart: {{ offset_m: {offset:.2} }}\nobjective: {{ target_speed_mps: {speed} }}\ncrash_policy: end\ncontroller: {{ steering_dither: {dither} }}\ncamera:\n  lighting: {}\noutput: {{ trace: false, plot: false, save_frames: true }}\n",
+        "track: {}\nseed: {seed}\ndirection: {}\nduration_s: {}\nstart: {{ offset_m: {offset:.2} }}\nobjective: {{ {objective} }}\ncrash_policy: end\ncontroller: {{ steering_dither: {dither}{mppi} }}\ncamera:\n  lighting: {}\noutput: {{ trace: false, plot: false, save_frames: true }}\n",
         tracks[j].yaml,
         serde_yaml::to_string(&direction).unwrap_or_default().trim(),
         plan.seconds,
@@ -203,6 +228,7 @@ fn run_scenario(
         frames: 0,
         direction,
         target_speed_mps: speed,
+        race: plan.race,
         steering_dither: dither,
         seed,
         lighting,

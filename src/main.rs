@@ -197,8 +197,8 @@ enum Command {
         #[command(flatten)]
         parallel: Parallel,
     },
-    /// Drives runs under MPPI with the true state (both directions, speeds 4-8 m/s, steering
-    /// dither for off-centre views, random lighting and scenes) and writes camera frames with
+    /// Drives runs under MPPI with the true state (both directions, speeds 4-8 m/s or race mode,
+    /// steering dither for off-centre views, random lighting and scenes) and writes camera frames with
     /// their true local cost maps and poses for training (format in training/README.md).
     Dataset {
         /// Output directory.
@@ -227,6 +227,10 @@ enum Command {
         /// Keep every n-th frame of the 20 Hz camera.
         #[arg(long, default_value_t = 2)]
         frames_every: u32,
+        /// Drive every run in race mode (at the grip limit, as scenarios/gtarf-race-truth.yaml)
+        /// instead of at the 4-8 m/s targets.
+        #[arg(long)]
+        race: bool,
     },
     /// The paper's accuracy A_t (100 x (1 - per-frame mean absolute error), the recurrent state
     /// carried through each run) of ONNX networks on a dataset's splits, as a table; optionally a
@@ -477,6 +481,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             seconds,
             seed,
             frames_every,
+            race,
         }) => {
             let runs = runs as usize;
             let mut tracks: Vec<TrackSource> = track.into_iter().map(TrackSource::File).collect();
@@ -506,6 +511,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 seconds,
                 seed,
                 frames_every,
+                race,
             };
             let bar = progress_bar(total, false, "{spinner} dataset [{bar:40}] {pos}/{len} runs, {elapsed_precise} elapsed, about {eta} left");
             let index = rally::dataset::collect(&plan, &out, &|_| bar.inc(1));

@@ -33,6 +33,7 @@ fn a_dataset_pairs_each_frame_with_the_true_map_of_its_pose() {
         seconds: 2.0,
         seed: 5,
         frames_every: 2,
+        race: false,
     };
     let index = collect(&plan, &out, &|_| {}).unwrap();
     assert_eq!(index.runs.len(), 2);
@@ -140,19 +141,25 @@ fn a_dataset_pairs_each_frame_with_the_true_map_of_its_pose() {
     assert_ne!(value("train"), value("val"), "two runs, two scores: {md}");
 }
 
-#[test]
-fn a_dataset_grows_by_its_run_count_and_redrives_changed_runs() {
-    let out = std::env::temp_dir().join(format!("rally-dataset-grow-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    let mut plan = DatasetPlan {
+/// One run of `seconds` on the oval, seed 5, at the speed targets.
+fn one_oval_run(seconds: f64) -> DatasetPlan {
+    DatasetPlan {
         tracks: vec![TrackSource::File(
             Path::new(env!("CARGO_MANIFEST_DIR")).join("tracks/oval.yaml"),
         )],
         runs: 1,
-        seconds: 1.0,
+        seconds,
         seed: 5,
         frames_every: 2,
-    };
+        race: false,
+    }
+}
+
+#[test]
+fn a_dataset_grows_by_its_run_count_and_redrives_changed_runs() {
+    let out = std::env::temp_dir().join(format!("rally-dataset-grow-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let mut plan = one_oval_run(1.0);
     let stamp = |dir: &Path| {
         std::fs::metadata(dir.join("frames.u8"))
             .unwrap()
@@ -200,6 +207,7 @@ fn a_dataset_over_several_tracks_names_each_run_s_track_and_draws_its_map() {
         seconds: 1.0,
         seed: 5,
         frames_every: 2,
+        race: false,
     };
     let index = collect(&plan, &out, &|_| {}).unwrap();
     assert_eq!(index.tracks, ["oval", "generated-5001"]);
@@ -226,4 +234,35 @@ fn a_dataset_over_several_tracks_names_each_run_s_track_and_draws_its_map() {
     let worst = last_map_error(&map, &out.join(&run.name), run.frames);
     assert!(worst <= 0.51, "map and pose disagree by {worst} levels");
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// The fastest speed `poses.csv` of run `dir` records, m/s.
+fn top_speed(dir: &Path) -> f64 {
+    let poses = std::fs::read_to_string(dir.join("poses.csv")).unwrap();
+    poses
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(5).unwrap().parse::<f64>().unwrap())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn a_race_dataset_drives_at_the_limit_where_the_same_run_keeps_its_target() {
+    let root = std::env::temp_dir().join(format!("rally-dataset-race-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let mut plan = one_oval_run(4.0);
+    let target = collect(&plan, &root.join("target"), &|_| {}).unwrap();
+    plan.race = true;
+    let race = collect(&plan, &root.join("race"), &|_| {}).unwrap();
+    assert!(!target.runs[0].race && race.runs[0].race);
+    let scenario = std::fs::read_to_string(root.join("race/run000/scenario.yaml")).unwrap();
+    assert!(scenario.contains("race: 25"), "{scenario}");
+    // Run 0 of a dataset has the 4 m/s target; in race mode the same run goes well past it.
+    let (slow, fast) = (
+        top_speed(&root.join("target/run000")),
+        top_speed(&root.join("race/run000")),
+    );
+    assert!(slow < 4.6, "the target run reached {slow} m/s");
+    assert!(fast > slow + 1.0, "race {fast} m/s, target {slow} m/s");
+    let _ = std::fs::remove_dir_all(&root);
 }

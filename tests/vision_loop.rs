@@ -118,12 +118,15 @@ fn the_image_guard_off_changes_nothing_and_on_keeps_black_frames_out() {
     assert!(images_in(&on, 0.1, 0.95) > 10 && images_in(&on, 2.2, 3.0) > 5);
 }
 
+/// The guard's scenario file passes its own assertions on seed 5. Seeds 1 to 4 of the same file
+/// are in the CI suite (scenarios/ci/gtarf-blackout-vision-guard.yaml), which the check runs
+/// after the tests: together, seeds 1 to 5.
 #[test]
-fn with_the_guard_a_blackout_on_the_vision_stack_is_survived_on_seeds_1_to_5() {
+fn with_the_guard_a_blackout_on_the_vision_stack_is_survived_on_seed_5() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios/faults/known-failures/vision-camera-blackout-straight.yaml");
+        .join("scenarios/faults/vision/camera-blackout-straight-guard.yaml");
     let text = format!(
-        "extends: {}\nseed: 1\nseeds: 5\noutput: {{ trace: false, plot: false }}\nestimation: {{ image_guard: {{ enabled: true }} }}\n",
+        "extends: {}\nseed: 5\noutput: {{ trace: false, plot: false }}\n",
         path.display()
     );
     let s =
@@ -136,7 +139,7 @@ fn with_the_guard_a_blackout_on_the_vision_stack_is_survived_on_seeds_1_to_5() {
         &|| {},
     )
     .unwrap();
-    assert_eq!(runs.len(), 5);
+    assert_eq!(runs.len(), 1);
     for r in &runs {
         // The file's own assertions: a lap, no crash, never lost, back within 1 m at once.
         assert!(

@@ -5,15 +5,15 @@ scenarios:
   gtarf-6ms-pf-edrs:
     runs: 4
     laps: 12
-    lap_time_mean_s: 31.822500000000005
-    lap_time_sd_s: 0.1335315761091072
+    lap_time_mean_s: 31.781041666666663
+    lap_time_sd_s: 0.21812855449912505
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.2487729474823039
-    position_error_sd_m: 0.0037075256530332613
-    position_error_p95_m: 0.673244310135307
-    position_error_p95_sd_m: 0.03849690927046158
+    position_error_mean_m: 0.2153589334609842
+    position_error_sd_m: 0.023271400772441588
+    position_error_p95_m: 0.6888411711332517
+    position_error_p95_sd_m: 0.0908133313456405
     lost_runs: 0
   gtarf-6ms-pf-oracle:
     runs: 2
@@ -57,15 +57,15 @@ scenarios:
   gtarf-blackout-vision-guard:
     runs: 4
     laps: 4
-    lap_time_mean_s: 31.76125
-    lap_time_sd_s: 0.23309958529921365
+    lap_time_mean_s: 31.859375
+    lap_time_sd_s: 0.15550154072119676
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.28261965172033143
-    position_error_sd_m: 0.046937257909708784
-    position_error_p95_m: 0.8160682462354562
-    position_error_p95_sd_m: 0.21216009515963713
+    position_error_mean_m: 0.20740383598403095
+    position_error_sd_m: 0.01779282167567537
+    position_error_p95_m: 0.5839082185019913
+    position_error_p95_sd_m: 0.10663073101232992
     lost_runs: 0
   gtarf-cw-6ms-truth:
     runs: 2
