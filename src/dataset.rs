@@ -185,20 +185,15 @@ fn run_scenario(
     } else {
         track.spec().nominal_direction.reversed()
     };
-    let speed = if plan.race {
-        RACE_REFERENCE_MPS
-    } else {
-        [4.0, 5.0, 6.0, 7.0, 8.0][(k / 2) % 5]
-    };
     // Race mode as the shipped race scenarios drive it (scenarios/gtarf-race-truth.yaml): smooth
     // exploration, without which MPPI hardly tries a committed slide.
-    let (objective, mppi) = if plan.race {
-        (
-            format!("race: {speed}"),
-            ", mppi: { noise_correlation_s: 0.1 }",
-        )
+    let (speed, objective, mppi) = if plan.race {
+        let speed = RACE_REFERENCE_MPS;
+        let mppi = ", mppi: { noise_correlation_s: 0.1 }";
+        (speed, format!("race: {speed}"), mppi)
     } else {
-        (format!("target_speed_mps: {speed}"), "")
+        let speed = [4.0, 5.0, 6.0, 7.0, 8.0][(k / 2) % 5];
+        (speed, format!("target_speed_mps: {speed}"), "")
     };
     // The dither is a wandering steering offset MPPI does not know about: larger offsets than
     // these put the car into the barriers within seconds.
