@@ -5,10 +5,10 @@
 description: Vision stack in race mode on 20 generated tracks.
 base: ../gtarf-race-pf-edrs.yaml
 grid:
-  track.generate.seed: [141311, 280714, 343562, 365907, 398413, 451196, 540520, 607610, 626414, 661051, 692731, 693172, 697482, 802319, 822460, 923594, 929880, 954768, 958167, 999838]
+  track.generate.seed: [107464, 108811, 131581, 142396, 162959, 183861, 211662, 286580, 319298, 355709, 413115, 422793, 562118, 608551, 626944, 674031, 794736, 811011, 837475, 920921]
 seeds: 1
 overrides:
-  track: { generate: { seed: 141311 } }
+  track: { generate: { seed: 107464 } }
   laps: 2
   duration_s: 90
   output: { plot: false }
