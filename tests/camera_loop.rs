@@ -4,7 +4,7 @@ use msgs::{CameraFrame, SimTime};
 use rally::runner::ClosedLoop;
 use std::sync::{Arc, Mutex};
 
-mod common;
+use crate::common;
 
 fn run(save_frames: bool) -> (rally::runner::RunResult, Vec<CameraFrame>) {
     let mut s = common::scenario_on("oval", 2, "duration_s: 2.0\n");

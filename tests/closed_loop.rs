@@ -3,7 +3,7 @@
 use rally::runner::Outcome;
 use rally::scenario::Scenario;
 
-mod common;
+use crate::common;
 
 fn scenario(extra: &str) -> Scenario {
     common::scenario_on("oval", 3, extra)

@@ -3,7 +3,7 @@
 use rally::runner::{ClosedLoop, RunResult, TraceRow};
 use rally::scenario::Scenario;
 
-mod common;
+use crate::common;
 
 /// A 3 s run on the oval at a steady 5 m/s with the particle filter and `faults`.
 fn run_with(faults: &str, extra: &str) -> (Scenario, RunResult) {

@@ -2,8 +2,8 @@
 //! with one field replaced by an arbitrary value give a value or an error, never a panic (and,
 //! with the size limits, never an abort).
 //!
-//! `cargo test --release --test fuzz_loaders` runs proptest's default 256 cases a property;
-//! `PROPTEST_CASES=1000000 cargo test --release --test fuzz_loaders` runs a million.
+//! `cargo test --release --test integration fuzz_loaders` runs proptest's default 256 cases a property;
+//! `PROPTEST_CASES=1000000 cargo test --release --test integration fuzz_loaders` runs a million.
 use proptest::prelude::*;
 use rally::scenario::located;
 use serde_yaml::{Mapping, Value};

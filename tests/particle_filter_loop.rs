@@ -4,7 +4,7 @@
 use rally::scenario::Scenario;
 use rally::scoring_errors::EstimatorOutcome;
 
-mod common;
+use crate::common;
 
 fn scenario_on(track: &str, extra: &str) -> Scenario {
     common::scenario_on(track, 4, extra)

@@ -1,7 +1,7 @@
 //! Planning models and MPPI's AutoRally options: identification driving, the learned network's
 //! load errors, MPPI planning with the network in the closed loop, state feedback along the plan
 //! and the control-cost term.
-mod common;
+use crate::common;
 
 use rally::planning_model::load_network;
 use std::path::{Path, PathBuf};

@@ -7,7 +7,7 @@ use rally::scenario::Scenario;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-mod common;
+use crate::common;
 
 /// The default vision scenario (camera, ED-R-S, particle filter, MPPI) for `seconds`, with a
 /// camera blackout from 2.5 s for 0.3 s (so that the events channel has messages) and the

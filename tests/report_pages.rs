@@ -4,7 +4,7 @@
 //! - a run's report.html shows each assertion with its measured value, embeds the plots it
 //!   wrote, and escapes what it shows;
 //! - a suite's and a sweep's report.html link the files and pages that exist, and only those.
-mod common;
+use crate::common;
 
 use image::RgbImage;
 use rally::report::{draw_error_plot, draw_track, draw_trajectory, run_page, write_run, Summary};

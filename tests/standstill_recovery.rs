@@ -8,6 +8,7 @@
 
 use rally::runner::{ClosedLoop, Outcome};
 use rally::scenario::Scenario;
+use rayon::prelude::*;
 use std::path::Path;
 
 /// Lateral offsets as shares of the half-width, and heading errors, deg.
@@ -15,11 +16,16 @@ const LATERAL: [f64; 3] = [-0.8, 0.0, 0.8];
 const HEADING: [f64; 3] = [-60.0, 0.0, 60.0];
 
 /// Runs every pose of the grid on `base` (a scenario in scenarios/); the failures, described.
+/// The poses run side by side, one thread each (results do not depend on the thread count).
 fn failures_on(base: &str) -> Vec<String> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/standstill-grid.yaml");
-    let mut failures = Vec::new();
-    for lateral in LATERAL {
-        for heading in HEADING {
+    let poses: Vec<(f64, f64)> = LATERAL
+        .iter()
+        .flat_map(|&lateral| HEADING.iter().map(move |&heading| (lateral, heading)))
+        .collect();
+    poses
+        .par_iter()
+        .filter_map(|&(lateral, heading)| {
             // Just behind the line, so that one lap is one lap of driving; 90 s is three times
             // the slowest lap.
             let text = format!(
@@ -30,21 +36,21 @@ fn failures_on(base: &str) -> Vec<String> {
             let scenario = Scenario::from_yaml_str(&text, &path).expect("the grid scenario loads");
             let run = ClosedLoop::new(&scenario)
                 .expect("the loop builds")
+                .with_threads(1)
                 .run(|_, _| {})
                 .expect("the loop runs");
             let ok = run.outcome == Outcome::Completed
                 && run.scores.laps_completed >= 1
                 && run.scores.crashes.is_empty()
                 && run.stalls.is_empty();
-            if !ok {
-                failures.push(format!(
+            (!ok).then(|| {
+                format!(
                     "{base} lateral {lateral} heading {heading}: {:?}, {} laps, crashes {:?}, stalls {:?}, recoveries {:?}",
                     run.outcome, run.scores.laps_completed, run.scores.crashes, run.stalls, run.recoveries
-                ));
-            }
-        }
-    }
-    failures
+                )
+            })
+        })
+        .collect()
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! particle filter, MPPI driving on the estimate, on gtarf.
 use rally::runner::ClosedLoop;
 
-mod common;
+use crate::common;
 
 #[test]
 fn the_network_localises_the_car_while_it_drives() {
