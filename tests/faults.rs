@@ -381,3 +381,24 @@ fn the_trace_has_no_estimate_before_the_estimator_gives_one() {
         .filter(|row| row.t > 0.25)
         .all(|row| row.est_x.is_some()));
 }
+
+/// The deep-mud known failure (scenarios/faults/known-failures/mud-deep.yaml) is reported as
+/// what it is: the car spins to a stop in the mud, the standstill recovery cannot turn it round,
+/// and the run ends `stalled` in the mud patch (not a time-out with no cause, not a crash).
+#[test]
+fn the_deep_mud_known_failure_ends_stalled_in_the_mud() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios/faults/known-failures/mud-deep.yaml");
+    let text = format!(
+        "extends: {}\noutput: {{ trace: false, plot: false }}\n",
+        path.display()
+    );
+    let s = Scenario::from_yaml_str(&text, &path.with_file_name("mud-deep-test.yaml")).unwrap();
+    let r = common::run(&s);
+    assert_eq!(r.outcome, rally::runner::Outcome::Stalled, "{:?}", r.stalls);
+    assert_eq!(r.stalls.len(), 1);
+    assert!(r.scores.crashes.is_empty(), "{:?}", r.scores.crashes);
+    // The stall is in (or at the end of) the mud, 45 to 65 m past the line.
+    let at = r.stalls[0].s_m;
+    assert!((40.0..=75.0).contains(&at), "stalled at s = {at} m");
+}
