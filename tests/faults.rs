@@ -387,13 +387,7 @@ fn the_trace_has_no_estimate_before_the_estimator_gives_one() {
 /// and the run ends `stalled` in the mud patch (not a time-out with no cause, not a crash).
 #[test]
 fn the_deep_mud_known_failure_ends_stalled_in_the_mud() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios/faults/known-failures/mud-deep.yaml");
-    let text = format!(
-        "extends: {}\noutput: {{ trace: false, plot: false }}\n",
-        path.display()
-    );
-    let s = Scenario::from_yaml_str(&text, &path.with_file_name("mud-deep-test.yaml")).unwrap();
+    let s = common::extending("scenarios/faults/known-failures/mud-deep.yaml", "");
     let r = common::run(&s);
     assert_eq!(r.outcome, rally::runner::Outcome::Stalled, "{:?}", r.stalls);
     assert_eq!(r.stalls.len(), 1);

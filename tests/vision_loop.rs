@@ -123,15 +123,10 @@ fn the_image_guard_off_changes_nothing_and_on_keeps_black_frames_out() {
 /// after the tests: together, seeds 1 to 5.
 #[test]
 fn with_the_guard_a_blackout_on_the_vision_stack_is_survived_on_seed_5() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios/faults/vision/camera-blackout-straight-guard.yaml");
-    let text = format!(
-        "extends: {}\nseed: 5\noutput: {{ trace: false, plot: false }}\n",
-        path.display()
+    let s = common::extending(
+        "scenarios/faults/vision/camera-blackout-straight-guard.yaml",
+        "seed: 5\n",
     );
-    let s =
-        rally::scenario::Scenario::from_yaml_str(&text, &path.with_file_name("guard-test.yaml"))
-            .unwrap();
     let runs = rally::suite::run_seeds(
         &s,
         &std::env::temp_dir(),

@@ -13,6 +13,18 @@ pub fn scenario_on(track: &str, seed: u64, extra: &str) -> Scenario {
     Scenario::from_yaml_str(&text, &path).unwrap()
 }
 
+#[allow(dead_code)]
+/// The shipped scenario file `file` (a path from the package root) with the YAML lines in
+/// `extra` laid over it, and no trace or pictures; paths resolve as in that file's folder.
+pub fn extending(file: &str, extra: &str) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+    let text = format!(
+        "extends: {}\noutput: {{ trace: false, plot: false }}\n{extra}",
+        path.display()
+    );
+    Scenario::from_yaml_str(&text, &path.with_file_name("test.yaml")).unwrap()
+}
+
 /// Runs `s` to its end, without progress reports.
 #[allow(dead_code)] // Not every test file that includes this module runs a loop.
 pub fn run(s: &Scenario) -> rally::runner::RunResult {
