@@ -7,7 +7,7 @@ For every run of each sweep (scenarios/sweeps/<name>.yaml, results in <results>/
 that crashed, stalled or lost the filter, writes the run's scenario (the sweep's base, its
 overrides and the run's grid values and seed) to <out>/<name>/<id>.yaml, drives it with
 `rally run` (runs are deterministic, so this is the sweep's run: the script checks that its
-summary agrees) and reads its trace.csv against the track's centreline:
+summary agrees, and reads no run that does not; it then exits with an error) and reads its trace.csv against the track's centreline:
 
 - a crash: the car's place and speed, its body slip, and where the estimate put it then and in
   the second before: how far from the barrier it hit the estimate said the car was, against the
@@ -23,15 +23,23 @@ Prints markdown, one bullet per failed run.
 """
 import argparse
 import bisect
+import copy
 import csv
+import importlib.util
 import json
 import math
 import os
-import re
 import subprocess
+import sys
 import tempfile
 
 import yaml
+
+# What counts as a failed run is the generality table's rule (scripts/generality-table.py).
+_spec = importlib.util.spec_from_file_location(
+    "generality_table", os.path.join(os.path.dirname(os.path.abspath(__file__)), "generality-table.py"))
+generality_table = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(generality_table)
 
 # The car's width (vehicles/autorally.yaml), m: an estimate this far off across the track puts
 # a whole car's width of room between the plan and the barrier that is not there.
@@ -94,11 +102,6 @@ def at(rows, times, t):
     return rows[i]
 
 
-def failed(summary):
-    return bool(summary["crashes"] or summary["stalls"] or summary.get("estimator_outcome") == "lost"
-                or summary["outcome"] != "completed")
-
-
 def deep_set(d, dotted, value):
     keys = dotted.split(".")
     for k in keys[:-1]:
@@ -109,8 +112,7 @@ def deep_set(d, dotted, value):
 def scenario_of(sweep_file, run):
     with open(sweep_file) as fh:
         sweep = yaml.safe_load(fh)
-    text = dict(sweep.get("overrides") or {})
-    text = json.loads(json.dumps(text))
+    text = copy.deepcopy(sweep.get("overrides") or {})
     for k, v in zip(run["keys"], run["values"]):
         deep_set(text, k, v)
     text["extends"] = os.path.abspath(os.path.join(os.path.dirname(sweep_file), sweep["base"]))
@@ -217,6 +219,7 @@ def main():
     ap.add_argument("--out", default="results/failures")
     ap.add_argument("sweeps", nargs="+")
     a = ap.parse_args()
+    mismatches = 0
     for sweep_file in a.sweeps:
         name = os.path.splitext(os.path.basename(sweep_file))[0]
         print(f"\n## {name}\n")
@@ -225,7 +228,7 @@ def main():
             with open(os.path.join(runs_dir, f)) as fh:
                 run = json.load(fh)
             s = run["summary"]
-            if not failed(s):
+            if generality_table.failure(s) is None:
                 continue
             scen = scenario_of(sweep_file, run)
             out = os.path.join(a.out, name)
@@ -234,14 +237,24 @@ def main():
             with open(path, "w") as fh:
                 yaml.safe_dump(scen, fh, sort_keys=False)
             res = os.path.join(out, run["id"])
-            # A run already driven here (same scenario text) is read again, not driven again.
+            # A run already driven here is read again, not driven again; the comparison below
+            # catches one driven by another binary or from another scenario.
             if not any("summary.json" in fs for _, _, fs in os.walk(res)):
-                subprocess.run([a.rally, "run", path, "--out", res, "--quiet", "--threads", "1"], capture_output=True)
-            run_dir = next(os.path.join(dp) for dp, _, fs in os.walk(res) if "summary.json" in fs)
+                done = subprocess.run([a.rally, "run", path, "--out", res, "--quiet", "--threads", "1"],
+                                      capture_output=True, text=True)
+                if done.returncode == 2:  # 0 passed, 1 failed (expected here), 2 an error
+                    sys.exit(f"rally run {path} failed:\n{done.stderr}")
+            run_dir = next(dp for dp, _, fs in os.walk(res) if "summary.json" in fs)
             with open(os.path.join(run_dir, "summary.json")) as fh:
                 again = json.load(fh)
-            same = (again["crashes"] == s["crashes"] and again["lap_times_s"] == s["lap_times_s"]
-                    and again.get("estimator_outcome") == s.get("estimator_outcome"))
+            label = ", ".join(f"{'track' if k.endswith('generate.seed') else k} {v}" for k, v in zip(run["keys"], run["values"]))
+            if (again["crashes"], again["stalls"], again["lap_times_s"], again.get("estimator_outcome")) != (
+                    s["crashes"], s["stalls"], s["lap_times_s"], s.get("estimator_outcome")):
+                # Not the sweep's run (another binary, or a scenario built differently): its
+                # trace says nothing about the sweep's failure.
+                print(f"- {label}, seed {run['seed']}: the re-run differs from the sweep's run; not read")
+                mismatches += 1
+                continue
             rows = rows_of(os.path.join(run_dir, "trace.csv"))
             times = [r["t"] for r in rows]
             pts, cum = centreline(a.rally, scen["track"])
@@ -253,9 +266,9 @@ def main():
                 what.append(f"stalled at {st['time_s']:.1f} s, s = {st['s_m']:.0f} m")
             if s.get("estimator_outcome") == "lost":
                 what.append(lost_cause(pts, cum, rows))
-            label = ", ".join(f"{'track' if k.endswith('generate.seed') else k} {v}" for k, v in zip(run["keys"], run["values"]))
-            note = "" if same else " (NOTE: the re-run differs from the sweep's run)"
-            print(f"- {label}, seed {run['seed']}{note}: " + "; ".join(what))
+            print(f"- {label}, seed {run['seed']}: " + "; ".join(what))
+    if mismatches:
+        sys.exit(f"{mismatches} re-run(s) differ from the sweep's runs")
 
 
 if __name__ == "__main__":

@@ -2,7 +2,6 @@
 use rally::scenario::Scenario;
 use std::path::Path;
 
-#[allow(dead_code)] // Not every test file that includes this module builds a scenario.
 /// A scenario on `track` (a file stem under tracks/) at a 5 m/s target with `seed`, no pictures,
 /// plus the YAML lines in `extra`; it resolves paths as a file in scenarios/ would.
 pub fn scenario_on(track: &str, seed: u64, extra: &str) -> Scenario {
@@ -13,7 +12,6 @@ pub fn scenario_on(track: &str, seed: u64, extra: &str) -> Scenario {
     Scenario::from_yaml_str(&text, &path).unwrap()
 }
 
-#[allow(dead_code)]
 /// The shipped scenario file `file` (a path from the package root) with the YAML lines in
 /// `extra` laid over it, and no trace or pictures; paths resolve as in that file's folder.
 pub fn extending(file: &str, extra: &str) -> Scenario {
@@ -26,7 +24,6 @@ pub fn extending(file: &str, extra: &str) -> Scenario {
 }
 
 /// Runs `s` to its end, without progress reports.
-#[allow(dead_code)] // Not every test file that includes this module runs a loop.
 pub fn run(s: &Scenario) -> rally::runner::RunResult {
     rally::runner::ClosedLoop::new(s)
         .unwrap()
@@ -35,7 +32,6 @@ pub fn run(s: &Scenario) -> rally::runner::RunResult {
 }
 
 /// Runs `s` to its end with its parallel work on `threads` threads.
-#[allow(dead_code)]
 pub fn run_with_threads(s: &Scenario, threads: usize) -> rally::runner::RunResult {
     rally::runner::ClosedLoop::new(s)
         .unwrap()
@@ -45,7 +41,6 @@ pub fn run_with_threads(s: &Scenario, threads: usize) -> rally::runner::RunResul
 }
 
 /// Runs `s` and asserts that it completed, naming the crashes when it did not.
-#[allow(dead_code)]
 pub fn run_completed(s: &Scenario) -> rally::runner::RunResult {
     let r = run(s);
     assert_eq!(
@@ -58,7 +53,6 @@ pub fn run_completed(s: &Scenario) -> rally::runner::RunResult {
 }
 
 /// The largest distance from the centreline a run's trace reached, m.
-#[allow(dead_code)]
 pub fn widest_lateral(r: &rally::runner::RunResult) -> f64 {
     r.trace
         .iter()
@@ -68,7 +62,6 @@ pub fn widest_lateral(r: &rally::runner::RunResult) -> f64 {
 
 /// Everything of a run that must not depend on the machine or on how the loop ran: the summary
 /// without `compute`, and the trace as CSV.
-#[allow(dead_code)]
 pub fn deterministic_bytes(s: &Scenario, r: &rally::runner::RunResult) -> (String, Vec<u8>) {
     let mut json = serde_json::to_value(rally::report::Summary::new(s, r)).unwrap();
     json.as_object_mut().unwrap().remove("compute");
