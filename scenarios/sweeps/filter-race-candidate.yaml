@@ -1,0 +1,18 @@
+# A candidate for the race scenarios' filter settings on the vision stack (gtarf-race-pf-edrs.yaml)
+# against the shipped ones, on the 10 generated tracks kept for tuning the wheel likelihood
+# (2001 to 2010; the generality sweeps drive other seeds), two laps each: less speed diffusion
+# and a tighter slow side of the wheel likelihood, which did best when recorded race drives were
+# replayed off-policy (docs/sweeps/generality.md). Not shipped.
+description: Race-mode filter settings on the vision stack, tuning tracks 2001 to 2010.
+base: ../gtarf-race-pf-edrs.yaml
+grid:
+  estimation.particle_filter:
+    - { sigma_v: 0.75, wheel_slip_sigma: 10.0 }
+    - { sigma_v: 0.4, wheel_slip_sigma: 2.5 }
+  track.generate.seed: [2001, 2002, 2003, 2004, 2005, 2006, 2007, 2008, 2009, 2010]
+seeds: 1
+overrides:
+  track: { generate: { seed: 2001 } }
+  laps: 2
+  duration_s: 90
+  output: { plot: false }
