@@ -5,8 +5,7 @@ estimation:
   perception:
     mode: onnx
     onnx: { model: ../models/ed-r-s.onnx }
-controller:
-  # The fastest planning model without a crash on this stack in race mode: the learned network
-  # (vehicles/README.md; seeds 1 to 5, both directions, 2 laps: no crash in 10 runs, where the
-  # single-track models crashed in 2 and 1). It is about 4 s a lap slower than they are.
-  model: ../vehicles/autorally-network.json
+# Planning with the default single-track model, as the truth-state race scenario: with the
+# wheel-lock gate the filter tracks the car through the braking zones, and its laps are within
+# 1 to 5% of the truth-state laps (seeds 1 to 5; models/README.md). The learned network, the
+# choice before the gate, drove about 4 s a lap slower.

@@ -15,10 +15,15 @@ estimation:
   mode: particle_filter
   particle_filter:
     particles: 6400
-    # Hard braking at the limit: the front wheels slip and read slow by metres a second. The
-    # one-sided wheel likelihood keeps the estimate from falling behind the car under the brakes
-    # (scenarios/README.md; docs/sweeps/filter-wheels-vision-race/: the vision stack lost the
-    # car in 5 of 10 race runs on generated tracks with the paper's likelihood, in none with
-    # this one).
+    # Hard braking at the limit: the front wheels slip and read slow by metres a second, and
+    # lock. The front-axle wheel model compares them with the front axle's speed, which they read
+    # in a slide; the wheel-lock gate keeps the samples of locked wheels out and carries the
+    # particles' speeds through the lock with the IMU; with the locked samples gone, the paper's
+    # symmetric likelihood (slip sigma = wheel sigma, 2.5) and less speed diffusion track best
+    # (scenarios/README.md; vision stack, single-track planning, seeds 1 to 5, 5 laps each: mean
+    # error 0.33 m and one filter lost without the gate, 0.23 m and none with it; the earlier
+    # wide slow side, 10 m/s, with the shipped sigma_v of 0.75, lost the car on gtarf).
     wheel_model: front_axle
-    wheel_slip_sigma: 10.0
+    sigma_v: 0.4
+    wheel_slip_sigma: 2.5
+    wheel_lock_gate: { margin_mps: 1.5, max_hold_s: 1.0 }

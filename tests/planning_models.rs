@@ -166,15 +166,17 @@ fn a_scenario_refuses_a_network_trained_for_another_step_or_an_unknown_model_kin
 
 #[test]
 fn mppi_with_the_learned_network_drives_a_lap_without_a_crash() {
+    // On the oval: the network's rollouts cost several times the single-track model's, and a
+    // lap there takes a third of gtarf's.
     let s = common::scenario_on(
-        "gtarf",
+        "oval",
         1,
-        "laps: 1\nduration_s: 60\ncontroller: { model: ../vehicles/autorally-network.json }\n",
+        "laps: 1\nduration_s: 30\ncontroller: { model: ../vehicles/autorally-network.json }\n",
     );
     let r = common::run_completed(&s);
     assert_eq!(r.scores.laps_completed, 1);
     // The same scenario on the single-track model plans otherwise: the network is in use.
-    let st = common::scenario_on("gtarf", 1, "laps: 1\nduration_s: 60\n");
+    let st = common::scenario_on("oval", 1, "laps: 1\nduration_s: 30\n");
     let r_st = common::run_completed(&st);
     assert_ne!(r.scores.lap_times_s, r_st.scores.lap_times_s);
 }

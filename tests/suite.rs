@@ -19,13 +19,24 @@ fn rally(args: &[&str]) -> (i32, String) {
     )
 }
 
-fn write_scenario(dir: &Path, name: &str, extra: &str) {
+/// One lap of the oval on the true state, on `seeds` seeds, with `extra` lines.
+fn write_scenario_seeds(dir: &Path, name: &str, seeds: u32, extra: &str) {
     let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/oval-6ms-truth.yaml");
     std::fs::write(
         dir.join(format!("{name}.yaml")),
-        format!("extends: {}\nlaps: 1\nseeds: 2\n{extra}", base.display()),
+        format!(
+            "extends: {}\nlaps: 1\nseeds: {seeds}\n{extra}",
+            base.display()
+        ),
     )
     .unwrap();
+}
+
+/// The check's suite: one seed a scenario, as the check test runs the suite five times and a
+/// truth-state run is the same bytes every time (the planted regression moves the lap time by
+/// a fifth, far beyond any tolerance).
+fn write_scenario(dir: &Path, name: &str, extra: &str) {
+    write_scenario_seeds(dir, name, 1, extra);
 }
 
 fn fresh(name: &str) -> PathBuf {
@@ -132,9 +143,10 @@ fn check_passes_on_its_baseline_and_catches_a_slowed_controller() {
 fn a_failed_assertion_fails_the_suite_with_a_junit_failure() {
     let d = fresh("assert");
     let suite = d.join("suite");
-    write_scenario(
+    write_scenario_seeds(
         &suite,
         "too-slow",
+        2,
         "assert: { max_lap_time_s: 5.0, max_crash_rate: 0.0 }\n",
     );
     let out = d.join("out");

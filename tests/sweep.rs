@@ -240,25 +240,42 @@ fn every_shipped_sweep_loads_and_every_run_of_it_resolves() {
         n += 1;
     }
     assert!(n >= 10, "{n} sweep files");
-    // The latency table was measured with the single-track model, which the vision race
-    // scenario no longer plans with by default: the sweep pins it.
+    // The latency table runs the shipped race settings; the older tables pin what they were
+    // measured with: the paper's wheel likelihood, the velocity diffusion of then and no gate.
+    use stack::pf::WheelModel;
+    let wheels = |s: &rally::scenario::Scenario| {
+        let pf = &s.file.estimation.particle_filter;
+        (
+            pf.wheel_model,
+            pf.wheel_slip_sigma,
+            pf.sigma_v,
+            pf.wheel_lock_gate.is_some(),
+        )
+    };
     let latency = rally::sweep::Sweep::load(&dir.join("latency-vision.yaml")).unwrap();
     let s = latency.scenario(&latency.points[0]).unwrap();
-    assert!(matches!(s.model, stack::PlanningModel::SingleTrack(_)));
     let race = rally::scenario::Scenario::load(
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/gtarf-race-pf-edrs.yaml"),
     )
     .unwrap();
-    assert!(matches!(race.model, stack::PlanningModel::Network(_)));
-    // ... and with the paper's wheel likelihood, which the race scenarios no longer use.
-    use stack::pf::WheelModel;
-    let wheels = |s: &rally::scenario::Scenario| {
-        let pf = &s.file.estimation.particle_filter;
-        (pf.wheel_model, pf.wheel_slip_sigma)
-    };
-    assert_eq!(wheels(&s), (WheelModel::BodyForward, 2.5));
-    assert_eq!(wheels(&race), (WheelModel::FrontAxle, 10.0));
+    assert!(matches!(race.model, stack::PlanningModel::SingleTrack(_)));
+    assert!(matches!(s.model, stack::PlanningModel::SingleTrack(_)));
+    assert_eq!(wheels(&race), (WheelModel::FrontAxle, 2.5, 0.4, true));
+    assert_eq!(wheels(&s), wheels(&race));
+    for name in [
+        "filter-wheels-vision-race.yaml",
+        "filter-race-candidate.yaml",
+    ] {
+        let sweep = rally::sweep::Sweep::load(&dir.join(name)).unwrap();
+        let s = sweep.scenario(&sweep.points[0]).unwrap();
+        assert!(
+            matches!(s.model, stack::PlanningModel::Network(_)),
+            "{name}"
+        );
+        assert_eq!(wheels(&s).2, 0.75, "{name}");
+        assert!(!wheels(&s).3, "{name}");
+    }
     let dynamics = rally::sweep::Sweep::load(&dir.join("dynamics-race-vision.yaml")).unwrap();
     let d = dynamics.scenario(&dynamics.points[0]).unwrap();
-    assert_eq!(wheels(&d), (WheelModel::BodyForward, 2.5));
+    assert_eq!(wheels(&d), (WheelModel::BodyForward, 2.5, 0.75, false));
 }

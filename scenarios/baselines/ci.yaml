@@ -93,6 +93,19 @@ scenarios:
     position_error_p95_m: 0.4666557631650653
     position_error_p95_sd_m: 0.11056577726342362
     lost_runs: 0
+  gtarf-race-pf-edrs:
+    runs: 4
+    laps: 4
+    lap_time_mean_s: 28.284374999999997
+    lap_time_sd_s: 0.3976670246575656
+    crashed_runs: 0
+    crash_rate: 0.0
+    stalled_runs: 0
+    position_error_mean_m: 0.2349726801251797
+    position_error_sd_m: 0.0667963569638968
+    position_error_p95_m: 0.5856740585494257
+    position_error_p95_sd_m: 0.2014646654329205
+    lost_runs: 0
   oval-6ms-truth:
     runs: 3
     laps: 6

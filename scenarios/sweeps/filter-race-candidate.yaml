@@ -7,11 +7,15 @@ description: Race-mode filter settings on the vision stack, tuning tracks 2001 t
 base: ../gtarf-race-pf-edrs.yaml
 grid:
   estimation.particle_filter:
-    - { sigma_v: 0.75, wheel_slip_sigma: 10.0 }
-    - { sigma_v: 0.4, wheel_slip_sigma: 2.5 }
+    # Laid over the race scenarios' filter settings (front_axle); no gate, as when measured.
+    - { sigma_v: 0.75, wheel_slip_sigma: 10.0, wheel_lock_gate: null }
+    - { sigma_v: 0.4, wheel_slip_sigma: 2.5, wheel_lock_gate: null }
   track.generate.seed: [2001, 2002, 2003, 2004, 2005, 2006, 2007, 2008, 2009, 2010]
 seeds: 1
 overrides:
+  # The planning model the table was measured with (the race scenarios now plan with the
+  # single-track model).
+  controller.model: ../vehicles/autorally-network.json
   track: { generate: { seed: 2001 } }
   laps: 2
   duration_s: 90

@@ -4,10 +4,10 @@
 description: Vision stack at 6 m/s on 20 generated tracks.
 base: ../gtarf-6ms-pf-edrs.yaml
 grid:
-  track.generate.seed: [107464, 108811, 131581, 142396, 162959, 183861, 211662, 286580, 319298, 355709, 413115, 422793, 562118, 608551, 626944, 674031, 794736, 811011, 837475, 920921]
+  track.generate.seed: [193151, 234107, 249578, 362690, 376892, 421677, 490167, 497753, 549291, 562773, 734398, 736005, 798955, 807198, 823906, 855618, 945321, 955226, 968406, 986231]
 seeds: 1
 overrides:
-  track: { generate: { seed: 107464 } }
+  track: { generate: { seed: 193151 } }
   laps: 2
   duration_s: 90
   output: { plot: false }

@@ -242,6 +242,16 @@ impl Scenario {
             "estimation.particle_filter.wheel_sigma_rate_hz",
             pf.wheel_sigma_rate_hz as f64,
         )?;
+        if let Some(gate) = pf.wheel_lock_gate {
+            positive(
+                "estimation.particle_filter.wheel_lock_gate.margin_mps",
+                gate.margin_mps as f64,
+            )?;
+            positive(
+                "estimation.particle_filter.wheel_lock_gate.max_hold_s",
+                gate.max_hold_s as f64,
+            )?;
+        }
         positive("estimation.particle_filter.lambda", pf.lambda as f64)?;
         let g = &file.estimation.image_guard;
         let fraction = |field: &str, v: f64| {

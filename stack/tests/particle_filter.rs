@@ -3,7 +3,7 @@
 use msgs::{ImuSample, SimTime, SplitMix64, WheelSpeeds};
 use stack::pf::{
     mean_abs_difference, InitMode, InitSpec, MapPatch, ParticleFilter, ParticleFilterConfig,
-    WheelModel,
+    WheelLockGate, WheelModel,
 };
 use tracks::{GlobalCostMap, LocalMapSpec, Track};
 
@@ -160,6 +160,50 @@ fn wheels_reading_slow_weigh_by_the_slip_sigma_and_fast_by_the_wheel_sigma() {
         lw[0]
     );
     assert!((lw[1] - (-0.5f32)).abs() < 1e-6, "{}", lw[1]);
+}
+
+#[test]
+fn the_wheel_lock_gate_keeps_locked_wheels_out_for_at_most_its_hold() {
+    let track = gtarf();
+    let gate = WheelLockGate {
+        margin_mps: 1.5,
+        // Five samples at 10 Hz, with room for the sum of their periods to round.
+        max_hold_s: 0.45,
+    };
+    let config = |gate| ParticleFilterConfig {
+        wheel_lock_gate: gate,
+        ..still_with_wheels(WheelModel::BodyForward, 2.5)
+    };
+    let particles = [[0.0, 0.0, 0.0, 7.0, 0.0], [0.0, 0.0, 0.0, 5.0, 0.0]];
+    let (mut gated, _) = filter(&track, config(Some(gate)), [0.0, 0.0, 0.0, 0.0]);
+    let (mut plain, _) = filter(&track, config(None), [0.0, 0.0, 0.0, 0.0]);
+    gated.set_particles(&particles);
+    plain.set_particles(&particles);
+    // Within the margin of the predicted 6 m/s: used, as without a gate.
+    gated.update_wheels_at(&front_wheels(5.0), 10.0);
+    plain.update_wheels_at(&front_wheels(5.0), 10.0);
+    assert_eq!(gated.log_weights(), plain.log_weights());
+    // Locked wheels (0 m/s while the particles move at 5 to 7): kept out for 0.5 s, five
+    // samples at 10 Hz, and the weights stay as they were.
+    let before = gated.log_weights().to_vec();
+    for _ in 0..5 {
+        gated.update_wheels_at(&front_wheels(0.0), 10.0);
+    }
+    assert_eq!(gated.log_weights(), &before[..]);
+    assert_eq!(gated.update_counts().wheels_gated, 5);
+    assert_eq!(gated.update_counts().wheels, 1);
+    // The hold ran out: the wheels are believed again, until a sample agrees once more.
+    gated.update_wheels_at(&front_wheels(0.0), 10.0);
+    gated.update_wheels_at(&front_wheels(0.0), 10.0);
+    assert_eq!(gated.update_counts().wheels, 3);
+    assert!(gated.log_weights()[1] > gated.log_weights()[0]);
+    gated.update_wheels_at(&front_wheels(5.5), 10.0);
+    gated.update_wheels_at(&front_wheels(0.0), 10.0);
+    assert_eq!(
+        gated.update_counts().wheels_gated,
+        6,
+        "re-armed by the agreeing sample"
+    );
 }
 
 #[test]

@@ -119,6 +119,26 @@ pub enum WheelModel {
     FrontAxle,
 }
 
+/// A gate on the front wheels' speed: a sample that reads more than `margin_mps` slower than
+/// the speed the filter predicts for the front axle is not used, for at most `max_hold_s` in a
+/// row.
+///
+/// Why: under hard braking the undriven front wheels lock and read near zero while the car
+/// still moves at metres a second; every sample then pulls the particles' speeds down, and the
+/// estimate falls behind the car along the track (race mode on gtarf: 1 to 3 m behind after the
+/// braking zones, with oracle perception as with the network). The particles' speeds are carried
+/// through the lock by the IMU, which measures the body's deceleration directly. Held for longer
+/// than `max_hold_s`, the gate believes the wheels again until a sample agrees with the
+/// prediction, so a filter whose speed has drifted high is still pulled back.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WheelLockGate {
+    /// How far below the predicted front-axle speed a sample may read and still be used, m/s.
+    pub margin_mps: f32,
+    /// The longest run of gated samples, s.
+    pub max_hold_s: f32,
+}
+
 /// Settings of the particle filter (the paper's values by default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -148,6 +168,9 @@ pub struct ParticleFilterConfig {
     /// every particle back by the slip, and the estimate falls behind the car under braking
     /// (race mode: 0.3 to 1.5 m/s of along-track drift while the wheels read 2 to 4 m/s slow).
     pub wheel_slip_sigma: f32,
+    /// A gate that keeps the samples of locked front wheels out of the filter (none by default,
+    /// so the paper's filter is what is tested).
+    pub wheel_lock_gate: Option<WheelLockGate>,
     /// Sharpness lambda of the image likelihood lambda exp(-(lambda/N) sum |M - I|).
     pub lambda: f32,
     /// Start.
@@ -166,6 +189,7 @@ impl Default for ParticleFilterConfig {
             wheel_sigma_rate_hz: 20.0,
             wheel_model: WheelModel::BodyForward,
             wheel_slip_sigma: 2.5,
+            wheel_lock_gate: None,
             lambda: 30.0,
             init: InitSpec::default(),
             window: ImageWindow::default(),

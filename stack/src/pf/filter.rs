@@ -57,6 +57,17 @@ pub struct ParticleFilter {
     /// late map is scored where each particle was when the frame was taken.
     marks: Vec<FrameMark>,
     last_best_difference: f32,
+    gate: GateState,
+}
+
+/// Where the wheel-lock gate stands.
+#[derive(Debug, Clone, Copy, Default)]
+struct GateState {
+    /// Time the gate has held samples out in a row, s.
+    held_s: f32,
+    /// Cleared when a hold ran out: the wheels are then believed until a sample agrees with
+    /// the prediction again.
+    disarmed: bool,
 }
 
 /// Every particle's pose at one frame's time, kept until that frame's map arrives.
@@ -74,6 +85,8 @@ pub struct UpdateCounts {
     pub wheels: u64,
     /// Image (local cost map) updates.
     pub images: u64,
+    /// Wheel-speed samples the wheel-lock gate kept out.
+    pub wheels_gated: u64,
 }
 
 impl ParticleFilter {
@@ -104,6 +117,7 @@ impl ParticleFilter {
             updates: UpdateCounts::default(),
             marks: Vec::new(),
             last_best_difference: f32::NAN,
+            gate: GateState::default(),
             config,
         };
         f.initialise(track, start);
@@ -149,6 +163,7 @@ impl ParticleFilter {
         let ev = self.next_event();
         self.normalised.take();
         self.marks.clear();
+        self.gate = GateState::default();
         let c = track.centreline();
         for i in 0..self.px.len() {
             let mut g = self.stream(ev, i);
@@ -228,9 +243,13 @@ impl ParticleFilter {
     /// The wheel update of a sample from a sensor that delivers `rate_hz` samples a second:
     /// the log-likelihood is tempered by `wheel_sigma_rate_hz / rate_hz` (see the setting).
     pub fn update_wheels_at(&mut self, wheels: &WheelSpeeds, rate_hz: f32) {
+        let w = wheels.front_mean() as f32;
+        if !self.wheel_gate_passes(w, rate_hz) {
+            self.updates.wheels_gated += 1;
+            return;
+        }
         self.normalised.take();
         self.updates.wheels += 1;
-        let w = wheels.front_mean() as f32;
         let temper = if rate_hz > 0.0 {
             self.config.wheel_sigma_rate_hz / rate_hz
         } else {
@@ -265,6 +284,51 @@ impl ParticleFilter {
                     })
             }
         }
+    }
+
+    /// Whether the wheel-lock gate lets a sample reading `w` through (always without a gate).
+    fn wheel_gate_passes(&mut self, w: f32, rate_hz: f32) -> bool {
+        let Some(gate) = self.config.wheel_lock_gate else {
+            return true;
+        };
+        let short = self.predicted_front_speed() - w;
+        if short <= gate.margin_mps {
+            self.gate = GateState::default();
+            return true;
+        }
+        if self.gate.disarmed || self.gate.held_s >= gate.max_hold_s {
+            self.gate.disarmed = true;
+            return true;
+        }
+        let period = if rate_hz > 0.0 {
+            1.0 / rate_hz
+        } else {
+            1.0 / self.config.wheel_sigma_rate_hz
+        };
+        self.gate.held_s += period;
+        false
+    }
+
+    /// The weighted mean of the speed the wheel model predicts the front wheels read, m/s.
+    fn predicted_front_speed(&self) -> f32 {
+        let (w, _) = self.weights();
+        let lever = self.front_axle_m * self.last_gyro_z;
+        let model = self.config.wheel_model;
+        let sum: f64 = w
+            .iter()
+            .zip(self.vx.iter().zip(self.vy.iter()))
+            .map(|(wi, (vx, vy))| {
+                let v = match model {
+                    WheelModel::BodyForward => vx.abs(),
+                    WheelModel::FrontAxle => {
+                        let side = vy + lever;
+                        (vx * vx + side * side).sqrt().copysign(*vx)
+                    }
+                };
+                wi * v as f64
+            })
+            .sum();
+        sum as f32
     }
 
     /// Weights the particles by the local cost map `observed` (row-major, the patch's layout):

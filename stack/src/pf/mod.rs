@@ -6,6 +6,8 @@ mod config;
 mod filter;
 mod image_likelihood;
 
-pub use config::{ImageWindow, InitMode, InitSpec, ParticleFilterConfig, WheelModel, WindowBounds};
+pub use config::{
+    ImageWindow, InitMode, InitSpec, ParticleFilterConfig, WheelLockGate, WheelModel, WindowBounds,
+};
 pub use filter::{Estimate, ParticleFilter, UpdateCounts};
 pub use image_likelihood::{mean_abs_difference, MapPatch};
