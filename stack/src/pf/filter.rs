@@ -70,6 +70,18 @@ struct GateState {
     disarmed: bool,
 }
 
+/// The front wheels' mean speed that `model` predicts for a particle moving at (v_x, v_y), with
+/// the front axle moving sideways `lever` faster than the body (l_f r).
+fn wheel_reading(model: WheelModel, vx: f32, vy: f32, lever: f32) -> f32 {
+    match model {
+        WheelModel::BodyForward => vx.abs(),
+        WheelModel::FrontAxle => {
+            let side = vy + lever;
+            (vx * vx + side * side).sqrt().copysign(vx)
+        }
+    }
+}
+
 /// Every particle's pose at one frame's time, kept until that frame's map arrives.
 struct FrameMark {
     id: u64,
@@ -260,30 +272,14 @@ impl ParticleFilter {
         let inv_slow = temper / (self.config.wheel_slip_sigma * self.config.wheel_slip_sigma);
         let inv_of = move |e: f32| if e > 0.0 { inv_slow } else { inv_fast };
         // On the calling thread, as the propagation (a few multiply-adds a particle).
-        match self.config.wheel_model {
-            WheelModel::BodyForward => {
-                self.log_w
-                    .iter_mut()
-                    .zip(self.vx.iter())
-                    .for_each(|(lw, vx)| {
-                        let e = vx.abs() - w;
-                        *lw += -0.5 * e * e * inv_of(e);
-                    })
-            }
-            WheelModel::FrontAxle => {
-                // The yaw rate of the latest IMU sample: the front axle moves sideways at
-                // v_y + l_f r.
-                let lever = self.front_axle_m * self.last_gyro_z;
-                self.log_w
-                    .iter_mut()
-                    .zip(self.vx.iter().zip(self.vy.iter()))
-                    .for_each(|(lw, (vx, vy))| {
-                        let side = vy + lever;
-                        let e = (vx * vx + side * side).sqrt().copysign(*vx) - w;
-                        *lw += -0.5 * e * e * inv_of(e);
-                    })
-            }
-        }
+        let (model, lever) = (self.config.wheel_model, self.wheel_lever());
+        self.log_w
+            .iter_mut()
+            .zip(self.vx.iter().zip(self.vy.iter()))
+            .for_each(|(lw, (&vx, &vy))| {
+                let e = wheel_reading(model, vx, vy, lever) - w;
+                *lw += -0.5 * e * e * inv_of(e);
+            });
     }
 
     /// Whether the wheel-lock gate lets a sample reading `w` through (always without a gate).
@@ -312,23 +308,18 @@ impl ParticleFilter {
     /// The weighted mean of the speed the wheel model predicts the front wheels read, m/s.
     fn predicted_front_speed(&self) -> f32 {
         let (w, _) = self.weights();
-        let lever = self.front_axle_m * self.last_gyro_z;
-        let model = self.config.wheel_model;
+        let (model, lever) = (self.config.wheel_model, self.wheel_lever());
         let sum: f64 = w
             .iter()
             .zip(self.vx.iter().zip(self.vy.iter()))
-            .map(|(wi, (vx, vy))| {
-                let v = match model {
-                    WheelModel::BodyForward => vx.abs(),
-                    WheelModel::FrontAxle => {
-                        let side = vy + lever;
-                        (vx * vx + side * side).sqrt().copysign(*vx)
-                    }
-                };
-                wi * v as f64
-            })
+            .map(|(wi, (&vx, &vy))| wi * wheel_reading(model, vx, vy, lever) as f64)
             .sum();
         sum as f32
+    }
+
+    /// The front axle's sideways speed from the yaw rate of the latest IMU sample, l_f r, m/s.
+    fn wheel_lever(&self) -> f32 {
+        self.front_axle_m * self.last_gyro_z
     }
 
     /// Weights the particles by the local cost map `observed` (row-major, the patch's layout):
