@@ -203,6 +203,14 @@ impl Centreline {
         self.grid.bounds
     }
 
+    /// Whether every point of the centreline is certainly farther than `r` metres from `p`: no
+    /// segment reaches the square of side 2r about it. It may answer `false` for a point that is
+    /// in fact that far (a segment's bounding cells are coarser than the segment); never `true`
+    /// for one that is not.
+    pub fn is_farther_than(&self, p: [f64; 2], r: f64) -> bool {
+        self.grid.is_farther_than(p, r)
+    }
+
     /// Projects a point onto the nearest centreline point. O(1) on average: a uniform grid of
     /// segments is searched ring by ring outwards until no closer segment can exist.
     pub fn project(&self, p: [f64; 2]) -> Projection {
@@ -383,6 +391,17 @@ impl SegmentGrid {
             .floor()
             .clamp(0.0, (self.ny - 1) as f64) as usize;
         (c, r)
+    }
+
+    /// Whether no segment's cells reach the square of side 2r about `p` (then every segment is
+    /// farther than r: a segment lies inside the cells of its bounding box).
+    fn is_farther_than(&self, p: [f64; 2], r: f64) -> bool {
+        if self.outside_distance(p) > r {
+            return true;
+        }
+        let (c0, r0) = self.cell_of([p[0] - r, p[1] - r]);
+        let (c1, r1) = self.cell_of([p[0] + r, p[1] + r]);
+        (r0..=r1).all(|row| (c0..=c1).all(|c| self.cells[row * self.nx + c].is_empty()))
     }
 
     /// Distance from `p` to the nearest point of the grid's box (0 inside).

@@ -46,13 +46,21 @@ impl GlobalCostMap {
         let origin_x = b[0] - pad;
         let origin_y = b[1] - pad;
         let mut data = vec![0f32; width * height];
+        // A point farther than the widest half-width from every segment costs exactly 1 (its
+        // |lateral| exceeds the half-width wherever it projects): the grid tells so without a
+        // projection, whose search widens ring by ring far from the track.
+        let reach = track.centreline().max_width() / 2.0;
         for r in 0..height {
             for c in 0..width {
                 let p = [
                     origin_x + c as f64 / px_per_m,
                     origin_y + r as f64 / px_per_m,
                 ];
-                data[r * width + c] = track_cost(track, p) as f32;
+                data[r * width + c] = if track.centreline().is_farther_than(p, reach) {
+                    1.0
+                } else {
+                    track_cost(track, p) as f32
+                };
             }
         }
         GlobalCostMap {

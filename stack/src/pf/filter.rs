@@ -627,7 +627,12 @@ fn image_sums(
     yaw: &[f32; PARTICLE_LANES],
     observed: &[f32],
 ) -> [f32; PARTICLE_LANES] {
-    crate::simd::run(ImageSums {
+    #[cfg(target_arch = "x86_64")]
+    if super::image_likelihood::gather_is_faster() {
+        // SAFETY: `gather_is_faster` answers true only on a CPU with AVX2 and FMA.
+        return unsafe { patch.abs_difference_lanes_avx2(x, y, yaw, observed) };
+    }
+    crate::simd::run(super::image_likelihood::PortableLanes {
         patch,
         x,
         y,
@@ -667,20 +672,3 @@ impl Kernel for WeightedMeans<'_> {
     }
 }
 
-/// [`MapPatch::abs_difference_lanes`] as a [`Kernel`].
-struct ImageSums<'a> {
-    patch: &'a MapPatch,
-    x: &'a [f32; PARTICLE_LANES],
-    y: &'a [f32; PARTICLE_LANES],
-    yaw: &'a [f32; PARTICLE_LANES],
-    observed: &'a [f32],
-}
-
-impl Kernel for ImageSums<'_> {
-    type Output = [f32; PARTICLE_LANES];
-    #[inline(always)]
-    fn run(self) -> [f32; PARTICLE_LANES] {
-        self.patch
-            .abs_difference_lanes(self.x, self.y, self.yaw, self.observed)
-    }
-}

@@ -185,6 +185,196 @@ impl MapPatch {
 /// Particles compared together by [`MapPatch::abs_difference_lanes`].
 pub const PARTICLE_LANES: usize = 16;
 
+#[cfg(target_arch = "x86_64")]
+impl MapPatch {
+    /// [`MapPatch::abs_difference_lanes`] written with AVX2 gathers, bit for bit equal to it:
+    /// the same operations on each lane in the same order (a multiply then an add, never fused;
+    /// the clamp as max then min, equal to `f32::clamp` on every number; truncation; the sign
+    /// bit cleared for the absolute value).
+    ///
+    /// Why: the compiler turns the portable form's unchecked loads into one scalar load and
+    /// insert per lane (it rates gathers as slow on every CPU), and on CPUs whose gathers are
+    /// fast that is most of the update's time. [`gather_is_faster`] decides which form runs.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2 and FMA.
+    #[target_feature(enable = "avx2,fma")]
+    pub unsafe fn abs_difference_lanes_avx2(
+        &self,
+        x: &[f32; PARTICLE_LANES],
+        y: &[f32; PARTICLE_LANES],
+        yaw: &[f32; PARTICLE_LANES],
+        observed: &[f32],
+    ) -> [f32; PARTICLE_LANES] {
+        use std::arch::x86_64::*;
+        const HALVES: usize = PARTICLE_LANES / 8;
+        let m = &self.map;
+        let spec = self.spec;
+        let k = m.px_per_m;
+        let inv = 1.0 / spec.px_per_m as f32;
+        let (max_c, max_r) = ((m.width - 1) as f32, (m.height - 1) as f32);
+        let data = m.data.as_ptr();
+        let half = spec.cols as f32 / 2.0;
+        let rows = spec.rows as f32;
+        let cols = spec.cols;
+        // The per-lane set-up exactly as the portable form computes it.
+        let (mut sin, mut cos) = ([0.0f32; PARTICLE_LANES], [0.0f32; PARTICLE_LANES]);
+        let (mut dx, mut dy) = ([0.0f32; PARTICLE_LANES], [0.0f32; PARTICLE_LANES]);
+        for l in 0..PARTICLE_LANES {
+            sin[l] = crate::fastmath::sin(yaw[l]);
+            cos[l] = crate::fastmath::cos(yaw[l]);
+            dx[l] = sin[l] * inv * k;
+            dy[l] = -cos[l] * inv * k;
+        }
+        let load = |a: &[f32; PARTICLE_LANES]| -> [__m256; HALVES] {
+            // SAFETY: each half reads 8 of the array's 16 values.
+            std::array::from_fn(|h| unsafe { _mm256_loadu_ps(a.as_ptr().add(8 * h)) })
+        };
+        let (dxv, dyv) = (load(&dx), load(&dy));
+        let zero = _mm256_setzero_ps();
+        let (max_cv, max_rv) = (_mm256_set1_ps(max_c), _mm256_set1_ps(max_r));
+        let width = _mm256_set1_epi32(m.width as i32);
+        let magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fff_ffff));
+        let win = self.window;
+        let mut colsum = [[zero; HALVES]; MAX_COLS];
+        for r in win.row0..win.row0 + win.rows {
+            let fwd = (rows - r as f32 - 0.5) * inv;
+            let left0 = (half - 0.5 - win.col0 as f32) * inv;
+            let (mut x0, mut y0) = ([0.0f32; PARTICLE_LANES], [0.0f32; PARTICLE_LANES]);
+            for l in 0..PARTICLE_LANES {
+                x0[l] = (x[l] + fwd * cos[l] - left0 * sin[l] - m.origin_x) * k + 0.5;
+                y0[l] = (y[l] + fwd * sin[l] + left0 * cos[l] - m.origin_y) * k + 0.5;
+            }
+            let (x0v, y0v) = (load(&x0), load(&y0));
+            let start = r * cols + win.col0;
+            let row_obs = &observed[start..start + win.cols];
+            for (c, (acc, &o)) in colsum[..win.cols].iter_mut().zip(row_obs).enumerate() {
+                let cf = _mm256_set1_ps(c as f32);
+                let ov = _mm256_set1_ps(o);
+                for h in 0..HALVES {
+                    let fx = _mm256_add_ps(x0v[h], _mm256_mul_ps(dxv[h], cf));
+                    let fy = _mm256_add_ps(y0v[h], _mm256_mul_ps(dyv[h], cf));
+                    let fx = _mm256_min_ps(_mm256_max_ps(fx, zero), max_cv);
+                    let fy = _mm256_min_ps(_mm256_max_ps(fy, zero), max_rv);
+                    let i = _mm256_add_epi32(
+                        _mm256_mullo_epi32(_mm256_cvttps_epi32(fy), width),
+                        _mm256_cvttps_epi32(fx),
+                    );
+                    // SAFETY: as in `abs_difference`: the coordinates are clamped to the map,
+                    // so every index lies inside `data`.
+                    let v = _mm256_i32gather_ps::<4>(data, i);
+                    let d = _mm256_and_ps(_mm256_sub_ps(v, ov), magnitude);
+                    acc[h] = _mm256_add_ps(acc[h], d);
+                }
+            }
+        }
+        let mut total = [zero; HALVES];
+        for col in &colsum[..win.cols] {
+            for h in 0..HALVES {
+                total[h] = _mm256_add_ps(total[h], col[h]);
+            }
+        }
+        let mut out = [0.0f32; PARTICLE_LANES];
+        for h in 0..HALVES {
+            _mm256_storeu_ps(out.as_mut_ptr().add(8 * h), total[h]);
+        }
+        out
+    }
+}
+
+/// Whether [`MapPatch::abs_difference_lanes_avx2`] runs faster on this CPU than the compiled
+/// portable form: timed once per process on a small synthetic map (a few milliseconds), as
+/// gathers are fast on some CPUs and slow on others (microcode that mitigates gather data
+/// sampling makes them several times slower). Both forms give the same bits, so the choice
+/// changes only the speed. `RALLY_PF_GATHER` (`on`, `off`) decides instead.
+pub fn gather_is_faster() -> bool {
+    static CHOSEN: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *CHOSEN.get_or_init(|| match std::env::var("RALLY_PF_GATHER").as_deref() {
+        Ok("on") => gather_available(),
+        Ok("off") => false,
+        _ => gather_available() && time_gather_against_portable(),
+    })
+}
+
+fn gather_available() -> bool {
+    crate::simd::VectorIsa::current() != crate::simd::VectorIsa::Baseline
+}
+
+/// Times both forms on the same particles, alternating, and compares their best rounds.
+fn time_gather_against_portable() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::hint::black_box;
+        use std::time::Instant;
+        let spec = LocalMapSpec::SMALL;
+        let (w, h) = (240usize, 240usize);
+        let map = GlobalCostMap {
+            origin_x: 0.0,
+            origin_y: 0.0,
+            px_per_m: 10.0,
+            width: w,
+            height: h,
+            data: (0..w * h)
+                .map(|i| ((i as u32).wrapping_mul(2_654_435_761) >> 22) as f32 / 1024.0)
+                .collect(),
+        };
+        let patch = MapPatch::new(&map, spec);
+        let observed = vec![0.5f32; spec.rows * spec.cols];
+        let groups = 16;
+        let lanes = |g: usize, f: &dyn Fn(usize) -> f32| -> [f32; PARTICLE_LANES] {
+            std::array::from_fn(|l| f(g * PARTICLE_LANES + l))
+        };
+        let time = |gather: bool| {
+            let t0 = Instant::now();
+            for g in 0..groups {
+                let x = lanes(g, &|i| 12.0 + 0.01 * i as f32);
+                let y = lanes(g, &|i| 12.0 - 0.013 * i as f32);
+                let yaw = lanes(g, &|i| 0.05 * i as f32);
+                let sums = if gather {
+                    // SAFETY: `gather_available` checked the CPU for AVX2 and FMA.
+                    unsafe { patch.abs_difference_lanes_avx2(&x, &y, &yaw, &observed) }
+                } else {
+                    crate::simd::run(PortableLanes {
+                        patch: &patch,
+                        x: &x,
+                        y: &y,
+                        yaw: &yaw,
+                        observed: &observed,
+                    })
+                };
+                black_box(sums);
+            }
+            t0.elapsed()
+        };
+        let (mut best_gather, mut best_portable) = (u128::MAX, u128::MAX);
+        for _ in 0..5 {
+            best_gather = best_gather.min(time(true).as_nanos());
+            best_portable = best_portable.min(time(false).as_nanos());
+        }
+        best_gather < best_portable
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    false
+}
+
+/// The portable form as a [`crate::simd::Kernel`], compiled for the CPU's vector set.
+pub(crate) struct PortableLanes<'a> {
+    pub patch: &'a MapPatch,
+    pub x: &'a [f32; PARTICLE_LANES],
+    pub y: &'a [f32; PARTICLE_LANES],
+    pub yaw: &'a [f32; PARTICLE_LANES],
+    pub observed: &'a [f32],
+}
+
+impl crate::simd::Kernel for PortableLanes<'_> {
+    type Output = [f32; PARTICLE_LANES];
+    #[inline(always)]
+    fn run(self) -> [f32; PARTICLE_LANES] {
+        self.patch
+            .abs_difference_lanes(self.x, self.y, self.yaw, self.observed)
+    }
+}
+
 /// Mean absolute difference of two local maps (the paper's 1 - accuracy).
 pub fn mean_abs_difference(a: &[f32], b: &[f32]) -> f32 {
     a.iter().zip(b).map(|(x, y)| (x - y).abs()).sum::<f32>() / a.len().max(1) as f32
@@ -242,6 +432,57 @@ mod tests {
         for l in 0..PARTICLE_LANES {
             let one = patch.abs_difference(xs[l], ys[l], yaws[l], &observed);
             assert_eq!(lanes[l].to_bits(), one.to_bits(), "lane {l}");
+        }
+    }
+
+    #[test]
+    fn the_gather_form_equals_the_portable_form_bit_for_bit() {
+        if !gather_available() {
+            return;
+        }
+        let track =
+            Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../tracks/gtarf.yaml")).unwrap();
+        let map = GlobalCostMap::from_track(&track);
+        let spec = LocalMapSpec::SMALL;
+        let window = crate::pf::ImageWindow { rows: 35, cols: 25 }
+            .resolve(spec)
+            .unwrap();
+        for patch in [
+            MapPatch::new(&map, spec),
+            MapPatch::new(&map, spec).with_window(window),
+        ] {
+            // Enough particles that a form rounding one coordinate otherwise (a fused
+            // multiply-add, say) moves some lookup to the next pixel: 300 groups of 16 at
+            // scattered poses along the track.
+            for k in 0..300u32 {
+                let s = 0.61 * k as f64;
+                let p = track.centreline().point_at(s);
+                let mut observed = map.local_slice(&spec, [p[0], p[1], 0.7 * k as f64]);
+                // Values no map has, and a few far off the track (clamped at the border).
+                observed[3] = 0.37;
+                observed[100] = -2.0;
+                let jitter = |l: usize, salt: u32| {
+                    let h = (k * 16 + l as u32 + salt).wrapping_mul(2_654_435_761);
+                    (h >> 8) as f32 / (1u32 << 24) as f32 - 0.5
+                };
+                let xs = std::array::from_fn(|l| p[0] as f32 + 3.0 * jitter(l, 1));
+                let ys = std::array::from_fn(|l| p[1] as f32 + 3.0 * jitter(l, 7));
+                let mut yaws: [f32; PARTICLE_LANES] =
+                    std::array::from_fn(|l| 7.0 * jitter(l, 13));
+                yaws[2] = 40.0;
+                let mut far = xs;
+                far[5] = 1.0e4;
+                far[9] = -1.0e4;
+                for xs in [xs, far] {
+                    let portable = patch.abs_difference_lanes(&xs, &ys, &yaws, &observed);
+                    // SAFETY: `gather_available` checked the CPU.
+                    let gather =
+                        unsafe { patch.abs_difference_lanes_avx2(&xs, &ys, &yaws, &observed) };
+                    for l in 0..PARTICLE_LANES {
+                        assert_eq!(gather[l].to_bits(), portable[l].to_bits(), "lane {l}");
+                    }
+                }
+            }
         }
     }
 
