@@ -243,14 +243,11 @@ fn friction_patches_cover_their_stretch_and_may_wrap() {
 fn every_cell_of_the_cost_map_is_the_exact_cost_of_its_point() {
     // The raster skips the projection where the grid shows no segment near: that shortcut must
     // give what the projection gives, on a shipped track and on generated ones.
-    let mut tracks = vec![gtarf()];
-    for seed in [3] {
-        let spec = tracks::generate::GenerateSpec {
-            seed,
-            ..Default::default()
-        };
-        tracks.push(tracks::generate::generate(&spec).unwrap().track);
-    }
+    let spec = tracks::generate::GenerateSpec {
+        seed: 3,
+        ..Default::default()
+    };
+    let tracks = [gtarf(), tracks::generate::generate(&spec).unwrap().track];
     for t in &tracks {
         let map = GlobalCostMap::from_track(t);
         let mut ones = 0;

@@ -270,13 +270,13 @@ impl MapPatch {
         }
         let mut total = [zero; HALVES];
         for col in &colsum[..win.cols] {
-            for h in 0..HALVES {
-                total[h] = _mm256_add_ps(total[h], col[h]);
+            for (t, c) in total.iter_mut().zip(col) {
+                *t = _mm256_add_ps(*t, *c);
             }
         }
         let mut out = [0.0f32; PARTICLE_LANES];
-        for h in 0..HALVES {
-            _mm256_storeu_ps(out.as_mut_ptr().add(8 * h), total[h]);
+        for (h, t) in total.iter().enumerate() {
+            _mm256_storeu_ps(out.as_mut_ptr().add(8 * h), *t);
         }
         out
     }
