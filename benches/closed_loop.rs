@@ -24,9 +24,12 @@ fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let base = root.join("scenarios/gtarf-6ms-pf-edrs.yaml");
     println!(
-        "closed loop: {} for {seconds} simulated s, {threads} threads, LP_NUM_THREADS={}",
+        "closed loop: {} for {seconds} simulated s, {threads} threads, LP_NUM_THREADS={}, \
+         vector set {:?}, image update with gathers: {}",
         base.display(),
-        std::env::var("LP_NUM_THREADS").unwrap_or_default()
+        std::env::var("LP_NUM_THREADS").unwrap_or_default(),
+        stack::simd::VectorIsa::current(),
+        stack::pf::gather_is_faster(),
     );
     println!(
         "| loop | real-time factor | wall ms per sim s | camera | perceive | estimate | plan | physics | rest |"

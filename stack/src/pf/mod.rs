@@ -10,4 +10,4 @@ pub use config::{
     ImageWindow, InitMode, InitSpec, ParticleFilterConfig, WheelLockGate, WheelModel, WindowBounds,
 };
 pub use filter::{Estimate, ParticleFilter, UpdateCounts};
-pub use image_likelihood::{mean_abs_difference, MapPatch};
+pub use image_likelihood::{gather_is_faster, mean_abs_difference, MapPatch};
