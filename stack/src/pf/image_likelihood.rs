@@ -128,33 +128,16 @@ impl MapPatch {
         observed: &[f32],
     ) -> [f32; PARTICLE_LANES] {
         let m = &self.map;
-        let spec = self.spec;
-        let k = m.px_per_m;
-        let inv = 1.0 / spec.px_per_m as f32;
         let (max_c, max_r) = ((m.width - 1) as f32, (m.height - 1) as f32);
         let w32 = m.width as i32;
         let data = &m.data[..];
-        let half = spec.cols as f32 / 2.0;
-        let rows = spec.rows as f32;
-        let cols = spec.cols;
-        let (mut sin, mut cos) = ([0.0f32; PARTICLE_LANES], [0.0f32; PARTICLE_LANES]);
-        let (mut dx, mut dy) = ([0.0f32; PARTICLE_LANES], [0.0f32; PARTICLE_LANES]);
-        for l in 0..PARTICLE_LANES {
-            sin[l] = crate::fastmath::sin(yaw[l]);
-            cos[l] = crate::fastmath::cos(yaw[l]);
-            dx[l] = sin[l] * inv * k;
-            dy[l] = -cos[l] * inv * k;
-        }
+        let cols = self.spec.cols;
+        let lanes = self.lane_geometry(yaw);
+        let (dx, dy) = (lanes.dx, lanes.dy);
         let win = self.window;
         let mut colsum = [[0.0f32; PARTICLE_LANES]; MAX_COLS];
         for r in win.row0..win.row0 + win.rows {
-            let fwd = (rows - r as f32 - 0.5) * inv;
-            let left0 = (half - 0.5 - win.col0 as f32) * inv;
-            let (mut x0, mut y0) = ([0.0f32; PARTICLE_LANES], [0.0f32; PARTICLE_LANES]);
-            for l in 0..PARTICLE_LANES {
-                x0[l] = (x[l] + fwd * cos[l] - left0 * sin[l] - m.origin_x) * k + 0.5;
-                y0[l] = (y[l] + fwd * sin[l] + left0 * cos[l] - m.origin_y) * k + 0.5;
-            }
+            let (x0, y0) = self.row_start(&lanes, r, x, y);
             let start = r * cols + win.col0;
             let row_obs = &observed[start..start + win.cols];
             for (c, (acc, &o)) in colsum[..win.cols].iter_mut().zip(row_obs).enumerate() {
@@ -179,6 +162,60 @@ impl MapPatch {
             }
         }
         total
+    }
+}
+
+/// The heading's sine and cosine of each lane and the map-pixel step of one column to the right.
+struct LaneGeometry {
+    sin: [f32; PARTICLE_LANES],
+    cos: [f32; PARTICLE_LANES],
+    dx: [f32; PARTICLE_LANES],
+    dy: [f32; PARTICLE_LANES],
+}
+
+impl MapPatch {
+    /// Each lane's [`LaneGeometry`]; both lane forms call it, so they start from the same bits.
+    #[inline(always)]
+    fn lane_geometry(&self, yaw: &[f32; PARTICLE_LANES]) -> LaneGeometry {
+        let k = self.map.px_per_m;
+        let inv = 1.0 / self.spec.px_per_m as f32;
+        let mut g = LaneGeometry {
+            sin: [0.0; PARTICLE_LANES],
+            cos: [0.0; PARTICLE_LANES],
+            dx: [0.0; PARTICLE_LANES],
+            dy: [0.0; PARTICLE_LANES],
+        };
+        for (l, &a) in yaw.iter().enumerate() {
+            g.sin[l] = crate::fastmath::sin(a);
+            g.cos[l] = crate::fastmath::cos(a);
+            // One column right is one pixel less left.
+            g.dx[l] = g.sin[l] * inv * k;
+            g.dy[l] = -g.cos[l] * inv * k;
+        }
+        g
+    }
+
+    /// Map-pixel coordinates (plus a half, for truncation to the nearest pixel) of the window's
+    /// first pixel in local row `r`, per lane.
+    #[inline(always)]
+    fn row_start(
+        &self,
+        g: &LaneGeometry,
+        r: usize,
+        x: &[f32; PARTICLE_LANES],
+        y: &[f32; PARTICLE_LANES],
+    ) -> ([f32; PARTICLE_LANES], [f32; PARTICLE_LANES]) {
+        let m = &self.map;
+        let k = m.px_per_m;
+        let inv = 1.0 / self.spec.px_per_m as f32;
+        let fwd = (self.spec.rows as f32 - r as f32 - 0.5) * inv;
+        let left0 = (self.spec.cols as f32 / 2.0 - 0.5 - self.window.col0 as f32) * inv;
+        let (mut x0, mut y0) = ([0.0f32; PARTICLE_LANES], [0.0f32; PARTICLE_LANES]);
+        for l in 0..PARTICLE_LANES {
+            x0[l] = (x[l] + fwd * g.cos[l] - left0 * g.sin[l] - m.origin_x) * k + 0.5;
+            y0[l] = (y[l] + fwd * g.sin[l] + left0 * g.cos[l] - m.origin_y) * k + 0.5;
+        }
+        (x0, y0)
     }
 }
 
@@ -209,28 +246,16 @@ impl MapPatch {
         use std::arch::x86_64::*;
         const HALVES: usize = PARTICLE_LANES / 8;
         let m = &self.map;
-        let spec = self.spec;
-        let k = m.px_per_m;
-        let inv = 1.0 / spec.px_per_m as f32;
         let (max_c, max_r) = ((m.width - 1) as f32, (m.height - 1) as f32);
         let data = m.data.as_ptr();
-        let half = spec.cols as f32 / 2.0;
-        let rows = spec.rows as f32;
-        let cols = spec.cols;
-        // The per-lane set-up exactly as the portable form computes it.
-        let (mut sin, mut cos) = ([0.0f32; PARTICLE_LANES], [0.0f32; PARTICLE_LANES]);
-        let (mut dx, mut dy) = ([0.0f32; PARTICLE_LANES], [0.0f32; PARTICLE_LANES]);
-        for l in 0..PARTICLE_LANES {
-            sin[l] = crate::fastmath::sin(yaw[l]);
-            cos[l] = crate::fastmath::cos(yaw[l]);
-            dx[l] = sin[l] * inv * k;
-            dy[l] = -cos[l] * inv * k;
-        }
+        let cols = self.spec.cols;
+        // The per-lane set-up is the portable form's own code.
+        let lanes = self.lane_geometry(yaw);
         let load = |a: &[f32; PARTICLE_LANES]| -> [__m256; HALVES] {
             // SAFETY: each half reads 8 of the array's 16 values.
             std::array::from_fn(|h| unsafe { _mm256_loadu_ps(a.as_ptr().add(8 * h)) })
         };
-        let (dxv, dyv) = (load(&dx), load(&dy));
+        let (dxv, dyv) = (load(&lanes.dx), load(&lanes.dy));
         let zero = _mm256_setzero_ps();
         let (max_cv, max_rv) = (_mm256_set1_ps(max_c), _mm256_set1_ps(max_r));
         let width = _mm256_set1_epi32(m.width as i32);
@@ -238,13 +263,7 @@ impl MapPatch {
         let win = self.window;
         let mut colsum = [[zero; HALVES]; MAX_COLS];
         for r in win.row0..win.row0 + win.rows {
-            let fwd = (rows - r as f32 - 0.5) * inv;
-            let left0 = (half - 0.5 - win.col0 as f32) * inv;
-            let (mut x0, mut y0) = ([0.0f32; PARTICLE_LANES], [0.0f32; PARTICLE_LANES]);
-            for l in 0..PARTICLE_LANES {
-                x0[l] = (x[l] + fwd * cos[l] - left0 * sin[l] - m.origin_x) * k + 0.5;
-                y0[l] = (y[l] + fwd * sin[l] + left0 * cos[l] - m.origin_y) * k + 0.5;
-            }
+            let (x0, y0) = self.row_start(&lanes, r, x, y);
             let (x0v, y0v) = (load(&x0), load(&y0));
             let start = r * cols + win.col0;
             let row_obs = &observed[start..start + win.cols];
@@ -435,11 +454,8 @@ mod tests {
         }
     }
 
-    #[test]
-    fn the_gather_form_equals_the_portable_form_bit_for_bit() {
-        if !gather_available() {
-            return;
-        }
+    /// gtarf, its cost map, the small local map and the paper's 35 x 25 crop of it.
+    fn gtarf_with_crop() -> (Track, GlobalCostMap, LocalMapSpec, WindowBounds) {
         let track =
             Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../tracks/gtarf.yaml")).unwrap();
         let map = GlobalCostMap::from_track(&track);
@@ -447,6 +463,15 @@ mod tests {
         let window = crate::pf::ImageWindow { rows: 35, cols: 25 }
             .resolve(spec)
             .unwrap();
+        (track, map, spec, window)
+    }
+
+    #[test]
+    fn the_gather_form_equals_the_portable_form_bit_for_bit() {
+        if !gather_available() {
+            return;
+        }
+        let (track, map, spec, window) = gtarf_with_crop();
         for patch in [
             MapPatch::new(&map, spec),
             MapPatch::new(&map, spec).with_window(window),
@@ -488,13 +513,7 @@ mod tests {
 
     #[test]
     fn a_window_compares_only_its_own_pixels() {
-        let track =
-            Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../tracks/gtarf.yaml")).unwrap();
-        let map = GlobalCostMap::from_track(&track);
-        let spec = LocalMapSpec::SMALL;
-        let window = crate::pf::ImageWindow { rows: 35, cols: 25 }
-            .resolve(spec)
-            .unwrap();
+        let (track, map, spec, window) = gtarf_with_crop();
         assert_eq!((window.row0, window.col0), (21, 7));
         let full = MapPatch::new(&map, spec);
         let patch = MapPatch::new(&map, spec).with_window(window);
