@@ -671,4 +671,3 @@ impl Kernel for WeightedMeans<'_> {
         [x, y, s, c, vx, vy]
     }
 }
-

@@ -492,8 +492,7 @@ mod tests {
                 };
                 let xs = std::array::from_fn(|l| p[0] as f32 + 3.0 * jitter(l, 1));
                 let ys = std::array::from_fn(|l| p[1] as f32 + 3.0 * jitter(l, 7));
-                let mut yaws: [f32; PARTICLE_LANES] =
-                    std::array::from_fn(|l| 7.0 * jitter(l, 13));
+                let mut yaws: [f32; PARTICLE_LANES] = std::array::from_fn(|l| 7.0 * jitter(l, 13));
                 yaws[2] = 40.0;
                 let mut far = xs;
                 far[5] = 1.0e4;
