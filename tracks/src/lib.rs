@@ -27,7 +27,7 @@ mod track;
 pub mod yaml;
 
 pub use centreline::{Centreline, Projection};
-pub use costmap::{GlobalCostMap, LocalMapSpec};
+pub use costmap::{track_cost, GlobalCostMap, LocalMapSpec};
 pub use error::{FileError, TrackError};
 pub use format::{BarrierSpec, CircleSpec, FrictionPatch, StartSpec, TerrainSpec, TrackFile};
 pub use limits::{MAX_CONTROL_POINTS, MAX_COSTMAP_CELLS, MAX_EXTENT_M, MAX_LENGTH_M};

@@ -241,8 +241,9 @@ fn friction_patches_cover_their_stretch_and_may_wrap() {
 
 #[test]
 fn every_cell_of_the_cost_map_is_the_exact_cost_of_its_point() {
-    // The raster skips the projection where the grid shows no segment near: that shortcut must
-    // give what the projection gives, on a shipped track and on generated ones.
+    // The raster skips the projection where the grid shows no segment within the widest
+    // half-width: that shortcut must give what the projection gives, on a shipped track and on
+    // a generated one, and it must be taken for most of the raster (off the track).
     let spec = tracks::generate::GenerateSpec {
         seed: 3,
         ..Default::default()
@@ -250,23 +251,24 @@ fn every_cell_of_the_cost_map_is_the_exact_cost_of_its_point() {
     let tracks = [gtarf(), tracks::generate::generate(&spec).unwrap().track];
     for t in &tracks {
         let map = GlobalCostMap::from_track(t);
-        let mut ones = 0;
+        let reach = t.centreline().max_width() / 2.0;
+        let mut skipped = 0;
         for r in 0..map.height {
             for c in 0..map.width {
                 let p = [
                     map.origin_x + c as f64 / map.px_per_m,
                     map.origin_y + r as f64 / map.px_per_m,
                 ];
-                // The schematic cost as the map defines it: |lateral| / half-width, clipped to 1.
-                let proj = t.centreline().project(p);
-                let half = t.centreline().width_at(proj.s) / 2.0;
-                let exact = (proj.lateral.abs() / half).min(1.0) as f32;
+                let exact = tracks::track_cost(t, p) as f32;
                 let cell = map.data[r * map.width + c];
                 assert_eq!(cell.to_bits(), exact.to_bits(), "cell ({c}, {r})");
-                ones += (cell == 1.0) as usize;
+                skipped += t.centreline().is_farther_than(p, reach) as usize;
             }
         }
-        // The shortcut has work to do: most of the raster is off the track.
-        assert!(ones > map.data.len() / 2, "{ones} of {}", map.data.len());
+        assert!(
+            skipped > map.data.len() / 2,
+            "{skipped} of {}",
+            map.data.len()
+        );
     }
 }

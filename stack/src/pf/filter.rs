@@ -400,6 +400,9 @@ impl ParticleFilter {
             Some(m) => (&m.px, &m.py, &m.psi),
             None => (&self.px, &self.py, &self.psi),
         };
+        // Decided once per process (the first call times both forms), here, before the work
+        // is split across threads.
+        let gather = super::image_likelihood::gather_is_faster();
         self.scratch
             .par_chunks_mut(CHUNK)
             .enumerate()
@@ -414,7 +417,7 @@ impl ParticleFilter {
                         py[g0..g0 + PARTICLE_LANES].try_into().unwrap();
                     let yaws: &[f32; PARTICLE_LANES] =
                         psi[g0..g0 + PARTICLE_LANES].try_into().unwrap();
-                    group.copy_from_slice(&image_sums(patch, xs, ys, yaws, observed));
+                    group.copy_from_slice(&image_sums(patch, xs, ys, yaws, observed, gather));
                     g0 += PARTICLE_LANES;
                 }
                 let rest = groups.into_remainder();
@@ -426,7 +429,7 @@ impl ParticleFilter {
                     let xs = std::array::from_fn(|l| lane(px, l));
                     let ys = std::array::from_fn(|l| lane(py, l));
                     let yaws = std::array::from_fn(|l| lane(psi, l));
-                    let sums = image_sums(patch, &xs, &ys, &yaws, observed);
+                    let sums = image_sums(patch, &xs, &ys, &yaws, observed, gather);
                     rest.copy_from_slice(&sums[..rest.len()]);
                 }
             });
@@ -618,7 +621,9 @@ impl Kernel for Propagate<'_> {
     }
 }
 
-/// The image term of `PARTICLE_LANES` particles, on the widest vector instructions available.
+/// The image term of `PARTICLE_LANES` particles, on the widest vector instructions available;
+/// with `gather` (what [`super::image_likelihood::gather_is_faster`] answered), the form written
+/// with AVX2 gathers.
 #[inline]
 fn image_sums(
     patch: &MapPatch,
@@ -626,9 +631,10 @@ fn image_sums(
     y: &[f32; PARTICLE_LANES],
     yaw: &[f32; PARTICLE_LANES],
     observed: &[f32],
+    gather: bool,
 ) -> [f32; PARTICLE_LANES] {
     #[cfg(target_arch = "x86_64")]
-    if super::image_likelihood::gather_is_faster() {
+    if gather {
         // SAFETY: `gather_is_faster` answers true only on a CPU with AVX2 and FMA.
         return unsafe { patch.abs_difference_lanes_avx2(x, y, yaw, observed) };
     }
