@@ -150,10 +150,9 @@ impl Recorder {
         let partial = path.with_extension("mcap.partial");
         let file = File::create(&partial).map_err(|e| RallyError::io(&partial, e))?;
         let ctx = Context::new();
-        // One compression thread: the bytes must not depend on the machine.
-        let options = McapWriteOptions::new()
-            .compression(Some(McapCompression::Zstd))
-            .compression_threads(0);
+        // LZ4 compresses each chunk on the writing thread: the bytes do not depend on the
+        // machine.
+        let options = McapWriteOptions::new().compression(Some(McapCompression::Lz4));
         let writer = ctx
             .mcap_writer_with_options(options)
             .create(BufWriter::new(file))

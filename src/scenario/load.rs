@@ -60,7 +60,7 @@ impl Scenario {
         })?;
         let base = path.parent().unwrap_or(Path::new("."));
 
-        let track = Arc::new(match &file.track {
+        let track = match &file.track {
             super::file::TrackSource::File(f) => {
                 let track_path = base.join(f);
                 if !track_path.exists() {
@@ -69,14 +69,13 @@ impl Scenario {
                         format!("the track file {} does not exist", track_path.display()),
                     ));
                 }
-                Track::load(&track_path)?
+                Arc::new(Track::load(&track_path)?)
             }
             super::file::TrackSource::Generated { generate } => {
-                tracks::generate::generate(&generate.spec())
+                super::generated_tracks::generated_track(&generate.spec())
                     .map_err(|e| invalid("track.generate", e.to_string()))?
-                    .track
             }
-        });
+        };
         let direction = file.direction.unwrap_or(track.spec().nominal_direction);
         use crate::limits::{
             MAX_DURATION_S, MAX_LAPS, MAX_SAVED_FRAMES, MAX_SEEDS, MAX_TRACE_ROWS,

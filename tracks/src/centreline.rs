@@ -93,6 +93,7 @@ impl Centreline {
             Vec::with_capacity(n),
         );
         let mut j = 0;
+        let mut cursor = spline.cursor();
         for i in 0..n {
             let target = length * i as f64 / n as f64;
             while fine_s[j + 1] < target {
@@ -100,9 +101,9 @@ impl Centreline {
             }
             let f = (target - fine_s[j]) / (fine_s[j + 1] - fine_s[j]).max(1e-12);
             let t = period * (j as f64 + f) / fine as f64;
-            let (x, dx, ddx) = spline.eval(0, t);
-            let (y, dy, ddy) = spline.eval(1, t);
-            let (w, _, _) = spline.eval(2, t);
+            let (x, dx, ddx) = cursor.eval(0, t);
+            let (y, dy, ddy) = cursor.eval(1, t);
+            let (w, _, _) = cursor.eval(2, t);
             xs.push(x);
             ys.push(y);
             s.push(target);
@@ -317,12 +318,13 @@ impl Centreline {
 fn fine_arc_lengths(spline: &PeriodicSpline, fine: usize) -> Vec<f64> {
     let period = spline.period();
     let mut fine_s = Vec::with_capacity(fine + 1);
-    let mut prev = (spline.eval(0, 0.0).0, spline.eval(1, 0.0).0);
+    let mut cursor = spline.cursor();
+    let mut prev = cursor.eval_xy(0.0);
     let mut acc = 0.0;
     fine_s.push(0.0);
     for k in 1..=fine {
         let t = period * k as f64 / fine as f64;
-        let p = (spline.eval(0, t).0, spline.eval(1, t).0);
+        let p = cursor.eval_xy(t);
         acc += (p.0 - prev.0).hypot(p.1 - prev.1);
         fine_s.push(acc);
         prev = p;

@@ -44,24 +44,101 @@ impl PeriodicSpline {
         *self.knots.last().unwrap()
     }
 
-    /// Value and first and second derivatives of coordinate `d` at parameter `t`.
+    /// Value and first and second derivatives of coordinate `d` at parameter `t` (the
+    /// centreline samples through a [`SplineCursor`], which gives the same bits).
+    #[cfg(test)]
     pub fn eval(&self, d: usize, t: f64) -> (f64, f64, f64) {
-        let n = self.knots.len() - 1;
         let t = t.rem_euclid(self.period());
-        let i = match self.knots.binary_search_by(|k| k.partial_cmp(&t).unwrap()) {
+        self.eval_in(d, self.locate(t), t)
+    }
+
+    /// A cursor for parameters that mostly increase: it finds the knot interval by stepping on
+    /// from the last one instead of searching, and gives the same intervals (and so the same
+    /// bits) as `eval`.
+    pub fn cursor(&self) -> SplineCursor<'_> {
+        SplineCursor { spline: self, i: 0 }
+    }
+
+    /// The knot interval of `t` (in `[0, period)`): the last knot at or before `t`, at most
+    /// n - 1.
+    fn locate(&self, t: f64) -> usize {
+        let n = self.knots.len() - 1;
+        match self.knots.binary_search_by(|k| k.partial_cmp(&t).unwrap()) {
             Ok(i) => i.min(n - 1),
             Err(i) => i.saturating_sub(1).min(n - 1),
-        };
+        }
+    }
+
+    /// The interval's local coordinates: its length and the weights of its two knots.
+    #[inline(always)]
+    fn weights_in(&self, i: usize, t: f64) -> (f64, f64, f64) {
         let h = self.knots[i + 1] - self.knots[i];
         let a = (self.knots[i + 1] - t) / h;
         let b = (t - self.knots[i]) / h;
+        (h, a, b)
+    }
+
+    #[inline(always)]
+    fn value_in(&self, d: usize, i: usize, t: f64) -> f64 {
+        let n = self.knots.len() - 1;
+        let (h, a, b) = self.weights_in(i, t);
         let (y0, y1) = (self.values[d][i], self.values[d][(i + 1) % n]);
         let (m0, m1) = (self.second[d][i], self.second[d][(i + 1) % n]);
-        let v = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
+        a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0
+    }
+
+    #[inline(always)]
+    fn eval_in(&self, d: usize, i: usize, t: f64) -> (f64, f64, f64) {
+        let n = self.knots.len() - 1;
+        let (h, a, b) = self.weights_in(i, t);
+        let (y0, y1) = (self.values[d][i], self.values[d][(i + 1) % n]);
+        let (m0, m1) = (self.second[d][i], self.second[d][(i + 1) % n]);
+        let v = self.value_in(d, i, t);
         let dv =
             (y1 - y0) / h - (3.0 * a * a - 1.0) / 6.0 * h * m0 + (3.0 * b * b - 1.0) / 6.0 * h * m1;
         let ddv = a * m0 + b * m1;
         (v, dv, ddv)
+    }
+}
+
+/// Evaluates a [`PeriodicSpline`] along parameters that mostly increase (see
+/// [`PeriodicSpline::cursor`]).
+pub struct SplineCursor<'a> {
+    spline: &'a PeriodicSpline,
+    /// The knot interval of the last parameter.
+    i: usize,
+}
+
+impl SplineCursor<'_> {
+    /// The interval of `t` (in `[0, period)`), stepping on from the last one; a parameter
+    /// before it searches afresh. Knots increase strictly, so the last knot at or before `t`
+    /// is the one the search finds.
+    fn locate(&mut self, t: f64) -> usize {
+        let knots = &self.spline.knots;
+        let last = knots.len() - 2;
+        if !(knots[self.i] <= t) {
+            self.i = self.spline.locate(t);
+            return self.i;
+        }
+        while self.i < last && knots[self.i + 1] <= t {
+            self.i += 1;
+        }
+        self.i
+    }
+
+    /// Value and first and second derivatives of coordinate `d` at parameter `t`.
+    pub fn eval(&mut self, d: usize, t: f64) -> (f64, f64, f64) {
+        let t = t.rem_euclid(self.spline.period());
+        let i = self.locate(t);
+        self.spline.eval_in(d, i, t)
+    }
+
+    /// The values of coordinates 0 and 1 at parameter `t`: the same bits as `eval`'s values,
+    /// without the derivatives.
+    pub fn eval_xy(&mut self, t: f64) -> (f64, f64) {
+        let t = t.rem_euclid(self.spline.period());
+        let i = self.locate(t);
+        (self.spline.value_in(0, i, t), self.spline.value_in(1, i, t))
     }
 }
 
@@ -142,6 +219,39 @@ mod tests {
                 (dd0 - dd1).abs() < 1e-4,
                 "second derivative jumps at knot {i}"
             );
+        }
+    }
+
+    /// The cursor finds the interval the search finds, so its values are the same bits, for
+    /// parameters that increase through every knot (including exactly on knots), jump back, and
+    /// wrap past the period.
+    #[test]
+    fn the_cursor_gives_the_bits_of_the_search() {
+        let pts: Vec<Vec<f64>> = (0..11)
+            .map(|i| {
+                let a = i as f64 / 11.0 * std::f64::consts::TAU;
+                let r = 10.0 + 3.0 * (3.0 * a).sin();
+                vec![r * a.cos(), 0.7 * r * a.sin(), 3.0 + (2.0 * a).cos()]
+            })
+            .collect();
+        let s = PeriodicSpline::fit(&pts, 3);
+        let p = s.period();
+        let mut ts: Vec<f64> = (0..=997).map(|k| p * k as f64 / 997.0).collect();
+        ts.extend(s.knots.iter().copied());
+        ts.extend([0.3 * p, 0.1 * p, 1.7 * p, -0.2 * p, p]);
+        let mut cursor = s.cursor();
+        for &t in &ts {
+            for d in 0..3 {
+                let (a, b) = (cursor.eval(d, t), s.eval(d, t));
+                assert_eq!(
+                    [a.0, a.1, a.2].map(f64::to_bits),
+                    [b.0, b.1, b.2].map(f64::to_bits),
+                    "coordinate {d} at {t}"
+                );
+            }
+            let (x, y) = cursor.eval_xy(t);
+            assert_eq!(x.to_bits(), s.eval(0, t).0.to_bits(), "x at {t}");
+            assert_eq!(y.to_bits(), s.eval(1, t).0.to_bits(), "y at {t}");
         }
     }
 }

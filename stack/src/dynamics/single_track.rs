@@ -320,11 +320,18 @@ impl SingleTrack {
         h: f32,
         inv: Reciprocals,
     ) {
+        // The parameters copied to a local and the lanes written to fresh ones: the loop then
+        // reads nothing its stores could alias, which is what lets the compiler vectorise it in
+        // every build (without the copies, a build without incremental compilation kept this
+        // loop scalar, and MPPI three times slower).
+        let model = SingleTrack { p: self.p.clone() };
+        let mut next = LaneState::default();
         for i in 0..LANES {
             let mut s = states.get(i);
-            self.substep::<LOW_SPEED_TERMS>(&mut s, u.get(i), h, inv);
-            states.set(i, s);
+            model.substep::<LOW_SPEED_TERMS>(&mut s, u.get(i), h, inv);
+            next.set(i, s);
         }
+        *states = next;
     }
 
     /// One explicit Euler substep of `h` seconds (`LOW_SPEED_TERMS` as in `derivatives`).
