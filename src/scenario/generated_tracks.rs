@@ -60,7 +60,10 @@ mod tests {
             seed: 7_001,
             ..GenerateSpec::default()
         };
-        let (a, b) = (generated_track(&spec).unwrap(), generated_track(&spec).unwrap());
+        let (a, b) = (
+            generated_track(&spec).unwrap(),
+            generated_track(&spec).unwrap(),
+        );
         assert!(Arc::ptr_eq(&a, &b), "the second use makes the track again");
         let fresh = tracks::generate::generate(&spec).unwrap().track;
         let (c, f) = (a.centreline(), fresh.centreline());

@@ -116,7 +116,7 @@ impl SplineCursor<'_> {
     fn locate(&mut self, t: f64) -> usize {
         let knots = &self.spline.knots;
         let last = knots.len() - 2;
-        if !(knots[self.i] <= t) {
+        if t < knots[self.i] {
             self.i = self.spline.locate(t);
             return self.i;
         }
