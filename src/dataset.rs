@@ -125,7 +125,7 @@ const SEEDS_PER_TRACK: u64 = 10_000;
 
 /// A plan's track, loaded, with the text that names it in a run's scenario.
 struct PlanTrack {
-    track: Track,
+    track: Arc<Track>,
     /// The scenario's `track:` value (an absolute path, or the generator's settings).
     yaml: String,
 }
@@ -134,7 +134,7 @@ impl PlanTrack {
     fn load(source: &TrackSource) -> Result<PlanTrack, RallyError> {
         match source {
             TrackSource::File(path) => {
-                let track = Track::load(path)?;
+                let track = Arc::new(Track::load(path)?);
                 let abs = std::fs::canonicalize(path).unwrap_or_else(|_| path.clone());
                 Ok(PlanTrack {
                     track,
@@ -142,12 +142,13 @@ impl PlanTrack {
                 })
             }
             TrackSource::Generated { generate } => {
-                let track = tracks::generate::generate(&generate.spec())
+                // The kept track: each of the plan's runs resolves its scenario to this same
+                // track, so it is made once.
+                let track = crate::scenario::generated_tracks::generated_track(&generate.spec())
                     .map_err(|e| RallyError::Output {
                         path: PathBuf::from(format!("generate: {{ seed: {} }}", generate.seed)),
                         message: e.to_string(),
-                    })?
-                    .track;
+                    })?;
                 // Flow-style YAML is JSON: the generator's settings as one line.
                 let yaml = format!(
                     "{{ generate: {} }}",

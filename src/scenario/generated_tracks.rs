@@ -29,11 +29,11 @@ static KEPT_TRACKS: Mutex<Vec<(SpecKey, Arc<Track>)>> = Mutex::new(Vec::new());
 /// The track `spec` generates: made on first use, then shared.
 pub(crate) fn generated_track(spec: &GenerateSpec) -> Result<Arc<Track>, GenerateError> {
     let k = key(spec);
-    // A poisoned lock only means another thread panicked while holding it; the list itself is
-    // always whole.
     let kept = |list: &Vec<(SpecKey, Arc<Track>)>| {
         list.iter().find(|(kk, _)| *kk == k).map(|(_, t)| t.clone())
     };
+    // A poisoned lock only means another thread panicked while holding it; the list itself is
+    // always whole.
     if let Some(t) = kept(&KEPT_TRACKS.lock().unwrap_or_else(|e| e.into_inner())) {
         return Ok(t);
     }

@@ -3,7 +3,7 @@
 
 mod extends;
 mod file;
-mod generated_tracks;
+pub(crate) mod generated_tracks;
 mod load;
 pub mod located;
 

@@ -69,35 +69,46 @@ impl PeriodicSpline {
         }
     }
 
-    /// The interval's local coordinates: its length and the weights of its two knots.
+    /// Coordinate `d`'s cubic on knot interval `i`, at `t`.
     #[inline(always)]
-    fn weights_in(&self, i: usize, t: f64) -> (f64, f64, f64) {
-        let h = self.knots[i + 1] - self.knots[i];
-        let a = (self.knots[i + 1] - t) / h;
-        let b = (t - self.knots[i]) / h;
-        (h, a, b)
-    }
-
-    #[inline(always)]
-    fn value_in(&self, d: usize, i: usize, t: f64) -> f64 {
+    fn piece(&self, d: usize, i: usize, t: f64) -> Piece {
         let n = self.knots.len() - 1;
-        let (h, a, b) = self.weights_in(i, t);
-        let (y0, y1) = (self.values[d][i], self.values[d][(i + 1) % n]);
-        let (m0, m1) = (self.second[d][i], self.second[d][(i + 1) % n]);
-        a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0
+        let h = self.knots[i + 1] - self.knots[i];
+        Piece {
+            h,
+            a: (self.knots[i + 1] - t) / h,
+            b: (t - self.knots[i]) / h,
+            y: [self.values[d][i], self.values[d][(i + 1) % n]],
+            m: [self.second[d][i], self.second[d][(i + 1) % n]],
+        }
     }
 
     #[inline(always)]
     fn eval_in(&self, d: usize, i: usize, t: f64) -> (f64, f64, f64) {
-        let n = self.knots.len() - 1;
-        let (h, a, b) = self.weights_in(i, t);
-        let (y0, y1) = (self.values[d][i], self.values[d][(i + 1) % n]);
-        let (m0, m1) = (self.second[d][i], self.second[d][(i + 1) % n]);
-        let v = self.value_in(d, i, t);
+        let p = self.piece(d, i, t);
+        let (h, a, b, [y0, y1], [m0, m1]) = (p.h, p.a, p.b, p.y, p.m);
         let dv =
             (y1 - y0) / h - (3.0 * a * a - 1.0) / 6.0 * h * m0 + (3.0 * b * b - 1.0) / 6.0 * h * m1;
         let ddv = a * m0 + b * m1;
-        (v, dv, ddv)
+        (p.value(), dv, ddv)
+    }
+}
+
+/// One coordinate's cubic on one knot interval, at one parameter: the interval's length `h`,
+/// the weights `a`, `b` of its two knots, and the values and second derivatives there.
+struct Piece {
+    h: f64,
+    a: f64,
+    b: f64,
+    y: [f64; 2],
+    m: [f64; 2],
+}
+
+impl Piece {
+    #[inline(always)]
+    fn value(&self) -> f64 {
+        let (h, a, b, [y0, y1], [m0, m1]) = (self.h, self.a, self.b, self.y, self.m);
+        a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0
     }
 }
 
@@ -138,7 +149,10 @@ impl SplineCursor<'_> {
     pub fn eval_xy(&mut self, t: f64) -> (f64, f64) {
         let t = t.rem_euclid(self.spline.period());
         let i = self.locate(t);
-        (self.spline.value_in(0, i, t), self.spline.value_in(1, i, t))
+        (
+            self.spline.piece(0, i, t).value(),
+            self.spline.piece(1, i, t).value(),
+        )
     }
 }
 
