@@ -283,7 +283,7 @@ impl ClosedLoop {
         })
     }
 
-    /// Runs the filter's and the controller's parallel work on `threads` threads (default:
+    /// Runs the filter's and the controller's parallel work on `threads` threads each (default:
     /// [`run_threads`](super::run_threads)). Results never depend on it.
     pub fn with_threads(mut self, threads: usize) -> Self {
         self.threads = Some(threads.max(1));
@@ -318,16 +318,24 @@ impl ClosedLoop {
         let f = self.scenario.file.clone();
         let wall0 = Instant::now();
         let mut timer = StageTimer::default();
-        // This run's own thread pool: the filter's and the controller's parallel work, and
-        // nothing of another run of a suite or a sweep, so the compute figures are this run's.
+        // This run's own thread pools, one for the controller's rollouts and one for the
+        // filter's image update, holding nothing of another run of a suite or a sweep, so the
+        // compute figures are this run's. Two pools, not one: in the pipelined loop the
+        // filter's update, handed to a pool the planner's rollouts already fill, waited behind
+        // the whole optimisation (a pool's workers finish their own queues before they take
+        // work from outside), and the loop's thread with it, so the next optimisation started
+        // late and both cores sat idle for part of every plan period. With a pool each, the
+        // operating system shares the cores between the two as they run.
         let threads = self.threads.unwrap_or_else(super::run_threads);
-        let pool = Arc::new(
+        let new_pool = |name: &'static str| {
             rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
-                .thread_name(|i| format!("rally-run-{i}"))
+                .thread_name(move |i| format!("rally-{name}-{i}"))
                 .build()
-                .map_err(|e| RallyError::Threads(e.to_string()))?,
-        );
+                .map_err(|e| RallyError::Threads(e.to_string()))
+        };
+        let plan_pool = Arc::new(new_pool("plan")?);
+        let filter_pool = new_pool("filter")?;
         let pipelined = f.execution.pipelined;
         let mut recorder = match &self.record {
             Some(path) => Some(Recorder::create(path, &self.scenario)?),
@@ -357,8 +365,10 @@ impl ClosedLoop {
         );
         let mut planner = PipelinedStage::new(
             {
-                let mut task =
-                    PlannerTask::new(self.mppi.take().expect("a loop runs once"), pool.clone());
+                let mut task = PlannerTask::new(
+                    self.mppi.take().expect("a loop runs once"),
+                    plan_pool.clone(),
+                );
                 if f.controller.feedback.enabled {
                     task = task.with_feedback(f.controller.feedback.clone());
                 }
@@ -605,7 +615,7 @@ impl ClosedLoop {
                     let before = fe.filter.update_counts();
                     let limit = guard.enabled.then_some(guard.max_best_difference as f32);
                     let map = map.as_ref().map(|(id, m)| (*id, m.as_slice()));
-                    let e = fe.apply(&tick, map, limit, &pool);
+                    let e = fe.apply(&tick, map, limit, &filter_pool);
                     let after = fe.filter.update_counts();
                     tap.filter_wheel_updates += (after.wheels - before.wheels) as u32;
                     tap.filter_image_updates += (after.images - before.images) as u32;
