@@ -383,16 +383,18 @@ fn the_trace_has_no_estimate_before_the_estimator_gives_one() {
 }
 
 /// The deep-mud known failure (scenarios/faults/known-failures/mud-deep.yaml) is reported as
-/// what it is: the car spins to a stop in the mud, the standstill recovery cannot turn it round,
-/// and the run ends `stalled` in the mud patch (not a time-out with no cause, not a crash).
+/// what it is: planning for the track's friction, the car slides wide in the mud and hits the
+/// outside barrier there, and the run ends `crashed` with that crash (not a time-out with no
+/// cause).
 #[test]
-fn the_deep_mud_known_failure_ends_stalled_in_the_mud() {
+fn the_deep_mud_known_failure_ends_in_the_outside_barrier_in_the_mud() {
     let s = common::extending("scenarios/faults/known-failures/mud-deep.yaml", "");
     let r = common::run(&s);
-    assert_eq!(r.outcome, rally::runner::Outcome::Stalled, "{:?}", r.stalls);
-    assert_eq!(r.stalls.len(), 1);
-    assert!(r.scores.crashes.is_empty(), "{:?}", r.scores.crashes);
-    // The stall is in (or at the end of) the mud, 45 to 65 m past the line.
-    let at = r.stalls[0].s_m;
-    assert!((40.0..=75.0).contains(&at), "stalled at s = {at} m");
+    assert_eq!(r.outcome, rally::runner::Outcome::Crashed, "{:?}", r.stalls);
+    assert_eq!(r.scores.crashes.len(), 1, "{:?}", r.scores.crashes);
+    let c = &r.scores.crashes[0];
+    assert_eq!(c.kind, sim::CrashKind::Barrier, "{c:?}");
+    // In (or just past) the mud, 45 to 65 m past the line, on the outside (right) of the bend.
+    assert!((40.0..=75.0).contains(&c.s_m), "crashed at s = {} m", c.s_m);
+    assert!(c.lateral_m < 0.0, "{c:?}");
 }

@@ -1,22 +1,22 @@
 # Planning model identified from simulator data; regenerate with the command below.
 params:
   mass: 23.9
-  yaw_inertia: 1.6872897
+  yaw_inertia: 1.6204644
   lf: 0.31
   lr: 0.26
   cg_height: 0.14
-  mu: 0.8793616
-  tire_b: 9.893864
-  tire_c: 1.5699326
-  slide_ratio: 0.37261808
-  spin_slip: 0.41103786
-  drive_force: 260.0631
-  no_load_speed: 28.023237
-  brake_force: 246.6851
+  mu: 0.8770774
+  tire_b: 10.204038
+  tire_c: 1.5633914
+  slide_ratio: 0.3706376
+  spin_slip: 0.4472326
+  drive_force: 258.35452
+  no_load_speed: 28.586512
+  brake_force: 246.00623
   brake_front_share: 0.6
-  drag: 0.017976435
+  drag: 0.017222678
   max_steer: 0.36651915
-  steer_rate: 13.594476
+  steer_rate: 12.581474
   substeps: 2
   # Reverse as the car's speed controller has it (the car's values, not identified).
   reverse_below: 0.3
@@ -25,9 +25,9 @@ params:
 identification:
   command: rally identify --data data/sysid --seed 1 --evals 4000
   samples: 34481
-  rms_before: 0.23299398
-  rms_after: 0.12782802
+  rms_before: 0.2275762
+  rms_after: 0.12643602
   cornering_limit:
     radius_m: 10.0
     car_g: 0.822613
-    model_g: 0.82160795
+    model_g: 0.82078004

@@ -5,34 +5,34 @@ scenarios:
   gtarf-6ms-pf-edrs:
     runs: 4
     laps: 12
-    lap_time_mean_s: 31.781041666666663
-    lap_time_sd_s: 0.21812855449912505
+    lap_time_mean_s: 31.6725
+    lap_time_sd_s: 0.18480026072393974
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.2153589334609842
-    position_error_sd_m: 0.023271400772441588
-    position_error_p95_m: 0.6888411711332517
-    position_error_p95_sd_m: 0.0908133313456405
+    position_error_mean_m: 0.20992718788615394
+    position_error_sd_m: 0.028962856409651468
+    position_error_p95_m: 0.6244969039244992
+    position_error_p95_sd_m: 0.12145851763912474
     lost_runs: 0
   gtarf-6ms-pf-oracle:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.745
-    lap_time_sd_s: 0.14495689014324104
+    lap_time_mean_s: 31.691249999999997
+    lap_time_sd_s: 0.022980970388564503
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.14503804304850842
-    position_error_sd_m: 0.013566657491887145
-    position_error_p95_m: 0.4388864439722398
-    position_error_p95_sd_m: 0.001767547481896795
+    position_error_mean_m: 0.12926683464515548
+    position_error_sd_m: 0.008923448576349656
+    position_error_p95_m: 0.4149883523322534
+    position_error_p95_sd_m: 0.013475330440703252
     lost_runs: 0
   gtarf-6ms-truth:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.56
-    lap_time_sd_s: 0.038890872965259914
+    lap_time_mean_s: 31.495
+    lap_time_sd_s: 0.049497474683058526
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
@@ -44,34 +44,34 @@ scenarios:
   gtarf-blackout:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.77
-    lap_time_sd_s: 0.10960155108391567
+    lap_time_mean_s: 31.566249999999997
+    lap_time_sd_s: 0.001767766952967273
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.14100857773179984
-    position_error_sd_m: 0.028930921052310977
-    position_error_p95_m: 0.5508152537213298
-    position_error_p95_sd_m: 0.03536646027026412
+    position_error_mean_m: 0.13339720899785032
+    position_error_sd_m: 0.011959984713443068
+    position_error_p95_m: 0.41891523754586313
+    position_error_p95_sd_m: 0.02720951467732004
     lost_runs: 0
   gtarf-blackout-vision-guard:
     runs: 4
     laps: 4
-    lap_time_mean_s: 31.859375
-    lap_time_sd_s: 0.15550154072119676
+    lap_time_mean_s: 31.814375000000002
+    lap_time_sd_s: 0.16443558769317698
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.20740383598403095
-    position_error_sd_m: 0.01779282167567537
-    position_error_p95_m: 0.5839082185019913
-    position_error_p95_sd_m: 0.10663073101232992
+    position_error_mean_m: 0.21873781869625597
+    position_error_sd_m: 0.03824669950530097
+    position_error_p95_m: 0.6253380254952229
+    position_error_p95_sd_m: 0.19106867456666207
     lost_runs: 0
   gtarf-cw-6ms-truth:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.48
-    lap_time_sd_s: 0.18384776310850096
+    lap_time_mean_s: 31.39
+    lap_time_sd_s: 0.16617009357884077
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
@@ -83,34 +83,34 @@ scenarios:
   gtarf-kidnap-estimate:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.71625
-    lap_time_sd_s: 0.2775394116157187
+    lap_time_mean_s: 31.9
+    lap_time_sd_s: 0.31819805153394587
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.15946670231627716
-    position_error_sd_m: 0.02003825858910757
-    position_error_p95_m: 0.4666557631650653
-    position_error_p95_sd_m: 0.11056577726342362
+    position_error_mean_m: 0.14939259335441085
+    position_error_sd_m: 0.03333423374095261
+    position_error_p95_m: 0.47885134741274693
+    position_error_p95_sd_m: 0.13450915889428525
     lost_runs: 0
   gtarf-race-pf-edrs:
     runs: 4
     laps: 4
-    lap_time_mean_s: 28.284374999999997
-    lap_time_sd_s: 0.3976670246575656
+    lap_time_mean_s: 27.491249999999997
+    lap_time_sd_s: 0.6332637023126031
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.2349726801251797
-    position_error_sd_m: 0.0667963569638968
-    position_error_p95_m: 0.5856740585494257
-    position_error_p95_sd_m: 0.2014646654329205
+    position_error_mean_m: 0.26456123442923396
+    position_error_sd_m: 0.05977122895766614
+    position_error_p95_m: 0.7511948989340742
+    position_error_p95_sd_m: 0.3467112005873178
     lost_runs: 0
   oval-6ms-truth:
     runs: 3
     laps: 6
-    lap_time_mean_s: 11.861666666666666
-    lap_time_sd_s: 0.13151679233720193
+    lap_time_mean_s: 11.856666666666667
+    lap_time_sd_s: 0.056583271968548725
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
@@ -122,8 +122,8 @@ scenarios:
   oval-race-truth:
     runs: 2
     laps: 4
-    lap_time_mean_s: 11.421875
-    lap_time_sd_s: 0.09524912510534257
+    lap_time_mean_s: 11.192499999999999
+    lap_time_sd_s: 0.36607148664343275
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0

@@ -31,9 +31,11 @@ fn cases(track: &Track) -> Vec<(ModelState, ModelControl)> {
         let off = if k % 7 == 0 { 50.0 } else { 0.0 };
         // The last third of the groups start wholly at speed, with margin: their lanes take the
         // model's form without the low-speed terms, which is then checked on every vector set.
-        // The rest are mixed, most with a lane at walking pace: their lanes take the full form,
-        // which the scalar step of each of their at-speed states does not (the two forms
-        // against each other; the model's unit test compares them on a grid).
+        // The rest are mixed, most with a lane at walking pace: their lanes take the substeps
+        // and the full form, which the scalar step of each of their at-speed states does not
+        // (the two forms against each other; the model's unit test compares them on a grid),
+        // and their lanes above the one-step speed take both the single step and the substeps,
+        // keeping the single step's result (which lane keeps which is checked here).
         let vx = if k >= 8 * LANES {
             5.0 + 9.0 * next()
         } else {

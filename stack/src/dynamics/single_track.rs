@@ -47,7 +47,9 @@ pub struct SingleTrackParams {
     pub max_steer: f32,
     /// Steering servo rate, normalised units per second.
     pub steer_rate: f32,
-    /// Internal integration substeps per model step (keeps the stiff tyre dynamics stable).
+    /// Internal integration substeps per model step where one step would not do: below
+    /// [`SingleTrack::one_step_speed`], where the tyres' lateral dynamics are fastest, and at
+    /// walking pace or in reverse. Above that speed a step is one explicit Euler step.
     pub substeps: u32,
     /// Reverse, as the car's speed controller has it: a brake command below this forward speed
     /// (m/s) drives backwards instead (a negative value: no reverse). The car's, not identified:
@@ -148,10 +150,46 @@ const INV_BLEND_SPAN: f32 = 1.0;
 /// steering, s (a few substeps; a longer substep relaxes in one step).
 const KINEMATIC_TAU: f32 = 0.05;
 
+/// Largest step times rate of the tyres' linearised lateral and yaw dynamics at which a model
+/// step is one explicit Euler step. At h lambda <= 1 Euler's factor 1 - h lambda stays in
+/// [0, 1): the step decays the way the dynamics do, without overshoot (2 is where it becomes
+/// unstable, and between 1 and 2 it rings).
+const ONE_STEP_RATE: f32 = 1.0;
+
 impl SingleTrack {
     /// A model with these parameters.
     pub fn new(p: SingleTrackParams) -> Self {
         SingleTrack { p }
+    }
+
+    /// The forward speed from which a step of `dt` seconds is a single Euler step; below it
+    /// (and at walking pace or in reverse) it is [`SingleTrackParams::substeps`] substeps.
+    ///
+    /// Why: the side slip and the yaw rate relax at rates of about C / (m v) and
+    /// (lf^2 C_f + lr^2 C_r) / (I_z v), with C the tyres' cornering stiffness at their static
+    /// loads (B C mu F_z, the magic formula's slope at zero slip). Both fall with speed, so the
+    /// substeps that keep a 20 ms step stable near walking pace are wasted work at speed, where
+    /// MPPI's rollouts spend nearly all their steps: one step there halves a rollout's model
+    /// work. The threshold is where `dt` times the faster rate reaches [`ONE_STEP_RATE`]; it
+    /// follows from the parameters, so a model identified for another car gets its own.
+    pub fn one_step_speed(&self, dt: f32) -> f32 {
+        let p = &self.p;
+        let wheelbase = p.lf + p.lr;
+        let stiffness = |static_load: f32| p.tire_b * p.tire_c * p.mu * static_load;
+        let c_f = stiffness(p.mass * G * p.lr / wheelbase);
+        let c_r = stiffness(p.mass * G * p.lf / wheelbase);
+        let lateral = (c_f + c_r) / p.mass;
+        let yaw = (p.lf * p.lf * c_f + p.lr * p.lr * c_r) / p.yaw_inertia;
+        // The slip angles divide by the speed floored at LOW_SPEED: below it the rates stop
+        // growing, so the threshold never needs to be lower than that.
+        dt * lateral.max(yaw) / ONE_STEP_RATE
+    }
+
+    /// Whether a step of `s` is one Euler step: at speed (no low-speed terms) and at or above
+    /// `one_step_speed`.
+    #[inline(always)]
+    fn takes_one_step(&self, s: &ModelState, one_step_speed: f32) -> bool {
+        self.at_speed(s) & (s.vx >= one_step_speed)
     }
 
     /// The reciprocals the step divides by, computed once a call: a vector division costs
@@ -361,10 +399,19 @@ impl SingleTrack {
 impl Dynamics for SingleTrack {
     #[inline(always)]
     fn step(&self, s: &mut ModelState, u: ModelControl, dt: f32) {
+        let inv = self.reciprocals();
+        if self.takes_one_step(s, self.one_step_speed(dt)) {
+            // `at_speed` holds: the form without the low-speed terms, which reads no
+            // kinematic rate.
+            self.substep::<false>(s, u, dt, inv);
+            return;
+        }
         let n = self.p.substeps.max(1);
         let h = dt / n as f32;
-        let mut inv = self.reciprocals();
-        inv.kinematic_rate = inv.kinematic_rate.min(1.0 / h);
+        let inv = Reciprocals {
+            kinematic_rate: inv.kinematic_rate.min(1.0 / h),
+            ..inv
+        };
         for _ in 0..n {
             // The servo step does not change what `at_speed` reads.
             if self.at_speed(s) {
@@ -377,14 +424,42 @@ impl Dynamics for SingleTrack {
 
     #[inline(always)]
     fn step_lanes(&self, states: &mut LaneState, u: &LaneControl, dt: f32) {
+        let inv = self.reciprocals();
+        let v1 = self.one_step_speed(dt);
+        // One choice for all lanes where they agree (a per-lane branch would keep them scalar).
+        let (mut all_one, mut any_one) = (true, false);
+        let mut one = [false; LANES];
+        for (i, o) in one.iter_mut().enumerate() {
+            *o = self.takes_one_step(&states.get(i), v1);
+            all_one &= *o;
+            any_one |= *o;
+        }
+        if all_one {
+            self.substep_lanes::<false>(states, u, dt, inv);
+            return;
+        }
+        // Some lanes need the substeps: all take them, and the lanes that take one step
+        // (rare: a group with rollouts both fast and slow) get that step's result, each lane
+        // the bits of `step`.
+        // An `if`, not `bool::then` with a closure: a closure is compiled apart from the vector
+        // kernel it is called from, without its instruction set, and its fused multiply-adds
+        // became library calls (7% of a vision run's time).
+        let single = if any_one {
+            let mut s = *states;
+            self.substep_lanes::<false>(&mut s, u, dt, inv);
+            Some(s)
+        } else {
+            None
+        };
         let n = self.p.substeps.max(1);
         let h = dt / n as f32;
-        let mut inv = self.reciprocals();
-        inv.kinematic_rate = inv.kinematic_rate.min(1.0 / h);
+        let inv = Reciprocals {
+            kinematic_rate: inv.kinematic_rate.min(1.0 / h),
+            ..inv
+        };
         // Substeps outside, lanes inside: the innermost loop is the one that vectorises.
         for _ in 0..n {
-            // One choice for all lanes (a per-lane branch would keep them scalar): the form
-            // without the low-speed terms when every lane is at speed.
+            // The form without the low-speed terms when every lane is at speed.
             let mut at_speed = true;
             for i in 0..LANES {
                 at_speed &= self.at_speed(&states.get(i));
@@ -393,6 +468,13 @@ impl Dynamics for SingleTrack {
                 self.substep_lanes::<false>(states, u, h, inv);
             } else {
                 self.substep_lanes::<true>(states, u, h, inv);
+            }
+        }
+        if let Some(single) = single {
+            for (i, &o) in one.iter().enumerate() {
+                if o {
+                    states.set(i, single.get(i));
+                }
             }
         }
     }
@@ -555,5 +637,127 @@ mod tests {
         // Without reverse the car stays put.
         let s = drive(&no_reverse, ModelState::default(), 0.0, -1.0, 50);
         assert!(s.vx.abs() < 1e-3, "{s:?}");
+    }
+
+    /// A turn-in at speed: 6 m/s, a step of steering, then a sweep back.
+    fn turn_in(m: &SingleTrack, dt: f32, seconds: f32) -> ModelState {
+        let mut s = ModelState {
+            vx: 6.0,
+            ..Default::default()
+        };
+        let steps = (seconds / dt).round() as usize;
+        for k in 0..steps {
+            let t = k as f32 * dt;
+            let u = ModelControl {
+                steering: if t < 0.5 { 0.6 } else { 0.6 - (t - 0.5) },
+                throttle: 0.3,
+            };
+            m.step(&mut s, u, dt);
+        }
+        s
+    }
+
+    #[test]
+    fn the_car_steps_once_from_a_few_metres_a_second() {
+        let m = SingleTrack::new(SingleTrackParams::nominal());
+        let v1 = m.one_step_speed(0.02);
+        // Above walking pace, below the 6 m/s the shipped scenarios drive at.
+        assert!(v1 > LOW_SPEED && v1 < 5.0, "{v1}");
+        // Stiffer tyres or a lighter car need more speed for one step; a shorter step less.
+        let stiff = SingleTrack::new(SingleTrackParams {
+            tire_b: 2.0 * m.p.tire_b,
+            ..m.p.clone()
+        });
+        assert!(stiff.one_step_speed(0.02) > 1.9 * v1);
+        assert!((m.one_step_speed(0.01) - 0.5 * v1).abs() < 1e-5);
+    }
+
+    #[test]
+    fn below_the_one_step_speed_a_step_is_its_substeps_bit_for_bit() {
+        let m = SingleTrack::new(SingleTrackParams::nominal());
+        let v1 = m.one_step_speed(0.02);
+        // Between the half step's threshold and the whole step's: each half step is one Euler
+        // step of 0.01 s, and the whole step two substeps of 0.01 s.
+        for vx in [0.55 * v1, 0.75 * v1, 0.95 * v1] {
+            let s0 = ModelState {
+                vx,
+                vy: 0.2,
+                yaw_rate: 0.5,
+                steer: 0.3,
+                ..Default::default()
+            };
+            let u = ModelControl {
+                steering: 0.5,
+                throttle: 0.4,
+            };
+            let (mut whole, mut halves) = (s0, s0);
+            m.step(&mut whole, u, 0.02);
+            m.step(&mut halves, u, 0.01);
+            m.step(&mut halves, u, 0.01);
+            assert_eq!(format!("{whole:?}"), format!("{halves:?}"), "vx {vx}");
+        }
+    }
+
+    #[test]
+    fn one_step_at_speed_drives_as_the_substepped_model_does() {
+        let m = SingleTrack::new(SingleTrackParams::nominal());
+        // Steps of 0.0025 s, one Euler step each from an eighth of the threshold: the
+        // reference. Steps of 0.01 s are one Euler step each from half the threshold: the
+        // substepped model (two substeps of 0.01 s) wherever this manoeuvre goes.
+        let reference = turn_in(&m, 0.0025, 1.5);
+        let substepped = turn_in(&m, 0.01, 1.5);
+        let one_step = turn_in(&m, 0.02, 1.5);
+        let apart =
+            |a: &ModelState| ((a.x - reference.x).powi(2) + (a.y - reference.y).powi(2)).sqrt();
+        // Explicit Euler's error is first order in the step: twice the step, about twice the
+        // error (0.07 m and 0.16 m after 12 m here), far below what the model's identification
+        // leaves (vehicles/README.md).
+        assert!(apart(&substepped) < 0.1, "{}", apart(&substepped));
+        assert!(
+            apart(&one_step) < 3.0 * apart(&substepped),
+            "{}",
+            apart(&one_step)
+        );
+        assert!((one_step.yaw - reference.yaw).abs() < 0.05);
+    }
+
+    #[test]
+    fn at_the_one_step_speed_a_yaw_disturbance_decays_without_ringing() {
+        let m = SingleTrack::new(SingleTrackParams::nominal());
+        let single = SingleTrack::new(SingleTrackParams {
+            substeps: 1,
+            ..SingleTrackParams::nominal()
+        });
+        let dt = 0.02;
+        let v1 = m.one_step_speed(dt);
+        // The yaw rate after each of 10 steps from 1 rad/s, no steering.
+        let rates = |model: &SingleTrack, vx: f32| -> Vec<f32> {
+            let mut s = ModelState {
+                vx,
+                yaw_rate: 1.0,
+                ..Default::default()
+            };
+            let u = ModelControl {
+                steering: 0.0,
+                throttle: 0.1,
+            };
+            (0..10)
+                .map(|_| {
+                    model.step(&mut s, u, dt);
+                    s.yaw_rate
+                })
+                .collect()
+        };
+        // One step at and above the threshold, substeps below it: the disturbance decays and
+        // overshoots by under 1% (the side slip's coupling), as the continuous model does.
+        for vx in [1.01 * v1, 2.0 * v1, 0.5 * v1] {
+            let r = rates(&m, vx);
+            assert!(r.iter().all(|&r| r > -0.01), "{vx} m/s: {r:?}");
+            assert!(r[9].abs() < 0.01, "{vx} m/s: {r:?}");
+        }
+        // One step below the threshold rings: the sign flips every step.
+        let r = rates(&single, 0.5 * v1);
+        let flips = r.windows(2).filter(|w| w[0] * w[1] < 0.0).count();
+        assert!(flips >= 8, "{r:?}");
     }
 }
