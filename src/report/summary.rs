@@ -94,7 +94,8 @@ pub struct Compute {
     pub stage_ms: BTreeMap<Stage, f64>,
     /// Calls of each stage.
     pub stage_calls: BTreeMap<Stage, u64>,
-    /// Threads of the run's parallel work (its own pool).
+    /// Threads of each of the run's two pools (the controller's rollouts and the filter's image
+    /// update).
     pub threads: usize,
     /// Whether MPPI and the camera and perception ran on their own threads.
     pub pipelined: bool,
