@@ -6,6 +6,7 @@ estimation:
     mode: onnx
     onnx: { model: ../models/ed-r-s.onnx }
 # Planning with the default single-track model, as the truth-state race scenario: with the
-# wheel-lock gate the filter tracks the car through the braking zones, and its laps are within
-# 1 to 5% of the truth-state laps (seeds 1 to 5; models/README.md). The learned network, the
-# choice before the gate, drove about 4 s a lap slower.
+# wheel-lock gate the filter tracks the car through the braking zones, and its best laps are
+# within -0.6 to +0.6% of the truth-state laps (seeds 1 to 5; models/README.md, which also has
+# the 3.4 s in which seed 2 loses the filter). The learned network, the choice before the gate,
+# drove about 4 s a lap slower.

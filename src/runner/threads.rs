@@ -1,4 +1,5 @@
-//! How many threads a run's parallel work (the filter's and the controller's) uses.
+//! How many threads a run's parallel work uses: each of its two pools (the controller's
+//! rollouts, the filter's image update) gets this many.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 

@@ -663,7 +663,7 @@ mod tests {
         let v1 = m.one_step_speed(0.02);
         // Above walking pace, below the 6 m/s the shipped scenarios drive at.
         assert!(v1 > LOW_SPEED && v1 < 5.0, "{v1}");
-        // Stiffer tyres or a lighter car need more speed for one step; a shorter step less.
+        // Stiffer tyres need more speed for one step; a shorter step less.
         let stiff = SingleTrack::new(SingleTrackParams {
             tire_b: 2.0 * m.p.tire_b,
             ..m.p.clone()
@@ -673,28 +673,43 @@ mod tests {
     }
 
     #[test]
-    fn below_the_one_step_speed_a_step_is_its_substeps_bit_for_bit() {
+    fn a_step_is_one_euler_step_above_the_one_step_speed_and_its_substeps_below() {
         let m = SingleTrack::new(SingleTrackParams::nominal());
+        // The same model with one substep: a single Euler step at every speed.
+        let single = SingleTrack::new(SingleTrackParams {
+            substeps: 1,
+            ..SingleTrackParams::nominal()
+        });
         let v1 = m.one_step_speed(0.02);
+        let u = ModelControl {
+            steering: 0.5,
+            throttle: 0.4,
+        };
+        let at = |vx: f32| ModelState {
+            vx,
+            vy: 0.2,
+            yaw_rate: 0.5,
+            steer: 0.3,
+            ..Default::default()
+        };
         // Between the half step's threshold and the whole step's: each half step is one Euler
         // step of 0.01 s, and the whole step two substeps of 0.01 s.
         for vx in [0.55 * v1, 0.75 * v1, 0.95 * v1] {
-            let s0 = ModelState {
-                vx,
-                vy: 0.2,
-                yaw_rate: 0.5,
-                steer: 0.3,
-                ..Default::default()
-            };
-            let u = ModelControl {
-                steering: 0.5,
-                throttle: 0.4,
-            };
-            let (mut whole, mut halves) = (s0, s0);
+            let (mut whole, mut halves) = (at(vx), at(vx));
             m.step(&mut whole, u, 0.02);
             m.step(&mut halves, u, 0.01);
             m.step(&mut halves, u, 0.01);
             assert_eq!(format!("{whole:?}"), format!("{halves:?}"), "vx {vx}");
+        }
+        // At and above the threshold: one Euler step of 0.02 s, which two halves are not.
+        for vx in [v1, 1.2 * v1, 2.0 * v1] {
+            let (mut whole, mut one, mut halves) = (at(vx), at(vx), at(vx));
+            m.step(&mut whole, u, 0.02);
+            single.step(&mut one, u, 0.02);
+            m.step(&mut halves, u, 0.01);
+            m.step(&mut halves, u, 0.01);
+            assert_eq!(format!("{whole:?}"), format!("{one:?}"), "vx {vx}");
+            assert_ne!(format!("{whole:?}"), format!("{halves:?}"), "vx {vx}");
         }
     }
 
