@@ -672,14 +672,18 @@ mod tests {
         assert!((m.one_step_speed(0.01) - 0.5 * v1).abs() < 1e-5);
     }
 
+    /// The nominal model with one substep: a single Euler step at every speed.
+    fn single_step_model() -> SingleTrack {
+        SingleTrack::new(SingleTrackParams {
+            substeps: 1,
+            ..SingleTrackParams::nominal()
+        })
+    }
+
     #[test]
     fn a_step_is_one_euler_step_above_the_one_step_speed_and_its_substeps_below() {
         let m = SingleTrack::new(SingleTrackParams::nominal());
-        // The same model with one substep: a single Euler step at every speed.
-        let single = SingleTrack::new(SingleTrackParams {
-            substeps: 1,
-            ..SingleTrackParams::nominal()
-        });
+        let single = single_step_model();
         let v1 = m.one_step_speed(0.02);
         let u = ModelControl {
             steering: 0.5,
@@ -739,10 +743,7 @@ mod tests {
     #[test]
     fn at_the_one_step_speed_a_yaw_disturbance_decays_without_ringing() {
         let m = SingleTrack::new(SingleTrackParams::nominal());
-        let single = SingleTrack::new(SingleTrackParams {
-            substeps: 1,
-            ..SingleTrackParams::nominal()
-        });
+        let single = single_step_model();
         let dt = 0.02;
         let v1 = m.one_step_speed(dt);
         // The yaw rate after each of 10 steps from 1 rad/s, no steering.
