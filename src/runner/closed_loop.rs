@@ -365,10 +365,8 @@ impl ClosedLoop {
         );
         let mut planner = PipelinedStage::new(
             {
-                let mut task = PlannerTask::new(
-                    self.mppi.take().expect("a loop runs once"),
-                    plan_pool.clone(),
-                );
+                let mut task =
+                    PlannerTask::new(self.mppi.take().expect("a loop runs once"), plan_pool);
                 if f.controller.feedback.enabled {
                     task = task.with_feedback(f.controller.feedback.clone());
                 }

@@ -57,7 +57,11 @@ impl VectorIsa {
 
 /// A hot loop to compile once per instruction set. Implementations must mark `run`
 /// `#[inline(always)]`: that is what puts the loop's code inside the function that enables the
-/// instruction set (a closure would be compiled on its own, for the baseline).
+/// instruction set (a closure would be compiled on its own, for the baseline). The same holds
+/// for a closure inside the loop that the compiler does not inline, such as a large one handed
+/// to `bool::then`: its body is compiled for the baseline, its fused multiply-adds become
+/// library calls (7% of a vision run's time, once, in the single-track model's lanes), and its
+/// loops stay scalar. Write such branches as `if`.
 pub trait Kernel {
     /// What the loop returns.
     type Output;

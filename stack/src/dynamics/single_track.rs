@@ -180,9 +180,22 @@ impl SingleTrack {
         let c_r = stiffness(p.mass * G * p.lf / wheelbase);
         let lateral = (c_f + c_r) / p.mass;
         let yaw = (p.lf * p.lf * c_f + p.lr * p.lr * c_r) / p.yaw_inertia;
-        // The slip angles divide by the speed floored at LOW_SPEED: below it the rates stop
-        // growing, so the threshold never needs to be lower than that.
+        // A threshold below LOW_SPEED changes nothing: the slip angles divide by the speed
+        // floored there (so the rates stop growing), and `at_speed` asks for more speed anyway.
         dt * lateral.max(yaw) / ONE_STEP_RATE
+    }
+
+    /// The substeps of a step of `dt` that is not one Euler step: their count, their length, and
+    /// the reciprocals with the kinematic terms relaxing within one substep at most.
+    #[inline(always)]
+    fn substeps_of(&self, dt: f32, inv: Reciprocals) -> (u32, f32, Reciprocals) {
+        let n = self.p.substeps.max(1);
+        let h = dt / n as f32;
+        let inv = Reciprocals {
+            kinematic_rate: inv.kinematic_rate.min(1.0 / h),
+            ..inv
+        };
+        (n, h, inv)
     }
 
     /// Whether a step of `s` is one Euler step: at speed (no low-speed terms) and at or above
@@ -406,12 +419,7 @@ impl Dynamics for SingleTrack {
             self.substep::<false>(s, u, dt, inv);
             return;
         }
-        let n = self.p.substeps.max(1);
-        let h = dt / n as f32;
-        let inv = Reciprocals {
-            kinematic_rate: inv.kinematic_rate.min(1.0 / h),
-            ..inv
-        };
+        let (n, h, inv) = self.substeps_of(dt, inv);
         for _ in 0..n {
             // The servo step does not change what `at_speed` reads.
             if self.at_speed(s) {
@@ -440,10 +448,7 @@ impl Dynamics for SingleTrack {
         }
         // Some lanes need the substeps: all take them, and the lanes that take one step
         // (rare: a group with rollouts both fast and slow) get that step's result, each lane
-        // the bits of `step`.
-        // An `if`, not `bool::then` with a closure: a closure is compiled apart from the vector
-        // kernel it is called from, without its instruction set, and its fused multiply-adds
-        // became library calls (7% of a vision run's time).
+        // the bits of `step`. An `if`, not `bool::then`: see `crate::simd::Kernel` on closures.
         let single = if any_one {
             let mut s = *states;
             self.substep_lanes::<false>(&mut s, u, dt, inv);
@@ -451,12 +456,7 @@ impl Dynamics for SingleTrack {
         } else {
             None
         };
-        let n = self.p.substeps.max(1);
-        let h = dt / n as f32;
-        let inv = Reciprocals {
-            kinematic_rate: inv.kinematic_rate.min(1.0 / h),
-            ..inv
-        };
+        let (n, h, inv) = self.substeps_of(dt, inv);
         // Substeps outside, lanes inside: the innermost loop is the one that vectorises.
         for _ in 0..n {
             // The form without the low-speed terms when every lane is at speed.
@@ -732,6 +732,12 @@ mod tests {
         // error (0.07 m and 0.16 m after 12 m here), far below what the model's identification
         // leaves (vehicles/README.md).
         assert!(apart(&substepped) < 0.1, "{}", apart(&substepped));
+        // The 0.02 s steps are single steps, not the substeps again.
+        assert!(
+            apart(&one_step) > 1.5 * apart(&substepped),
+            "{}",
+            apart(&one_step)
+        );
         assert!(
             apart(&one_step) < 3.0 * apart(&substepped),
             "{}",
@@ -771,6 +777,8 @@ mod tests {
             assert!(r.iter().all(|&r| r > -0.01), "{vx} m/s: {r:?}");
             assert!(r[9].abs() < 0.01, "{vx} m/s: {r:?}");
         }
+        // Just above the threshold the model's steps are the single-step model's.
+        assert_eq!(rates(&m, 1.01 * v1), rates(&single, 1.01 * v1));
         // One step below the threshold rings: the sign flips every step.
         let r = rates(&single, 0.5 * v1);
         let flips = r.windows(2).filter(|w| w[0] * w[1] < 0.0).count();
