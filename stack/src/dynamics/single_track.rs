@@ -172,6 +172,10 @@ impl SingleTrack {
     /// MPPI's rollouts spend nearly all their steps: one step there halves a rollout's model
     /// work. The threshold is where `dt` times the faster rate reaches [`ONE_STEP_RATE`]; it
     /// follows from the parameters, so a model identified for another car gets its own.
+    ///
+    /// Inlined: the lane step asks for it every step, and inlined into the vector kernel it is
+    /// computed once for the whole rollout (a call out of the kernel was 2.5% of an iteration).
+    #[inline(always)]
     pub fn one_step_speed(&self, dt: f32) -> f32 {
         let p = &self.p;
         let wheelbase = p.lf + p.lr;
