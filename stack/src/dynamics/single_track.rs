@@ -173,8 +173,8 @@ impl SingleTrack {
     /// work. The threshold is where `dt` times the faster rate reaches [`ONE_STEP_RATE`]; it
     /// follows from the parameters, so a model identified for another car gets its own.
     ///
-    /// Inlined: the lane step asks for it every step, and inlined into the vector kernel it is
-    /// computed once for the whole rollout (a call out of the kernel was 2.5% of an iteration).
+    /// Inlined: the lane step asks for it every step, and a call out of the vector kernel (to
+    /// code built for the baseline instruction set) was 2.5% of an MPPI iteration.
     #[inline(always)]
     pub fn one_step_speed(&self, dt: f32) -> f32 {
         let p = &self.p;
