@@ -59,6 +59,17 @@ pub const BACKEND: &str = if cfg!(feature = "onnxruntime") {
     "tract"
 };
 
+/// Each byte value as the network's 0..1 input: `v as f32 * (1.0 / 255.0)`.
+const UNIT_OF_BYTE: [f32; 256] = {
+    let mut table = [0.0; 256];
+    let mut v = 0;
+    while v < 256 {
+        table[v] = v as f32 * (1.0 / 255.0);
+        v += 1;
+    }
+    table
+};
+
 /// One input or output of a model: its name and dimensions (-1 where free; None when it is not a
 /// float tensor).
 pub(super) type Port = (String, Option<Vec<i64>>);
@@ -215,12 +226,22 @@ impl OnnxPerception {
                 height: frame.height,
             });
         }
-        // Interleaved sRGB bytes to planar 0..1 floats.
+        // Interleaved sRGB bytes to planar 0..1 floats, through a table of the 256 values (the
+        // same product per byte as computing it, without a bounds check per store).
         let plane = FRAME_WIDTH * FRAME_HEIGHT;
-        for (i, px) in frame.rgb.chunks_exact(3).enumerate() {
-            for (k, &v) in px.iter().enumerate() {
-                self.input[k * plane + i] = v as f32 * (1.0 / 255.0);
-            }
+        let (red, rest) = self.input.split_at_mut(plane);
+        let (green, blue) = rest.split_at_mut(plane);
+        let unit = &UNIT_OF_BYTE;
+        for (((px, r), g), b) in frame
+            .rgb
+            .chunks_exact(3)
+            .zip(red.iter_mut())
+            .zip(green.iter_mut())
+            .zip(blue.iter_mut())
+        {
+            *r = unit[px[0] as usize];
+            *g = unit[px[1] as usize];
+            *b = unit[px[2] as usize];
         }
         let run = |e: &dyn std::fmt::Display| PerceptionError::Run {
             path: self.path.clone(),
@@ -258,5 +279,24 @@ impl OnnxPerception {
             )));
         }
         Ok(cost)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The table gives each byte the bits that computing `v / 255` at run time gives.
+    #[test]
+    fn byte_table_equals_the_product_at_run_time() {
+        for v in 0..=255u8 {
+            let computed = std::hint::black_box(v) as f32 * std::hint::black_box(1.0f32 / 255.0);
+            assert_eq!(
+                UNIT_OF_BYTE[v as usize].to_bits(),
+                computed.to_bits(),
+                "byte {v}"
+            );
+        }
+        assert_eq!(UNIT_OF_BYTE[255], 1.0);
     }
 }
