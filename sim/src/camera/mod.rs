@@ -2,8 +2,8 @@
 //! with sensor effects and faults.
 //!
 //! Frames are rendered headless: on a machine without a GPU wgpu's GL backend runs on Mesa's
-//! llvmpipe (or Vulkan on lavapipe). The same pose and settings give identical bytes on one
-//! backend.
+//! llvmpipe (or Vulkan on lavapipe, which `auto` takes only where llvmpipe's GL is missing). The
+//! same pose and settings give identical bytes on one backend.
 
 mod bake;
 mod effects;

@@ -6,8 +6,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum GraphicsBackend {
-    /// A hardware adapter if there is one, else Vulkan, else OpenGL (Mesa llvmpipe on a machine
-    /// without a GPU). Frames are bit-identical only within one backend.
+    /// A hardware adapter if there is one (Vulkan before OpenGL); without one, Mesa's llvmpipe
+    /// through OpenGL (the frames the baselines and the networks' datasets were made with)
+    /// before its lavapipe through Vulkan. Frames are bit-identical only within one backend.
     #[default]
     Auto,
     /// Vulkan only (lavapipe on a machine without a GPU).

@@ -93,32 +93,46 @@ fn backends_of(backend: GraphicsBackend) -> wgpu::Backends {
     }
 }
 
-/// Picks an adapter deterministically: hardware before software, then Vulkan before GL.
+/// The order adapters are tried in, lowest first: hardware before software; on hardware
+/// Vulkan before GL; in software Mesa's llvmpipe through GL before its lavapipe through Vulkan.
+/// The software order matters because frames are bit-identical only within one backend: the
+/// baselines and the networks' datasets were made with llvmpipe's GL frames (lavapipe's differ
+/// in every frame of a lap, by up to 56 levels in a few dozen pixels), and lavapipe was also the
+/// slower of the two where measured (5.4 to 5.7 ms a frame against 4.1 to 5.1 ms). So a machine
+/// that has both, as many desktops do, renders what CI renders.
+fn adapter_rank(
+    device_type: wgpu::DeviceType,
+    backend: wgpu::Backend,
+    name: &str,
+) -> (u8, u8, String) {
+    let hardware = match device_type {
+        wgpu::DeviceType::DiscreteGpu => 0,
+        wgpu::DeviceType::IntegratedGpu => 1,
+        wgpu::DeviceType::VirtualGpu => 2,
+        wgpu::DeviceType::Other => 3,
+        wgpu::DeviceType::Cpu => 4,
+    };
+    let preferred = if device_type == wgpu::DeviceType::Cpu {
+        wgpu::Backend::Gl
+    } else {
+        wgpu::Backend::Vulkan
+    };
+    (hardware, u8::from(backend != preferred), name.to_string())
+}
+
+/// Picks an adapter deterministically, in [`adapter_rank`]'s order.
 fn pick_adapter(backend: GraphicsBackend) -> Result<wgpu::Adapter, CameraError> {
     let backends = backends_of(backend);
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
     desc.backends = backends;
     let instance = wgpu::Instance::new(desc);
     let adapters = pollster::block_on(instance.enumerate_adapters(backends));
-    let rank = |a: &wgpu::Adapter| {
-        let info = a.get_info();
-        let hardware = match info.device_type {
-            wgpu::DeviceType::DiscreteGpu => 0,
-            wgpu::DeviceType::IntegratedGpu => 1,
-            wgpu::DeviceType::VirtualGpu => 2,
-            wgpu::DeviceType::Other => 3,
-            wgpu::DeviceType::Cpu => 4,
-        };
-        let api = if info.backend == wgpu::Backend::Vulkan {
-            0
-        } else {
-            1
-        };
-        (hardware, api, info.name.clone())
-    };
     adapters
         .into_iter()
-        .min_by_key(rank)
+        .min_by_key(|a| {
+            let info = a.get_info();
+            adapter_rank(info.device_type, info.backend, &info.name)
+        })
         .ok_or_else(|| CameraError::NoAdapter {
             backend,
             detail: format!("wgpu found none among {backends:?}"),
@@ -673,5 +687,44 @@ fn fragment_sampler(binding: u32) -> wgpu::BindGroupLayoutEntry {
         visibility: wgpu::ShaderStages::FRAGMENT,
         ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
         count: None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::adapter_rank;
+    use wgpu::{Backend, DeviceType};
+
+    fn first(candidates: &[(DeviceType, Backend, &str)]) -> (DeviceType, Backend) {
+        let best = candidates
+            .iter()
+            .min_by_key(|(d, b, n)| adapter_rank(*d, *b, n))
+            .unwrap();
+        (best.0, best.1)
+    }
+
+    #[test]
+    fn software_rendering_prefers_llvmpipe_through_gl() {
+        let both = [
+            (DeviceType::Cpu, Backend::Vulkan, "llvmpipe"),
+            (DeviceType::Cpu, Backend::Gl, "llvmpipe"),
+        ];
+        assert_eq!(first(&both), (DeviceType::Cpu, Backend::Gl));
+    }
+
+    #[test]
+    fn hardware_comes_first_and_prefers_vulkan() {
+        let all = [
+            (DeviceType::Cpu, Backend::Gl, "llvmpipe"),
+            (DeviceType::Cpu, Backend::Vulkan, "llvmpipe"),
+            (DeviceType::IntegratedGpu, Backend::Gl, "gpu"),
+            (DeviceType::IntegratedGpu, Backend::Vulkan, "gpu"),
+        ];
+        assert_eq!(first(&all), (DeviceType::IntegratedGpu, Backend::Vulkan));
+        let discrete = [
+            (DeviceType::IntegratedGpu, Backend::Vulkan, "a"),
+            (DeviceType::DiscreteGpu, Backend::Gl, "b"),
+        ];
+        assert_eq!(first(&discrete), (DeviceType::DiscreteGpu, Backend::Gl));
     }
 }
