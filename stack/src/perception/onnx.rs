@@ -70,6 +70,25 @@ const UNIT_OF_BYTE: [f32; 256] = {
     table
 };
 
+/// Interleaved RGB bytes to the network's planar 0..1 floats (`out` holds the red plane, then
+/// the green, then the blue), through [`UNIT_OF_BYTE`]: the same product per byte as computing
+/// it, without index arithmetic or a bounds check per store.
+fn planar_unit_input(rgb: &[u8], out: &mut [f32]) {
+    let plane = out.len() / 3;
+    let (red, rest) = out.split_at_mut(plane);
+    let (green, blue) = rest.split_at_mut(plane);
+    for (((px, r), g), b) in rgb
+        .chunks_exact(3)
+        .zip(red.iter_mut())
+        .zip(green.iter_mut())
+        .zip(blue.iter_mut())
+    {
+        *r = UNIT_OF_BYTE[px[0] as usize];
+        *g = UNIT_OF_BYTE[px[1] as usize];
+        *b = UNIT_OF_BYTE[px[2] as usize];
+    }
+}
+
 /// One input or output of a model: its name and dimensions (-1 where free; None when it is not a
 /// float tensor).
 pub(super) type Port = (String, Option<Vec<i64>>);
@@ -226,23 +245,7 @@ impl OnnxPerception {
                 height: frame.height,
             });
         }
-        // Interleaved sRGB bytes to planar 0..1 floats, through a table of the 256 values (the
-        // same product per byte as computing it, without a bounds check per store).
-        let plane = FRAME_WIDTH * FRAME_HEIGHT;
-        let (red, rest) = self.input.split_at_mut(plane);
-        let (green, blue) = rest.split_at_mut(plane);
-        let unit = &UNIT_OF_BYTE;
-        for (((px, r), g), b) in frame
-            .rgb
-            .chunks_exact(3)
-            .zip(red.iter_mut())
-            .zip(green.iter_mut())
-            .zip(blue.iter_mut())
-        {
-            *r = unit[px[0] as usize];
-            *g = unit[px[1] as usize];
-            *b = unit[px[2] as usize];
-        }
+        planar_unit_input(&frame.rgb, &mut self.input);
         let run = |e: &dyn std::fmt::Display| PerceptionError::Run {
             path: self.path.clone(),
             message: e.to_string(),
@@ -286,16 +289,25 @@ impl OnnxPerception {
 mod tests {
     use super::*;
 
-    /// The table gives each byte the bits that computing `v / 255` at run time gives.
+    /// A frame's input equals, bit for bit, the value-by-value conversion it replaced: value k
+    /// of pixel i at `k * plane + i`, `v as f32 * (1.0 / 255.0)` computed at run time. The
+    /// frame holds every byte value in every channel, each channel's differently placed, so a
+    /// wrong table entry, a channel swapped or a plane misplaced shows.
     #[test]
-    fn byte_table_equals_the_product_at_run_time() {
-        for v in 0..=255u8 {
-            let computed = std::hint::black_box(v) as f32 * std::hint::black_box(1.0f32 / 255.0);
-            assert_eq!(
-                UNIT_OF_BYTE[v as usize].to_bits(),
-                computed.to_bits(),
-                "byte {v}"
-            );
+    fn planar_input_equals_the_value_by_value_conversion() {
+        let plane = FRAME_WIDTH * FRAME_HEIGHT;
+        let rgb: Vec<u8> = (0..plane)
+            .flat_map(|i| [i as u8, (i * 7 + 3) as u8, (i * 13 + 101) as u8])
+            .collect();
+        let mut input = vec![f32::NAN; 3 * plane];
+        planar_unit_input(&rgb, &mut input);
+        let unit = std::hint::black_box(1.0f32 / 255.0);
+        for (i, px) in rgb.chunks_exact(3).enumerate() {
+            for (k, &v) in px.iter().enumerate() {
+                let want = std::hint::black_box(v) as f32 * unit;
+                let got = input[k * plane + i];
+                assert_eq!(got.to_bits(), want.to_bits(), "pixel {i}, channel {k}");
+            }
         }
         assert_eq!(UNIT_OF_BYTE[255], 1.0);
     }
