@@ -252,6 +252,9 @@ fn camera_faults_reach_the_maps_and_corruption_changes_them() {
         "no maps in a blackout"
     );
     assert!(outside.iter().filter(|row| !row.map_mean.is_nan()).count() > 20);
+    // Every map delivered is the one perception made: each was scored on the vision stage.
+    let u = r.filter_updates.unwrap();
+    assert!(u.images > 20 && u.images_scored_ahead == u.images, "{u:?}");
 
     let (_, r) = run_with(
         "  - { kind: corrupt_map, mode: zero, at: { time_s: 1.0 }, duration_s: 0.5 }",
@@ -267,6 +270,10 @@ fn camera_faults_reach_the_maps_and_corruption_changes_them() {
         .iter()
         .filter(|row| !row.map_mean.is_nan())
         .all(|row| row.map_mean > 0.05));
+    // A corrupted map is not the one the vision stage scored: the filter scores it itself.
+    let u = r.filter_updates.unwrap();
+    let own = u.images - u.images_scored_ahead;
+    assert!((5..=12).contains(&own) && u.images > 20, "{u:?}");
 
     // A frozen camera delivers the same map again.
     let (_, r) = run_with(

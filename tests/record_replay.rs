@@ -159,6 +159,8 @@ fn replay_with_the_recorded_settings_gives_the_recorded_estimates_bit_for_bit() 
     assert!(run.scores.crashes.is_empty(), "{:?}", run.scores.crashes);
     let rec = Recording::open(&path).unwrap();
     let same = recorded_scenario(&rec, &[]).unwrap();
+    // The run scored each map on its vision stage, replay where the filter applies it: the
+    // same bits.
     let r = replay(&rec, &same, "recorded").unwrap();
     let asked = 5.0 * s.file.estimation.rate_hz;
     assert!(

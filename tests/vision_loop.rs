@@ -20,6 +20,12 @@ fn the_network_localises_the_car_while_it_drives() {
         rally::scoring_errors::EstimatorOutcome::Tracked
     );
     assert!(p.mean < 0.6, "mean position error {:.3} m", p.mean);
+    // Each map was scored at its frame's poses on the vision stage, off the loop's thread.
+    let u = r.filter_updates.unwrap();
+    assert!(
+        u.images >= 150 && u.images_scored_ahead == u.images,
+        "{u:?}"
+    );
     assert!(
         r.scores.progress_m > 25.0,
         "drove {:.1} m",

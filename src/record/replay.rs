@@ -176,6 +176,8 @@ pub fn replay(
                 pose: a.pose,
                 frame_stamp: a.frame,
                 frame: look,
+                // Replay scores each map where the filter applies it (the same bits).
+                scored: None,
             };
             if let Some(delivered) = delivery.deliver(&m, network) {
                 map = Some((a.id, delivered));

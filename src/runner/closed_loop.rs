@@ -1,8 +1,8 @@
 use super::fault_state::Instant as FaultInstant;
 use super::{
-    score_estimate, Arrival, Controller, DelayLine, EstimateTruth, EstimatorTick, FaultState,
-    FilterEstimator, GroundTruthEstimator, MapDelivery, PerceiveJob, PipelinedStage, PlanJob,
-    PlannerTask, Rate, Stage, StageTimer, VisionJob, VisionTask,
+    score_estimate, Arrival, Controller, DelayLine, DeliveredMap, EstimateTruth, EstimatorTick,
+    FaultState, FilterEstimator, GroundTruthEstimator, MapDelivery, MapScorer, PerceiveJob,
+    PipelinedStage, PlanJob, PlannerTask, Rate, Stage, StageTimer, VisionJob, VisionTask,
 };
 use crate::perception::{OraclePerception, PerceptionSource};
 use crate::record::{RecordFigures, Recorder};
@@ -20,7 +20,7 @@ use stack::pf::{MapPatch, ParticleFilter};
 use stack::{GaussianSampler, ImuForward, ModelState, Mppi, MppiStats, PaperCost};
 use std::collections::VecDeque;
 use std::sync::Arc;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 use tracks::{GlobalCostMap, LocalMapSpec};
 
 /// How a run ended.
@@ -156,6 +156,8 @@ pub struct RunResult {
     pub stalls: Vec<crate::scoring_stall::StallEvent>,
     /// Every recovery from a standstill across the track.
     pub recoveries: Vec<super::RecoveryEvent>,
+    /// The particle filter's update counts at the end (none: another estimator).
+    pub filter_updates: Option<stack::pf::UpdateCounts>,
 }
 
 /// Where camera frames go as they are taken (for example PNG files); an error ends the run.
@@ -335,7 +337,7 @@ impl ClosedLoop {
                 .map_err(|e| RallyError::Threads(e.to_string()))
         };
         let plan_pool = Arc::new(new_pool("plan")?);
-        let filter_pool = new_pool("filter")?;
+        let filter_pool = Arc::new(new_pool("filter")?);
         let pipelined = f.execution.pipelined;
         let mut recorder = match &self.record {
             Some(path) => Some(Recorder::create(path, &self.scenario)?),
@@ -351,18 +353,23 @@ impl ClosedLoop {
             let fx = *c.effects();
             (fx.motion_blur_samples, fx.exposure_s)
         });
-        let mut vision = PipelinedStage::new(
-            VisionTask::new(
-                self.camera.take(),
-                self.perception.take(),
-                self.frame_sink.take(),
-                self.scenario.path.clone(),
-                f.estimation.image_guard.enabled,
-                recording,
-            ),
-            pipelined,
-            "rally-vision",
+        let mut vision_task = VisionTask::new(
+            self.camera.take(),
+            self.perception.take(),
+            self.frame_sink.take(),
+            self.scenario.path.clone(),
+            f.estimation.image_guard.enabled,
+            recording,
         );
+        if let Estimation::Filter(fe) = &self.estimator {
+            // The filter's image update is scored on the vision stage as soon as each map
+            // exists; the loop's thread only maps the sums to the particles when it falls due.
+            vision_task = vision_task.with_scorer(MapScorer {
+                patch: fe.filter.patch().clone(),
+                pool: filter_pool.clone(),
+            });
+        }
+        let mut vision = PipelinedStage::new(vision_task, pipelined, "rally-vision");
         let mut planner = PipelinedStage::new(
             {
                 let mut task =
@@ -484,48 +491,6 @@ impl ClosedLoop {
                     FaultInstant::ShiftEstimate(d) => tick.shifts.push(d),
                 }
             }
-            // camera and perception: a frame at the camera rate from the poses of this tick, a
-            // measurement at the filter's rate; their map is due after the camera's and the
-            // perception's latency and is scored at this tick's particle poses.
-            let render_due = has_camera && camera_rate.fire(now);
-            let measure_due =
-                matches!(self.estimator, Estimation::Filter(_)) && measure_rate.fire(now);
-            let mut marked = None;
-            if render_due || measure_due {
-                let render = render_due.then(|| {
-                    let (n, exposure_s) = exposure_of.expect("a camera");
-                    (exposure(&poses, n, exposure_s, self.sim.dt()), truth)
-                });
-                let perceive = measure_due.then(|| {
-                    measurements += 1;
-                    marked = Some(measurements);
-                    PerceiveJob {
-                        id: measurements,
-                        truth,
-                        faults: self.faults.map_faults(),
-                    }
-                });
-                // A frame no measurement reads (saved frames only) is due when the camera's
-                // latency has passed.
-                let due = if perceive.is_some() {
-                    now.after_ms(latency.camera_ms + latency.perception_ms + added[0])
-                } else {
-                    now.after_ms(latency.camera_ms)
-                };
-                vision.submit(
-                    due,
-                    VisionJob {
-                        t: now,
-                        camera_faults: if render_due {
-                            camera_faults.take()
-                        } else {
-                            None
-                        },
-                        render,
-                        perceive,
-                    },
-                );
-            }
             // sense: sensors at their rates.
             let injector = &mut self.faults.sensors;
             let (imu, wheels) = timer.time(Stage::Sense, || {
@@ -551,10 +516,66 @@ impl ClosedLoop {
             if let Some(w) = &wheels {
                 tap.wheel = Some(w.front_mean());
             }
+            // camera and perception: a frame at the camera rate from the poses of this tick, a
+            // measurement at the filter's rate; their map is due after the camera's and the
+            // perception's latency and is scored at this tick's particle poses.
+            let render_due = has_camera && camera_rate.fire(now);
+            let measure_due =
+                matches!(self.estimator, Estimation::Filter(_)) && measure_rate.fire(now);
+            let marked = measure_due.then(|| {
+                measurements += 1;
+                measurements
+            });
+            // The estimator's inputs up to the frame's mark: the particles' poses now, at which
+            // the frame's map is scored.
+            // The estimator's work of this tick, booked as one call: this part, the image
+            // term's sums the vision stage scored of a map arriving now, and the rest below.
+            let mut estimate_wall = Duration::ZERO;
+            let mut frame_poses = None;
+            if let Estimation::Filter(fe) = &mut self.estimator {
+                tick.imu = imu;
+                tick.mark = marked;
+                let t0 = Instant::now();
+                frame_poses = fe.apply_until_mark(&tick);
+                estimate_wall += t0.elapsed();
+            }
+            if render_due || measure_due {
+                let render = render_due.then(|| {
+                    let (n, exposure_s) = exposure_of.expect("a camera");
+                    (exposure(&poses, n, exposure_s, self.sim.dt()), truth)
+                });
+                let perceive = marked.map(|id| PerceiveJob {
+                    id,
+                    truth,
+                    faults: self.faults.map_faults(),
+                    poses: frame_poses.take(),
+                });
+                // A frame no measurement reads (saved frames only) is due when the camera's
+                // latency has passed.
+                let due = if perceive.is_some() {
+                    now.after_ms(latency.camera_ms + latency.perception_ms + added[0])
+                } else {
+                    now.after_ms(latency.camera_ms)
+                };
+                vision.submit(
+                    due,
+                    VisionJob {
+                        t: now,
+                        camera_faults: if render_due {
+                            camera_faults.take()
+                        } else {
+                            None
+                        },
+                        render,
+                        perceive,
+                    },
+                );
+            }
             // The maps due now, with the faults of their frames' time: a blacked-out camera
             // gives oracle perception no map, a frozen one the last map again (a network sees
             // the faulty frames themselves); then corruption.
             let mut map: Option<(u64, Vec<f32>)> = None;
+            let mut scored = None;
             for out in vision.take_due(now) {
                 let out = out?;
                 if let Some(d) = out.camera_wall {
@@ -562,6 +583,9 @@ impl ClosedLoop {
                 }
                 if let Some(d) = out.perceive_wall {
                     timer.add(Stage::Perceive, d);
+                }
+                if let Some(d) = out.score_wall {
+                    estimate_wall += d;
                 }
                 if let (Some(r), Some(frame)) = (&mut recorder, &out.frame) {
                     timer.time(Stage::Record, || r.frame(frame))?;
@@ -594,6 +618,16 @@ impl ClosedLoop {
                     map_stamp = Some(out.t);
                     tap.map_mean =
                         Some(m_map.iter().sum::<f32>() as f64 / m_map.len().max(1) as f64);
+                    // The sums scored on the vision stage hold for the map delivered only when
+                    // it is, bit for bit, the map they were scored of (no corruption, no
+                    // frozen camera's last map).
+                    let same = |a: &[f32], b: &[f32]| {
+                        a.len() == b.len()
+                            && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+                    };
+                    scored = m
+                        .scored
+                        .filter(|_| m.map.as_deref().is_some_and(|raw| same(raw, &m_map)));
                     map = Some((m.id, m_map));
                 }
             }
@@ -601,25 +635,29 @@ impl ClosedLoop {
             let errors = &mut self.errors;
             let track = &self.scenario.track;
             let estimate_due = estimate_rate.fire(now);
-            let produced = timer.time(Stage::Estimate, || match &mut self.estimator {
+            let t0 = Instant::now();
+            let produced = match &mut self.estimator {
                 Estimation::Truth(gt) => estimate_due.then(|| gt.estimate(&truth)),
                 Estimation::Filter(fe) => {
-                    tick.imu = imu;
-                    tick.mark = marked;
                     tick.wheels = wheels;
                     tick.resample = resample_rate.fire(now);
                     tick.estimate = estimate_due.then(|| EstimateTruth::of(&truth));
                     // Counted by the filter itself: what it applied, not what it was given.
                     let before = fe.filter.update_counts();
                     let limit = guard.enabled.then_some(guard.max_best_difference as f32);
-                    let map = map.as_ref().map(|(id, m)| (*id, m.as_slice()));
-                    let e = fe.apply(&tick, map, limit, &filter_pool);
+                    let map = map.as_ref().map(|(id, m)| DeliveredMap {
+                        id: *id,
+                        map: m.as_slice(),
+                        scored: scored.as_ref().map(|(p, s)| (p, s.as_slice())),
+                    });
+                    let e = fe.apply_rest(&tick, map, limit, &filter_pool);
                     let after = fe.filter.update_counts();
                     tap.filter_wheel_updates += (after.wheels - before.wheels) as u32;
                     tap.filter_image_updates += (after.images - before.images) as u32;
                     e
                 }
-            });
+            };
+            timer.add(Stage::Estimate, estimate_wall + t0.elapsed());
             if let (Some(r), Estimation::Filter(fe)) = (&mut recorder, &self.estimator) {
                 timer.time(Stage::Record, || {
                     if !tick.is_empty() {
@@ -845,6 +883,10 @@ impl ClosedLoop {
             record,
             stalls,
             recoveries,
+            filter_updates: match &self.estimator {
+                Estimation::Filter(fe) => Some(fe.filter.update_counts()),
+                Estimation::Truth(_) => None,
+            },
         })
     }
 }

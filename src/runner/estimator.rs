@@ -68,13 +68,6 @@ impl FilterEstimator {
         self.filter.update_wheels_at(wheels, rate_hz);
     }
 
-    /// An image update: the local map of measurement `id`, scored at the particles' poses of
-    /// its frame's time; with `max_best_difference`, skipped when it fits no particle.
-    pub fn on_map(&mut self, map: &[f32], id: u64, max_best_difference: Option<f32>) {
-        self.filter
-            .update_image_guarded(map, id, max_best_difference);
-    }
-
     /// The estimate as the controller's state at the time of `truth` (its stamp, and steering
     /// from the servo's feedback; roll unknown).
     pub fn estimate_at(&self, truth: &super::EstimateTruth) -> VehicleState {

@@ -5,6 +5,8 @@ use super::{FilterEstimator, MapFaults};
 use crate::scoring_errors::{ErrorTracker, TrackContext};
 use msgs::{ImuSample, Pose2, SimTime, VehicleState, WheelSpeeds};
 use serde::{Deserialize, Serialize};
+use stack::pf::FramePoses;
+use std::sync::Arc;
 use tracks::Track;
 
 /// Everything the estimator is given in one tick of the loop, in the order it is applied:
@@ -88,10 +90,24 @@ impl EstimateTruth {
     }
 }
 
+/// A map delivered to the estimator in a tick.
+#[derive(Debug, Clone, Copy)]
+pub struct DeliveredMap<'a> {
+    /// The measurement's number.
+    pub id: u64,
+    /// The map.
+    pub map: &'a [f32],
+    /// The image term's sums of this very map at the poses the filter marked for the
+    /// measurement, when they were computed already (the vision stage does, as soon as the map
+    /// exists); the filter maps them through the particles' ancestry instead of computing them.
+    pub scored: Option<(&'a Arc<FramePoses>, &'a [f32])>,
+}
+
 impl FilterEstimator {
     /// Applies one tick's inputs, with `map` the delivered map of measurement `id` (if any)
     /// and `max_best_difference` the image guard's limit; the image update runs on `pool`.
-    /// Returns the estimate when one was asked.
+    /// Returns the estimate when one was asked. The same as
+    /// [`apply_until_mark`](Self::apply_until_mark) then [`apply_rest`](Self::apply_rest).
     pub fn apply(
         &mut self,
         tick: &EstimatorTick,
@@ -99,6 +115,18 @@ impl FilterEstimator {
         max_best_difference: Option<f32>,
         pool: &rayon::ThreadPool,
     ) -> Option<VehicleState> {
+        self.apply_until_mark(tick);
+        let map = map.map(|(id, map)| DeliveredMap {
+            id,
+            map,
+            scored: None,
+        });
+        self.apply_rest(tick, map, max_best_difference, pool)
+    }
+
+    /// The tick's inputs up to the mark of a frame taken now: shifts, the IMU sample, the
+    /// mark. Returns the marked poses (the frame's map is to be scored at them).
+    pub fn apply_until_mark(&mut self, tick: &EstimatorTick) -> Option<Arc<FramePoses>> {
         for d in &tick.shifts {
             let shifted: Vec<[f32; 5]> = (0..self.filter.len())
                 .map(|k| {
@@ -115,16 +143,29 @@ impl FilterEstimator {
             self.on_imu(imu);
         }
         // The particles' poses at the frame's time, for its map when it arrives.
-        if let Some(id) = tick.mark {
-            self.filter.mark_frame(id);
-        }
+        tick.mark.map(|id| self.filter.mark_frame(id))
+    }
+
+    /// The rest of the tick's inputs, after [`apply_until_mark`](Self::apply_until_mark): the
+    /// wheel speeds, the map delivered now, the resampling, the estimate (returned when
+    /// asked).
+    pub fn apply_rest(
+        &mut self,
+        tick: &EstimatorTick,
+        map: Option<DeliveredMap<'_>>,
+        max_best_difference: Option<f32>,
+        pool: &rayon::ThreadPool,
+    ) -> Option<VehicleState> {
         if let Some(w) = &tick.wheels {
             self.on_wheels(w, super::WHEEL_HZ as f32);
         }
-        if let Some((id, m)) = map {
+        if let Some(m) = map {
             // The one part of the filter's work worth a hand-over to the pool (milliseconds,
-            // 20 times a second); the rest runs here.
-            pool.install(|| self.on_map(m, id, max_best_difference));
+            // 20 times a second, unless its sums came computed); the rest runs here.
+            pool.install(|| {
+                self.filter
+                    .update_image_scored(m.map, m.id, max_best_difference, m.scored)
+            });
         }
         if tick.resample {
             self.filter.resample();

@@ -25,7 +25,7 @@ pub use closed_loop::{ClosedLoop, Outcome, RunResult, TraceRow};
 pub use delay::DelayLine;
 pub use egocentric::{egocentric_map, relative_pose};
 pub use estimator::{FilterEstimator, GroundTruthEstimator};
-pub use estimator_tick::{score_estimate, Arrival, EstimateTruth, EstimatorTick};
+pub use estimator_tick::{score_estimate, Arrival, DeliveredMap, EstimateTruth, EstimatorTick};
 pub use fault_state::FaultState;
 pub use map_delivery::MapDelivery;
 pub use pipeline::{PipelinedStage, Task};
@@ -37,5 +37,5 @@ pub use threads::{run_threads, set_run_threads, threads_per_run};
 pub const WHEEL_HZ: f64 = 70.0;
 
 pub use vision_task::{
-    FrameLook, MapFaults, Measurement, PerceiveJob, VisionJob, VisionOutput, VisionTask,
+    FrameLook, MapFaults, MapScorer, Measurement, PerceiveJob, VisionJob, VisionOutput, VisionTask,
 };

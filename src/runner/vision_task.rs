@@ -9,7 +9,9 @@ use crate::RallyError;
 use msgs::{CameraFrame, SimTime};
 use sim::camera::{Camera, CameraFault, ChassisPose};
 use sim::TrueState;
+use stack::pf::{FramePoses, MapPatch};
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// What the camera faults of the moment do to the map that perception hands over (decided
@@ -32,6 +34,9 @@ pub struct PerceiveJob {
     pub truth: TrueState,
     /// The faults of the frame's time.
     pub faults: MapFaults,
+    /// The particles' poses at the frame's time, when the map is to be scored at them here
+    /// (the task has a scorer).
+    pub poses: Option<Arc<FramePoses>>,
 }
 
 /// One tick's work of the camera and perception.
@@ -62,6 +67,9 @@ pub struct Measurement {
     /// What the network's frame looked like (none for oracle perception, without a frame, or
     /// when frames are not looked at).
     pub frame: Option<FrameLook>,
+    /// The image term's sums of `map` at the job's poses (see [`stack::pf::FramePoses`]), when
+    /// the job came with poses and there was a map.
+    pub scored: Option<(Arc<FramePoses>, Vec<f32>)>,
 }
 
 /// What a frame shows at a glance: whether it can carry information at all.
@@ -103,6 +111,20 @@ pub struct VisionOutput {
     pub camera_wall: Option<Duration>,
     /// Wall time of perception, when it ran (measured only).
     pub perceive_wall: Option<Duration>,
+    /// Wall time of the image term's sums, when they were computed (the filter's work, done
+    /// here; measured only).
+    pub score_wall: Option<Duration>,
+}
+
+/// What scores a map at the particles' poses of its frame: the filter's schematic map and the
+/// pool its image update runs on.
+pub struct MapScorer {
+    /// The filter's schematic map.
+    pub patch: Arc<MapPatch>,
+    /// The filter's pool. Scoring on the stage's own thread alone was slower: the stage then
+    /// held one core for render, network and sums (0.9 of a core busy) and the loop waited
+    /// for its maps.
+    pub pool: Arc<rayon::ThreadPool>,
 }
 
 /// The camera (when the run has one), the perception source (when an estimator needs maps) and
@@ -127,6 +149,8 @@ pub struct VisionTask {
     look: bool,
     /// Whether each frame rendered comes back with the output.
     keep_frames: bool,
+    /// What scores each map at its frame's poses, when an estimator's image update reads it.
+    scorer: Option<MapScorer>,
 }
 
 impl VisionTask {
@@ -149,7 +173,15 @@ impl VisionTask {
             seen: None,
             look,
             keep_frames,
+            scorer: None,
         }
+    }
+
+    /// Scores each map with `scorer` at the poses its job brings, as soon as the map exists:
+    /// the image update's work is then done on this stage's time, off the loop's.
+    pub fn with_scorer(mut self, scorer: MapScorer) -> Self {
+        self.scorer = Some(scorer);
+        self
     }
 
     /// Frames taken so far.
@@ -165,6 +197,7 @@ impl VisionTask {
             frame: None,
             camera_wall: None,
             perceive_wall: None,
+            score_wall: None,
         };
         if let (Some(camera), Some(faults)) = (&mut self.camera, &job.camera_faults) {
             camera.set_faults(faults);
@@ -206,6 +239,19 @@ impl VisionTask {
                 })?;
             out.perceive_wall = Some(t0.elapsed());
             out.network = network;
+            let scored = match (&self.scorer, p.poses, &map) {
+                (Some(scorer), Some(poses), Some(map))
+                    if map.len() == scorer.patch.spec().rows * scorer.patch.spec().cols =>
+                {
+                    let t0 = Instant::now();
+                    let sums = scorer
+                        .pool
+                        .install(|| poses.abs_difference_sums(&scorer.patch, map));
+                    out.score_wall = Some(t0.elapsed());
+                    Some((poses, sums))
+                }
+                _ => None,
+            };
             out.measurement = Some(Measurement {
                 id: p.id,
                 faults: p.faults,
@@ -213,6 +259,7 @@ impl VisionTask {
                 pose: p.truth.state.pose,
                 frame_stamp: image.as_ref().map(|f| f.stamp),
                 frame: look,
+                scored,
             });
         }
         Ok(out)

@@ -304,6 +304,131 @@ fn a_late_map_is_scored_at_the_poses_of_its_frame() {
     assert_eq!(pf.pending_marks(), 0, "the mark is used up");
 }
 
+/// 37 particles (two vector groups and a remainder) spread along gtarf from s = 40 m, each a
+/// little off the centreline, driving at 5 m/s.
+fn spread(track: &Track) -> Vec<[f32; 5]> {
+    let c = track.centreline();
+    (0..37)
+        .map(|k| {
+            let s = 40.0 + 0.4 * k as f64;
+            let p = c.point_at(s);
+            let t = c.tangent_at(s);
+            let d = 0.05 * ((k % 5) as f64 - 2.0);
+            let yaw = c.heading_at(s) + 0.01 * (k % 3) as f64;
+            [
+                (p[0] - t[1] * d) as f32,
+                (p[1] + t[0] * d) as f32,
+                yaw as f32,
+                5.0,
+                0.0,
+            ]
+        })
+        .collect()
+}
+
+#[test]
+fn a_late_map_is_scored_at_the_frame_poses_of_each_particles_ancestor() {
+    let track = gtarf();
+    let spec = LocalMapSpec::SMALL;
+    let (mut pf, map) = filter(&track, still(), [0.0, 0.0, 0.0, 0.0]);
+    let start = spread(&track);
+    pf.set_particles(&start);
+    let poses = pf.mark_frame(7);
+    assert_eq!(poses.px.len(), 37);
+    // A map of one particle's view weights the particles unevenly; resampling then copies
+    // some and drops others, so particle k no longer is the k-th marked.
+    let first = &start[5];
+    pf.update_image(&map.local_slice(&spec, [first[0] as f64, first[1] as f64, first[2] as f64]));
+    pf.resample();
+    let ancestors: Vec<[f32; 5]> = (0..pf.len()).map(|k| pf.particle(k)).collect();
+    let distinct = ancestors
+        .iter()
+        .filter(|a| start.contains(a))
+        .map(|a| start.iter().position(|s| s == a))
+        .collect::<std::collections::BTreeSet<_>>();
+    assert!(
+        distinct.len() < 37 && ancestors.iter().all(|a| start.contains(a)),
+        "resampling copied some particles: {} distinct",
+        distinct.len()
+    );
+    // The particles drive on; the frame's map arrives.
+    pf.propagate(&imu([0.0, 0.0], 0.0), 0.2);
+    let probe = &start[20];
+    let seen = map.local_slice(&spec, [probe[0] as f64, probe[1] as f64, probe[2] as f64]);
+    pf.update_image_at(&seen, 7);
+    let lambda = pf.config().lambda;
+    let n = pf.patch().window().pixels() as f32;
+    for (k, a) in ancestors.iter().enumerate() {
+        let sum = pf.patch().abs_difference(a[0], a[1], a[2], &seen);
+        let want = lambda.ln() - (lambda / n) * sum;
+        assert_eq!(
+            pf.log_weights()[k].to_bits(),
+            want.to_bits(),
+            "particle {k} scored at its ancestor's pose of the frame's time"
+        );
+    }
+}
+
+/// The filter of `a_late_map_is_scored_at_the_frame_poses_of_each_particles_ancestor`, up to
+/// the frame's map: its marked poses and the map.
+fn marked_and_moved(
+    track: &Track,
+) -> (
+    ParticleFilter,
+    std::sync::Arc<stack::pf::FramePoses>,
+    Vec<f32>,
+) {
+    let spec = LocalMapSpec::SMALL;
+    let (mut pf, map) = filter(track, still(), [0.0, 0.0, 0.0, 0.0]);
+    let start = spread(track);
+    pf.set_particles(&start);
+    let poses = pf.mark_frame(7);
+    let first = &start[5];
+    pf.update_image(&map.local_slice(&spec, [first[0] as f64, first[1] as f64, first[2] as f64]));
+    pf.resample();
+    pf.propagate(&imu([0.0, 0.0], 0.0), 0.2);
+    let probe = &start[20];
+    let seen = map.local_slice(&spec, [probe[0] as f64, probe[1] as f64, probe[2] as f64]);
+    (pf, poses, seen)
+}
+
+fn log_weight_bits(pf: &ParticleFilter) -> Vec<u32> {
+    pf.log_weights().iter().map(|w| w.to_bits()).collect()
+}
+
+#[test]
+fn sums_computed_beside_the_filter_give_the_update_it_computes_itself() {
+    let track = gtarf();
+    let (mut own, _, seen) = marked_and_moved(&track);
+    own.update_image_at(&seen, 7);
+    let reference = log_weight_bits(&own);
+    // The sums of the frame's poses computed elsewhere (as the vision stage does), handed in.
+    let (mut handed, poses, seen) = marked_and_moved(&track);
+    let sums = poses.abs_difference_sums(handed.patch(), &seen);
+    assert!(handed.update_image_scored(&seen, 7, None, Some((&poses, &sums))));
+    assert_eq!(log_weight_bits(&handed), reference);
+    assert_eq!(handed.update_counts().images_scored_ahead, 1);
+    assert_eq!(own.update_counts().images_scored_ahead, 0);
+    // Sums of other poses (even equal ones, but not the ones marked) are not used.
+    let (mut foreign, poses, seen) = marked_and_moved(&track);
+    let copy = std::sync::Arc::new((*poses).clone());
+    let wrong = vec![0.0; copy.px.len()];
+    foreign.update_image_scored(&seen, 7, None, Some((&copy, &wrong)));
+    assert_eq!(log_weight_bits(&foreign), reference);
+    assert_eq!(foreign.update_counts().images_scored_ahead, 0);
+    // Nor once the particles were replaced: the mark is gone, the current poses are scored.
+    let (mut replaced, poses, seen) = marked_and_moved(&track);
+    let now: Vec<[f32; 5]> = (0..replaced.len()).map(|k| replaced.particle(k)).collect();
+    replaced.set_particles(&now);
+    let stale = poses.abs_difference_sums(replaced.patch(), &seen);
+    replaced.update_image_scored(&seen, 7, None, Some((&poses, &stale)));
+    let (mut current, _, seen) = marked_and_moved(&track);
+    current.set_particles(&now);
+    current.update_image(&seen);
+    assert_eq!(log_weight_bits(&replaced), log_weight_bits(&current));
+    assert_ne!(log_weight_bits(&current), reference);
+}
+
 #[test]
 fn resampling_copies_the_heavy_particles() {
     let track = gtarf();

@@ -1,10 +1,10 @@
-use super::image_likelihood::PARTICLE_LANES;
-use super::{InitMode, MapPatch, ParticleFilterConfig, WheelModel};
+use super::frame_poses::abs_difference_sums;
+use super::{FramePoses, InitMode, MapPatch, ParticleFilterConfig, WheelModel};
 use crate::fastmath;
 use crate::sampling::{hash32, irwin_hall_normal32, keyed_hash32};
 use crate::simd::Kernel;
 use msgs::{ImuSample, SplitMix64, WheelSpeeds};
-use rayon::prelude::*;
+use std::sync::Arc;
 use tracks::Track;
 
 /// Particles handled by one task.
@@ -43,7 +43,7 @@ pub struct ParticleFilter {
     vx: Vec<f32>,
     vy: Vec<f32>,
     log_w: Vec<f32>,
-    patch: MapPatch,
+    patch: Arc<MapPatch>,
     last_gyro_z: f32,
     /// Centre of mass to the front axle, m (the front-axle wheel model's lever).
     front_axle_m: f32,
@@ -82,12 +82,12 @@ fn wheel_reading(model: WheelModel, vx: f32, vy: f32, lever: f32) -> f32 {
     }
 }
 
-/// Every particle's pose at one frame's time, kept until that frame's map arrives.
+/// Every particle's pose at one frame's time, kept until that frame's map arrives, and the
+/// particles' ancestry since: particle k now descends from particle `ancestor[k]` of the poses.
 struct FrameMark {
     id: u64,
-    px: Vec<f32>,
-    py: Vec<f32>,
-    psi: Vec<f32>,
+    poses: Arc<FramePoses>,
+    ancestor: Vec<u32>,
 }
 
 /// How many measurement updates a filter has applied since it was made.
@@ -99,6 +99,9 @@ pub struct UpdateCounts {
     pub images: u64,
     /// Wheel-speed samples the wheel-lock gate kept out.
     pub wheels_gated: u64,
+    /// Image updates applied with sums computed beside the filter
+    /// ([`ParticleFilter::update_image_scored`]), of `images`.
+    pub images_scored_ahead: u64,
 }
 
 impl ParticleFilter {
@@ -121,7 +124,7 @@ impl ParticleFilter {
             vx: vec![0.0; n],
             vy: vec![0.0; n],
             log_w: vec![0.0; n],
-            patch,
+            patch: Arc::new(patch),
             last_gyro_z: 0.0,
             front_axle_m: 0.0,
             scratch: vec![0.0; n],
@@ -325,20 +328,34 @@ impl ParticleFilter {
     /// Weights the particles by the local cost map `observed` (row-major, the patch's layout):
     /// log p = ln(lambda) - (lambda / N) sum |M_local - I| over the N pixels of the window.
     pub fn update_image(&mut self, observed: &[f32]) {
-        self.update_image_from(observed, None, None);
+        self.score_and_apply(observed, None, None, None);
     }
 
     /// Keeps every particle's pose now under `id`: the map of a frame taken now that arrives
     /// later is then scored with [`update_image_at`](Self::update_image_at) against these poses.
-    /// Marks follow their particles through resampling.
-    pub fn mark_frame(&mut self, id: u64) {
+    /// Marks follow their particles through resampling. The poses come back, so that the
+    /// image term's sums of the frame's map can be computed elsewhere as soon as the map exists
+    /// ([`FramePoses::abs_difference_sums`]) and handed to
+    /// [`update_image_scored`](Self::update_image_scored).
+    pub fn mark_frame(&mut self, id: u64) -> Arc<FramePoses> {
         self.marks.retain(|m| m.id != id);
-        self.marks.push(FrameMark {
-            id,
+        let poses = Arc::new(FramePoses {
             px: self.px.clone(),
             py: self.py.clone(),
             psi: self.psi.clone(),
         });
+        self.marks.push(FrameMark {
+            id,
+            poses: poses.clone(),
+            ancestor: (0..self.px.len() as u32).collect(),
+        });
+        poses
+    }
+
+    /// The schematic map the filter compares maps with (shared, so that an image term's sums
+    /// can be computed beside the filter).
+    pub fn patch(&self) -> &Arc<MapPatch> {
+        &self.patch
     }
 
     /// Frames marked whose maps have not arrived.
@@ -365,25 +382,39 @@ impl ParticleFilter {
         id: u64,
         max_best_difference: Option<f32>,
     ) -> bool {
+        self.update_image_scored(observed, id, max_best_difference, None)
+    }
+
+    /// [`update_image_guarded`](Self::update_image_guarded), with `sums` the image term's sums
+    /// of `observed` at the poses [`mark_frame`](Self::mark_frame) gave for `id`, computed
+    /// already: they are mapped through the particles' ancestry instead of computed again, with
+    /// the same bits. They are used only while the mark stands (the particles were not replaced
+    /// since) and only if they are of those very poses (the `Arc` handed out); else the update
+    /// computes its own.
+    pub fn update_image_scored(
+        &mut self,
+        observed: &[f32],
+        id: u64,
+        max_best_difference: Option<f32>,
+        sums: Option<(&Arc<FramePoses>, &[f32])>,
+    ) -> bool {
         let k = self.marks.iter().position(|m| m.id == id);
         let mark = k.map(|k| {
             let m = self.marks.remove(k);
             self.marks.retain(|o| o.id > id);
             m
         });
-        self.update_image_from(observed, mark.as_ref(), max_best_difference)
+        self.score_and_apply(observed, mark.as_ref(), max_best_difference, sums)
     }
 
-    /// The best particle's mean absolute difference to the last map scored (NaN before any).
-    pub fn last_best_difference(&self) -> f32 {
-        self.last_best_difference
-    }
-
-    fn update_image_from(
+    /// The image update of `observed` at the poses of `mark` (mapped through its ancestry) or,
+    /// without one, at the current poses.
+    fn score_and_apply(
         &mut self,
         observed: &[f32],
         mark: Option<&FrameMark>,
         max_best_difference: Option<f32>,
+        sums: Option<(&Arc<FramePoses>, &[f32])>,
     ) -> bool {
         let spec = self.patch.spec();
         assert_eq!(
@@ -391,48 +422,51 @@ impl ParticleFilter {
             spec.rows * spec.cols,
             "the observed map has the patch's layout"
         );
+        let mut ahead = false;
+        match mark {
+            Some(m) => {
+                let given = sums
+                    .filter(|(poses, s)| Arc::ptr_eq(poses, &m.poses) && s.len() == m.poses.len());
+                let computed;
+                ahead = given.is_some();
+                let at_frame: &[f32] = match given {
+                    Some((_, s)) => s,
+                    None => {
+                        computed = m.poses.abs_difference_sums(&self.patch, observed);
+                        &computed
+                    }
+                };
+                for (out, &a) in self.scratch.iter_mut().zip(&m.ancestor) {
+                    *out = at_frame[a as usize];
+                }
+            }
+            None => abs_difference_sums(
+                &self.patch,
+                [&self.px, &self.py, &self.psi],
+                observed,
+                &mut self.scratch,
+            ),
+        }
+        let applied = self.apply_image_sums(max_best_difference);
+        if applied && ahead {
+            self.updates.images_scored_ahead += 1;
+        }
+        applied
+    }
+
+    /// The best particle's mean absolute difference to the last map scored (NaN before any).
+    pub fn last_best_difference(&self) -> f32 {
+        self.last_best_difference
+    }
+
+    /// Weights the particles by the image term's sums in `scratch`:
+    /// log p = ln(lambda) - (lambda / N) sum |M_local - I| over the N pixels of the window,
+    /// unless the best particle's mean difference exceeds `max_best_difference`.
+    fn apply_image_sums(&mut self, max_best_difference: Option<f32>) -> bool {
         // N of the likelihood is the pixels compared, so lambda keeps its meaning for any window.
         let n = self.patch.window().pixels() as f32;
         let lambda = self.config.lambda;
         let scale = lambda / n;
-        let patch = &self.patch;
-        let (px, py, psi) = match mark {
-            Some(m) => (&m.px, &m.py, &m.psi),
-            None => (&self.px, &self.py, &self.psi),
-        };
-        // Decided once per process (the first call times both forms), here, before the work
-        // is split across threads.
-        let gather = super::image_likelihood::gather_is_faster();
-        self.scratch
-            .par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(k, out)| {
-                let base = k * CHUNK;
-                let mut groups = out.chunks_exact_mut(PARTICLE_LANES);
-                let mut g0 = base;
-                for group in &mut groups {
-                    let xs: &[f32; PARTICLE_LANES] =
-                        px[g0..g0 + PARTICLE_LANES].try_into().unwrap();
-                    let ys: &[f32; PARTICLE_LANES] =
-                        py[g0..g0 + PARTICLE_LANES].try_into().unwrap();
-                    let yaws: &[f32; PARTICLE_LANES] =
-                        psi[g0..g0 + PARTICLE_LANES].try_into().unwrap();
-                    group.copy_from_slice(&image_sums(patch, xs, ys, yaws, observed, gather));
-                    g0 += PARTICLE_LANES;
-                }
-                let rest = groups.into_remainder();
-                if !rest.is_empty() {
-                    // The last few particles ride in one more group, padded with copies of the
-                    // last one; lanes are independent, so the padding changes nothing.
-                    let last = g0 + rest.len() - 1;
-                    let lane = |v: &[f32], l: usize| v[(g0 + l).min(last)];
-                    let xs = std::array::from_fn(|l| lane(px, l));
-                    let ys = std::array::from_fn(|l| lane(py, l));
-                    let yaws = std::array::from_fn(|l| lane(psi, l));
-                    let sums = image_sums(patch, &xs, &ys, &yaws, observed, gather);
-                    rest.copy_from_slice(&sums[..rest.len()]);
-                }
-            });
         let best = self.scratch.iter().cloned().fold(f32::INFINITY, f32::min) / n;
         self.last_best_difference = best;
         if max_best_difference.is_some_and(|limit| best.is_nan() || best > limit) {
@@ -503,13 +537,11 @@ impl ParticleFilter {
                 *dst = old[j];
             }
         }
-        // A pending frame's poses belong to the particles' ancestors: they are resampled alike.
+        // A pending frame's poses belong to the particles' ancestors: the ancestry follows them.
         for m in &mut self.marks {
-            for v in [&mut m.px, &mut m.py, &mut m.psi] {
-                let old = v.clone();
-                for (dst, &j) in v.iter_mut().zip(&idx) {
-                    *dst = old[j];
-                }
+            let old = m.ancestor.clone();
+            for (dst, &j) in m.ancestor.iter_mut().zip(&idx) {
+                *dst = old[j];
             }
         }
         self.log_w.iter_mut().for_each(|l| *l = 0.0);
@@ -619,32 +651,6 @@ impl Kernel for Propagate<'_> {
             vy[j] = uy + (ay - wz * ux) * dt + s_v * n3;
         }
     }
-}
-
-/// The image term of `PARTICLE_LANES` particles, on the widest vector instructions available;
-/// with `gather` (what [`super::image_likelihood::gather_is_faster`] answered), the form written
-/// with AVX2 gathers.
-#[inline]
-fn image_sums(
-    patch: &MapPatch,
-    x: &[f32; PARTICLE_LANES],
-    y: &[f32; PARTICLE_LANES],
-    yaw: &[f32; PARTICLE_LANES],
-    observed: &[f32],
-    gather: bool,
-) -> [f32; PARTICLE_LANES] {
-    #[cfg(target_arch = "x86_64")]
-    if gather {
-        // SAFETY: `gather_is_faster` answers true only on a CPU with AVX2 and FMA.
-        return unsafe { patch.abs_difference_lanes_avx2(x, y, yaw, observed) };
-    }
-    crate::simd::run(super::image_likelihood::PortableLanes {
-        patch,
-        x,
-        y,
-        yaw,
-        observed,
-    })
 }
 
 /// The weighted sums of the particles' position, heading sine and cosine and velocity, in

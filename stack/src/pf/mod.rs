@@ -4,10 +4,12 @@
 
 mod config;
 mod filter;
+mod frame_poses;
 mod image_likelihood;
 
 pub use config::{
     ImageWindow, InitMode, InitSpec, ParticleFilterConfig, WheelLockGate, WheelModel, WindowBounds,
 };
 pub use filter::{Estimate, ParticleFilter, UpdateCounts};
+pub use frame_poses::{abs_difference_sums, FramePoses};
 pub use image_likelihood::{gather_is_faster, mean_abs_difference, MapPatch};
