@@ -27,3 +27,8 @@ estimation:
     sigma_v: 0.4
     wheel_slip_sigma: 2.5
     wheel_lock_gate: { margin_mps: 1.5, max_hold_s: 1.0 }
+    # Every pixel of the local map, not the default 35 x 25 crop: at race speed the far rows are
+    # the look-ahead the filter places the car with (vision stack, seeds 1 to 5 on an AVX-512
+    # machine: 0.232 m of mean error with every pixel, 0.289 m and one spin with the crop;
+    # docs/sweeps/window-vision/).
+    window: { rows: 56, cols: 40 }

@@ -5,28 +5,28 @@ scenarios:
   gtarf-6ms-pf-edrs:
     runs: 4
     laps: 12
-    lap_time_mean_s: 31.6725
-    lap_time_sd_s: 0.18480026072393974
+    lap_time_mean_s: 31.8425
+    lap_time_sd_s: 0.18716788768861517
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.20992718788615394
-    position_error_sd_m: 0.028962856409651468
-    position_error_p95_m: 0.6244969039244992
-    position_error_p95_sd_m: 0.12145851763912474
+    position_error_mean_m: 0.22109114797929807
+    position_error_sd_m: 0.04258871406468535
+    position_error_p95_m: 0.6445904497485778
+    position_error_p95_sd_m: 0.2579600721488354
     lost_runs: 0
   gtarf-6ms-pf-oracle:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.691249999999997
-    lap_time_sd_s: 0.022980970388564503
+    lap_time_mean_s: 31.775000000000002
+    lap_time_sd_s: 0.24041630560342353
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.12926683464515548
-    position_error_sd_m: 0.008923448576349656
-    position_error_p95_m: 0.4149883523322534
-    position_error_p95_sd_m: 0.013475330440703252
+    position_error_mean_m: 0.1351029182308613
+    position_error_sd_m: 0.047895917240493885
+    position_error_p95_m: 0.44568237876740746
+    position_error_p95_sd_m: 0.25684488346856005
     lost_runs: 0
   gtarf-6ms-truth:
     runs: 2
@@ -44,28 +44,28 @@ scenarios:
   gtarf-blackout:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.566249999999997
-    lap_time_sd_s: 0.001767766952967273
+    lap_time_mean_s: 31.78125
+    lap_time_sd_s: 0.07601397897755506
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.13339720899785032
-    position_error_sd_m: 0.011959984713443068
-    position_error_p95_m: 0.41891523754586313
-    position_error_p95_sd_m: 0.02720951467732004
+    position_error_mean_m: 0.16105944558062468
+    position_error_sd_m: 0.01778765984085097
+    position_error_p95_m: 0.4922464915458803
+    position_error_p95_sd_m: 0.11975314568464313
     lost_runs: 0
   gtarf-blackout-vision-guard:
     runs: 4
     laps: 4
-    lap_time_mean_s: 31.814375000000002
-    lap_time_sd_s: 0.16443558769317698
+    lap_time_mean_s: 31.884999999999998
+    lap_time_sd_s: 0.18733881961124108
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.21873781869625597
-    position_error_sd_m: 0.03824669950530097
-    position_error_p95_m: 0.6253380254952229
-    position_error_p95_sd_m: 0.19106867456666207
+    position_error_mean_m: 0.21309431939415788
+    position_error_sd_m: 0.03575223663429538
+    position_error_p95_m: 0.5002644693338765
+    position_error_p95_sd_m: 0.11961360726865755
     lost_runs: 0
   gtarf-cw-6ms-truth:
     runs: 2
@@ -83,15 +83,15 @@ scenarios:
   gtarf-kidnap-estimate:
     runs: 2
     laps: 2
-    lap_time_mean_s: 31.9
-    lap_time_sd_s: 0.31819805153394587
+    lap_time_mean_s: 31.58375
+    lap_time_sd_s: 0.09722718241314726
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.14939259335441085
-    position_error_sd_m: 0.03333423374095261
-    position_error_p95_m: 0.47885134741274693
-    position_error_p95_sd_m: 0.13450915889428525
+    position_error_mean_m: 0.17897955475254962
+    position_error_sd_m: 0.050676613396919895
+    position_error_p95_m: 0.6580474159966094
+    position_error_p95_sd_m: 0.12129501412979711
     lost_runs: 0
   gtarf-race-pf-edrs:
     runs: 4

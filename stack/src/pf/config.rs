@@ -37,25 +37,24 @@ impl Default for InitSpec {
 }
 
 /// The part of the local map the image likelihood compares: the rows nearest the car and the
-/// columns about its centre line. By default every pixel; the paper's GPU code compared a
-/// 35 x 25 crop of the 40 x 56 output, which helps a network that errs in the far rows and the
-/// outer columns (a bias there shifts the estimate along the track) and costs look-ahead at
-/// speed.
+/// columns about its centre line. By default the paper's: its GPU code compared a 35 x 25 crop
+/// of the 40 x 56 output, which helps a network that errs in the far rows and the outer columns
+/// (a bias there shifts the estimate along the track), costs look-ahead at speed, and costs
+/// less than half the comparison of every pixel. With the shipped ED-R-S it localises as well
+/// as every pixel on the default vision scenario; at race speed every pixel localises better
+/// (docs/sweeps/window-vision/).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ImageWindow {
-    /// Rows compared, counted from the row nearest the car (56, every row, by default).
+    /// Rows compared, counted from the row nearest the car (35 of the 56 by default).
     pub rows: usize,
-    /// Columns compared, centred across the map (40, every column, by default).
+    /// Columns compared, centred across the map (25 of the 40 by default).
     pub cols: usize,
 }
 
 impl Default for ImageWindow {
     fn default() -> Self {
-        ImageWindow {
-            rows: LocalMapSpec::SMALL.rows,
-            cols: LocalMapSpec::SMALL.cols,
-        }
+        ImageWindow { rows: 35, cols: 25 }
     }
 }
 
