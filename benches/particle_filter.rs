@@ -1,6 +1,6 @@
 //! The particle filter at the paper's size (6400 particles): measurement update (each particle
-//! compares its slice of the schematic map with the perceived map: all 40 x 56 pixels, the
-//! default, and the paper's 35 x 25 crop) and propagation.
+//! compares its slice of the schematic map with the perceived map: all 40 x 56 pixels, and the
+//! paper's 35 x 25 crop, the default) and propagation.
 use criterion::{criterion_group, criterion_main, Criterion};
 use msgs::{ImuSample, SimTime, WheelSpeeds};
 use stack::pf::{MapPatch, ParticleFilter, ParticleFilterConfig};

@@ -15,8 +15,7 @@ estimation:
   mode: particle_filter
   particle_filter:
     particles: 6400
-    # Every pixel of the local map, not the default 35 x 25 crop: at race speed the far rows are
-    # the look-ahead the filter places the car with (vision stack, seeds 1 to 5 on an AVX-512
-    # machine: 0.232 m of mean error with every pixel, 0.289 m and one spin with the crop;
-    # docs/sweeps/window-vision/).
+    # Every pixel of the local map, not the default 35 x 25 crop, as every race scenario: at race
+    # speed the far rows are the look-ahead the filter places the car with (measured on gtarf's
+    # race vision scenario: gtarf-race-pf-oracle.yaml, docs/sweeps/window-vision/).
     window: { rows: 56, cols: 40 }

@@ -256,7 +256,7 @@ fn camera_faults_reach_the_maps_and_corruption_changes_them() {
     let u = r.filter_updates.unwrap();
     assert!(u.images > 20 && u.images_scored_ahead == u.images, "{u:?}");
 
-    let (_, r) = run_with(
+    let (s, r) = run_with(
         "  - { kind: corrupt_map, mode: zero, at: { time_s: 1.0 }, duration_s: 0.5 }",
         "",
     );
@@ -270,10 +270,15 @@ fn camera_faults_reach_the_maps_and_corruption_changes_them() {
         .iter()
         .filter(|row| !row.map_mean.is_nan())
         .all(|row| row.map_mean > 0.05));
-    // A corrupted map is not the one the vision stage scored: the filter scores it itself.
+    // A corrupted map is not the one the vision stage scored: the filter scores it itself,
+    // each of the half second's maps (give or take one at either end).
     let u = r.filter_updates.unwrap();
     let own = u.images - u.images_scored_ahead;
-    assert!((5..=12).contains(&own) && u.images > 20, "{u:?}");
+    let corrupted = (s.file.estimation.measurement_hz * 0.5).round() as u64;
+    assert!(
+        (corrupted - 1..=corrupted + 1).contains(&own) && u.images > 20,
+        "{u:?}, {corrupted} maps corrupted"
+    );
 
     // A frozen camera delivers the same map again.
     let (_, r) = run_with(

@@ -526,10 +526,10 @@ impl ClosedLoop {
                 measurements += 1;
                 measurements
             });
-            // The estimator's inputs up to the frame's mark: the particles' poses now, at which
-            // the frame's map is scored.
-            // The estimator's work of this tick, booked as one call: this part, the image
-            // term's sums the vision stage scored of a map arriving now, and the rest below.
+            // The estimator's inputs up to the frame's mark (`apply_until_mark`): the particles'
+            // poses now, at which the frame's map is scored. The estimator's work of this tick
+            // is booked as one call: this part, the image term's sums the vision stage scored of
+            // a map arriving now (on its thread, beside the loop), and the rest below.
             let mut estimate_wall = Duration::ZERO;
             let mut frame_poses = None;
             if let Estimation::Filter(fe) = &mut self.estimator {

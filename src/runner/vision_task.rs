@@ -68,7 +68,9 @@ pub struct Measurement {
     /// when frames are not looked at).
     pub frame: Option<FrameLook>,
     /// The image term's sums of `map` at the job's poses (see [`stack::pf::FramePoses`]), when
-    /// the job came with poses and there was a map.
+    /// the task has a scorer, the job came with poses, there was a map in the scorer's layout,
+    /// and the faults of the frame's time leave the map as perception made it on delivery (no
+    /// corruption; for oracle perception, no blackout or frozen camera).
     pub scored: Option<(Arc<FramePoses>, Vec<f32>)>,
 }
 
@@ -239,9 +241,13 @@ impl VisionTask {
                 })?;
             out.perceive_wall = Some(t0.elapsed());
             out.network = network;
+            // A map that delivery will change or drop is scored where it is applied instead.
+            let delivered_as_made =
+                p.faults.corrupt.is_empty() && (network || !(p.faults.blackout || p.faults.frozen));
             let scored = match (&self.scorer, p.poses, &map) {
                 (Some(scorer), Some(poses), Some(map))
-                    if map.len() == scorer.patch.spec().rows * scorer.patch.spec().cols =>
+                    if delivered_as_made
+                        && map.len() == scorer.patch.spec().rows * scorer.patch.spec().cols =>
                 {
                     let t0 = Instant::now();
                     let sums = scorer

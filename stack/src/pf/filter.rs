@@ -390,7 +390,8 @@ impl ParticleFilter {
     /// already: they are mapped through the particles' ancestry instead of computed again, with
     /// the same bits. They are used only while the mark stands (the particles were not replaced
     /// since) and only if they are of those very poses (the `Arc` handed out); else the update
-    /// computes its own.
+    /// computes its own. The caller vouches that the sums are of `observed` on this filter's
+    /// [`patch`](Self::patch) (what [`FramePoses::abs_difference_sums`] computes).
     pub fn update_image_scored(
         &mut self,
         observed: &[f32],
