@@ -41,8 +41,8 @@ impl Default for InitSpec {
 /// of the 40 x 56 output, which helps a network that errs in the far rows and the outer columns
 /// (a bias there shifts the estimate along the track), costs look-ahead at speed, and costs
 /// less than half the comparison of every pixel. With the shipped ED-R-S it localises as well
-/// as every pixel on the default vision scenario; at race speed every pixel localises better
-/// (docs/sweeps/window-vision/).
+/// as every pixel on the default vision scenario, 0.03 m worse on unseen generated tracks, and
+/// at race speed every pixel localises clearly better (docs/sweeps/window-vision/).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ImageWindow {
