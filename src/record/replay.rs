@@ -180,7 +180,7 @@ pub fn replay(
                 scored: None,
             };
             if let Some(delivered) = delivery.deliver(&m, network) {
-                map = Some((a.id, delivered));
+                map = Some((a.id, delivered.map));
             }
         }
         let map = map.as_ref().map(|(id, m)| (*id, m.as_slice()));

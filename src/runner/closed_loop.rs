@@ -599,7 +599,8 @@ impl ClosedLoop {
                     pose: m.pose,
                     faults: m.faults.clone(),
                 });
-                if let Some(m_map) = self.delivery.deliver(&m, out.network) {
+                if let Some(delivered) = self.delivery.deliver(&m, out.network) {
+                    let m_map = delivered.map;
                     if direct {
                         // Direct mode: plan on this map, in the car's frame at the frame's time.
                         direct_map =
@@ -618,16 +619,9 @@ impl ClosedLoop {
                     map_stamp = Some(out.t);
                     tap.map_mean =
                         Some(m_map.iter().sum::<f32>() as f64 / m_map.len().max(1) as f64);
-                    // The sums scored on the vision stage hold for the map delivered only when
-                    // it is, bit for bit, the map they were scored of (no corruption, no
-                    // frozen camera's last map).
-                    let same = |a: &[f32], b: &[f32]| {
-                        a.len() == b.len()
-                            && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
-                    };
-                    scored = m
-                        .scored
-                        .filter(|_| m.map.as_deref().is_some_and(|raw| same(raw, &m_map)));
+                    // The sums scored on the vision stage hold only for the map they were
+                    // scored of.
+                    scored = m.scored.filter(|_| delivered.as_made);
                     map = Some((m.id, m_map));
                 }
             }
@@ -648,7 +642,7 @@ impl ClosedLoop {
                     let map = map.as_ref().map(|(id, m)| DeliveredMap {
                         id: *id,
                         map: m.as_slice(),
-                        scored: scored.as_ref().map(|(p, s)| (p, s.as_slice())),
+                        scored: scored.as_ref(),
                     });
                     let e = fe.apply_rest(&tick, map, limit, &filter_pool);
                     let after = fe.filter.update_counts();

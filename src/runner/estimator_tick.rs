@@ -5,7 +5,7 @@ use super::{FilterEstimator, MapFaults};
 use crate::scoring_errors::{ErrorTracker, TrackContext};
 use msgs::{ImuSample, Pose2, SimTime, VehicleState, WheelSpeeds};
 use serde::{Deserialize, Serialize};
-use stack::pf::FramePoses;
+use stack::pf::{FramePoses, FrameScore};
 use std::sync::Arc;
 use tracks::Track;
 
@@ -100,7 +100,7 @@ pub struct DeliveredMap<'a> {
     /// The image term's sums of this very map at the poses the filter marked for the
     /// measurement, when they were computed already (the vision stage does, as soon as the map
     /// exists); the filter maps them through the particles' ancestry instead of computing them.
-    pub scored: Option<(&'a Arc<FramePoses>, &'a [f32])>,
+    pub scored: Option<&'a FrameScore>,
 }
 
 impl FilterEstimator {

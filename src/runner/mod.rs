@@ -27,7 +27,7 @@ pub use egocentric::{egocentric_map, relative_pose};
 pub use estimator::{FilterEstimator, GroundTruthEstimator};
 pub use estimator_tick::{score_estimate, Arrival, DeliveredMap, EstimateTruth, EstimatorTick};
 pub use fault_state::FaultState;
-pub use map_delivery::MapDelivery;
+pub use map_delivery::{Delivered, MapDelivery};
 pub use pipeline::{PipelinedStage, Task};
 pub use planner_task::{Controller, PlanJob, PlanOutput, PlannerTask};
 pub use recovery::{Recovery, RecoveryChange, RecoveryConfig, RecoveryEvent};

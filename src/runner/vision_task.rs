@@ -9,7 +9,7 @@ use crate::RallyError;
 use msgs::{CameraFrame, SimTime};
 use sim::camera::{Camera, CameraFault, ChassisPose};
 use sim::TrueState;
-use stack::pf::{FramePoses, MapPatch};
+use stack::pf::{FramePoses, FrameScore, MapPatch};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -67,11 +67,10 @@ pub struct Measurement {
     /// What the network's frame looked like (none for oracle perception, without a frame, or
     /// when frames are not looked at).
     pub frame: Option<FrameLook>,
-    /// The image term's sums of `map` at the job's poses (see [`stack::pf::FramePoses`]), when
-    /// the task has a scorer, the job came with poses, there was a map in the scorer's layout,
-    /// and the faults of the frame's time leave the map as perception made it on delivery (no
-    /// corruption; for oracle perception, no blackout or frozen camera).
-    pub scored: Option<(Arc<FramePoses>, Vec<f32>)>,
+    /// The image term's sums of `map` at the job's poses, when the task has a scorer, the job
+    /// came with poses, there was a map in the scorer's layout, and the faults of the frame's
+    /// time leave the map as perception made it on delivery ([`MapFaults::leave_map_as_made`]).
+    pub scored: Option<FrameScore>,
 }
 
 /// What a frame shows at a glance: whether it can carry information at all.
@@ -242,19 +241,17 @@ impl VisionTask {
             out.perceive_wall = Some(t0.elapsed());
             out.network = network;
             // A map that delivery will change or drop is scored where it is applied instead.
-            let delivered_as_made =
-                p.faults.corrupt.is_empty() && (network || !(p.faults.blackout || p.faults.frozen));
             let scored = match (&self.scorer, p.poses, &map) {
                 (Some(scorer), Some(poses), Some(map))
-                    if delivered_as_made
+                    if p.faults.leave_map_as_made(network)
                         && map.len() == scorer.patch.spec().rows * scorer.patch.spec().cols =>
                 {
                     let t0 = Instant::now();
-                    let sums = scorer
+                    let score = scorer
                         .pool
-                        .install(|| poses.abs_difference_sums(&scorer.patch, map));
+                        .install(|| FrameScore::of(poses, &scorer.patch, map));
                     out.score_wall = Some(t0.elapsed());
-                    Some((poses, sums))
+                    Some(score)
                 }
                 _ => None,
             };

@@ -2,8 +2,8 @@
 //! and its determinism across thread counts.
 use msgs::{ImuSample, SimTime, SplitMix64, WheelSpeeds};
 use stack::pf::{
-    mean_abs_difference, InitMode, InitSpec, MapPatch, ParticleFilter, ParticleFilterConfig,
-    WheelLockGate, WheelModel,
+    mean_abs_difference, FrameScore, InitMode, InitSpec, MapPatch, ParticleFilter,
+    ParticleFilterConfig, WheelLockGate, WheelModel,
 };
 use tracks::{GlobalCostMap, LocalMapSpec, Track};
 
@@ -334,7 +334,7 @@ fn a_late_map_is_scored_at_the_frame_poses_of_each_particles_ancestor() {
     let start = spread(&track);
     pf.set_particles(&start);
     let poses = pf.mark_frame(7);
-    assert_eq!(poses.px.len(), 37);
+    assert_eq!(poses.len(), 37);
     // A map of one particle's view weights the particles unevenly; resampling then copies
     // some and drops others, so particle k no longer is the k-th marked.
     let first = &start[5];
@@ -404,24 +404,25 @@ fn sums_computed_beside_the_filter_give_the_update_it_computes_itself() {
     let reference = log_weight_bits(&own);
     // The sums of the frame's poses computed elsewhere (as the vision stage does), handed in.
     let (mut handed, poses, seen) = marked_and_moved(&track);
-    let sums = poses.abs_difference_sums(handed.patch(), &seen);
-    assert!(handed.update_image_scored(&seen, 7, None, Some((&poses, &sums))));
+    let score = FrameScore::of(poses, handed.patch(), &seen);
+    assert!(handed.update_image_scored(&seen, 7, None, Some(&score)));
     assert_eq!(log_weight_bits(&handed), reference);
     assert_eq!(handed.update_counts().images_scored_ahead, 1);
     assert_eq!(own.update_counts().images_scored_ahead, 0);
-    // Sums of other poses (even equal ones, but not the ones marked) are not used.
+    // Sums of other poses (even equal ones, but not the ones marked; here of another map, so
+    // that taking them would show) are not used.
     let (mut foreign, poses, seen) = marked_and_moved(&track);
     let copy = std::sync::Arc::new((*poses).clone());
-    let wrong = vec![0.0; copy.px.len()];
-    foreign.update_image_scored(&seen, 7, None, Some((&copy, &wrong)));
+    let wrong = FrameScore::of(copy, foreign.patch(), &vec![0.0; seen.len()]);
+    foreign.update_image_scored(&seen, 7, None, Some(&wrong));
     assert_eq!(log_weight_bits(&foreign), reference);
     assert_eq!(foreign.update_counts().images_scored_ahead, 0);
     // Nor once the particles were replaced: the mark is gone, the current poses are scored.
     let (mut replaced, poses, seen) = marked_and_moved(&track);
     let now: Vec<[f32; 5]> = (0..replaced.len()).map(|k| replaced.particle(k)).collect();
     replaced.set_particles(&now);
-    let stale = poses.abs_difference_sums(replaced.patch(), &seen);
-    replaced.update_image_scored(&seen, 7, None, Some((&poses, &stale)));
+    let stale = FrameScore::of(poses, replaced.patch(), &seen);
+    replaced.update_image_scored(&seen, 7, None, Some(&stale));
     let (mut current, _, seen) = marked_and_moved(&track);
     current.set_particles(&now);
     current.update_image(&seen);

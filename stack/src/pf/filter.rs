@@ -1,5 +1,5 @@
 use super::frame_poses::abs_difference_sums;
-use super::{FramePoses, InitMode, MapPatch, ParticleFilterConfig, WheelModel};
+use super::{FramePoses, FrameScore, InitMode, MapPatch, ParticleFilterConfig, WheelModel};
 use crate::fastmath;
 use crate::sampling::{hash32, irwin_hall_normal32, keyed_hash32};
 use crate::simd::Kernel;
@@ -48,6 +48,9 @@ pub struct ParticleFilter {
     /// Centre of mass to the front axle, m (the front-axle wheel model's lever).
     front_axle_m: f32,
     scratch: Vec<f32>,
+    /// The image term's sums at a mark's poses, in their order, when the filter scores them
+    /// itself (kept between updates: no allocation per map).
+    frame_sums: Vec<f32>,
     /// The normalised weights and their effective sample size, computed when first read after
     /// the log weights change (a wheel update at 70 Hz need not normalise; the estimate at the
     /// controller's rate and the resampling read them).
@@ -128,6 +131,7 @@ impl ParticleFilter {
             last_gyro_z: 0.0,
             front_axle_m: 0.0,
             scratch: vec![0.0; n],
+            frame_sums: Vec::new(),
             normalised: std::cell::OnceCell::new(),
             updates: UpdateCounts::default(),
             marks: Vec::new(),
@@ -335,8 +339,7 @@ impl ParticleFilter {
     /// later is then scored with [`update_image_at`](Self::update_image_at) against these poses.
     /// Marks follow their particles through resampling. The poses come back, so that the
     /// image term's sums of the frame's map can be computed elsewhere as soon as the map exists
-    /// ([`FramePoses::abs_difference_sums`]) and handed to
-    /// [`update_image_scored`](Self::update_image_scored).
+    /// ([`FrameScore::of`]) and handed to [`update_image_scored`](Self::update_image_scored).
     pub fn mark_frame(&mut self, id: u64) -> Arc<FramePoses> {
         self.marks.retain(|m| m.id != id);
         let poses = Arc::new(FramePoses {
@@ -385,19 +388,19 @@ impl ParticleFilter {
         self.update_image_scored(observed, id, max_best_difference, None)
     }
 
-    /// [`update_image_guarded`](Self::update_image_guarded), with `sums` the image term's sums
+    /// [`update_image_guarded`](Self::update_image_guarded), with `score` the image term's sums
     /// of `observed` at the poses [`mark_frame`](Self::mark_frame) gave for `id`, computed
     /// already: they are mapped through the particles' ancestry instead of computed again, with
     /// the same bits. They are used only while the mark stands (the particles were not replaced
     /// since) and only if they are of those very poses (the `Arc` handed out); else the update
-    /// computes its own. The caller vouches that the sums are of `observed` on this filter's
-    /// [`patch`](Self::patch) (what [`FramePoses::abs_difference_sums`] computes).
+    /// computes its own. The caller vouches that the score is of `observed` on this filter's
+    /// [`patch`](Self::patch).
     pub fn update_image_scored(
         &mut self,
         observed: &[f32],
         id: u64,
         max_best_difference: Option<f32>,
-        sums: Option<(&Arc<FramePoses>, &[f32])>,
+        score: Option<&FrameScore>,
     ) -> bool {
         let k = self.marks.iter().position(|m| m.id == id);
         let mark = k.map(|k| {
@@ -405,7 +408,7 @@ impl ParticleFilter {
             self.marks.retain(|o| o.id > id);
             m
         });
-        self.score_and_apply(observed, mark.as_ref(), max_best_difference, sums)
+        self.score_and_apply(observed, mark.as_ref(), max_best_difference, score)
     }
 
     /// The image update of `observed` at the poses of `mark` (mapped through its ancestry) or,
@@ -415,7 +418,7 @@ impl ParticleFilter {
         observed: &[f32],
         mark: Option<&FrameMark>,
         max_best_difference: Option<f32>,
-        sums: Option<(&Arc<FramePoses>, &[f32])>,
+        score: Option<&FrameScore>,
     ) -> bool {
         let spec = self.patch.spec();
         assert_eq!(
@@ -426,15 +429,20 @@ impl ParticleFilter {
         let mut ahead = false;
         match mark {
             Some(m) => {
-                let given = sums
-                    .filter(|(poses, s)| Arc::ptr_eq(poses, &m.poses) && s.len() == m.poses.len());
-                let computed;
+                let given = score.filter(|s| Arc::ptr_eq(s.poses(), &m.poses));
                 ahead = given.is_some();
                 let at_frame: &[f32] = match given {
-                    Some((_, s)) => s,
+                    Some(s) => s.sums(),
                     None => {
-                        computed = m.poses.abs_difference_sums(&self.patch, observed);
-                        &computed
+                        let p = &m.poses;
+                        self.frame_sums.resize(p.len(), 0.0);
+                        abs_difference_sums(
+                            &self.patch,
+                            [&p.px, &p.py, &p.psi],
+                            observed,
+                            &mut self.frame_sums,
+                        );
+                        &self.frame_sums
                     }
                 };
                 for (out, &a) in self.scratch.iter_mut().zip(&m.ancestor) {

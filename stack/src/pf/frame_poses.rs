@@ -6,19 +6,48 @@
 use super::image_likelihood::{gather_is_faster, PortableLanes, PARTICLE_LANES};
 use super::MapPatch;
 use rayon::prelude::*;
+use std::sync::Arc;
 
 /// Particles handled by one task of the comparison.
 const CHUNK: usize = 256;
 
-/// Every particle's pose at one frame's time, in the order the particles had then.
+/// Every particle's pose at one frame's time, in the order the particles had then (one x, y
+/// and heading per particle: only the filter makes them).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FramePoses {
     /// Map x, m.
-    pub px: Vec<f32>,
+    pub(super) px: Vec<f32>,
     /// Map y, m.
-    pub py: Vec<f32>,
+    pub(super) py: Vec<f32>,
     /// Heading, rad.
-    pub psi: Vec<f32>,
+    pub(super) psi: Vec<f32>,
+}
+
+/// The image term's sums of one map at one frame's poses, one per particle: what
+/// [`ParticleFilter::update_image_scored`](super::ParticleFilter::update_image_scored) maps
+/// through the particles' ancestry instead of scoring the map itself.
+#[derive(Debug, Clone)]
+pub struct FrameScore {
+    poses: Arc<FramePoses>,
+    sums: Vec<f32>,
+}
+
+impl FrameScore {
+    /// Scores `observed` on `patch` at `poses`, on the rayon pool the caller is in.
+    pub fn of(poses: Arc<FramePoses>, patch: &MapPatch, observed: &[f32]) -> Self {
+        let sums = poses.abs_difference_sums(patch, observed);
+        FrameScore { poses, sums }
+    }
+
+    /// The poses scored at.
+    pub fn poses(&self) -> &Arc<FramePoses> {
+        &self.poses
+    }
+
+    /// The sums, in the poses' order.
+    pub fn sums(&self) -> &[f32] {
+        &self.sums
+    }
 }
 
 impl FramePoses {
@@ -49,7 +78,7 @@ impl FramePoses {
 ///
 /// # Panics
 /// If `observed` is not in the patch's layout or the slices differ in length.
-pub fn abs_difference_sums(
+pub(super) fn abs_difference_sums(
     patch: &MapPatch,
     poses: [&[f32]; 3],
     observed: &[f32],

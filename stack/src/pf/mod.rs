@@ -11,5 +11,5 @@ pub use config::{
     ImageWindow, InitMode, InitSpec, ParticleFilterConfig, WheelLockGate, WheelModel, WindowBounds,
 };
 pub use filter::{Estimate, ParticleFilter, UpdateCounts};
-pub use frame_poses::{abs_difference_sums, FramePoses};
+pub use frame_poses::{FramePoses, FrameScore};
 pub use image_likelihood::{gather_is_faster, mean_abs_difference, MapPatch};
