@@ -112,7 +112,7 @@ fn track_albedo(w: vec2<f32>, attr: vec4<f32>) -> vec3<f32> {
     let phase = attr.w;
     // Packed dirt with large-scale colour variation and fine grain.
     var dirt = mix(vec3<f32>(0.20, 0.13, 0.075), vec3<f32>(0.30, 0.21, 0.13), fbm(w * 0.35));
-    // The finest grain (`dirt_grain`) is left to the frame's shader: baked, it would blur.
+    // The finest grain (`grain`) is left to the frame's shader: baked, it would blur.
     dirt = dirt * (0.82 + 0.36 * value_noise(w * 9.0));
     // Tyre marks: two darker bands (one car's wheel tracks) along a racing line that wanders
     // across the track, faded where they were driven over.
@@ -134,9 +134,17 @@ fn track_albedo(w: vec2<f32>, attr: vec4<f32>) -> vec3<f32> {
     return mix(dirt, ground_albedo(w), verge);
 }
 
-// The dirt's finest grain, a factor about 1.
-fn dirt_grain(w: vec2<f32>) -> f32 {
-    return 0.9 + 0.2 * value_noise(w * 31.0);
+// The grain of a surface of material `m` at `w` (world x, y plus the seed) and height `z`, a
+// factor about 1: the dirt's finest grain on the track, the rubber's on the barriers, a faint one
+// on landmarks (the ground takes none; its read is wasted). One noise read for every material,
+// its coordinate and depth chosen by `select`: a software rasteriser runs every case of a
+// branch on material for any pixel block that holds more than one material, so a read in each
+// case cost up to three reads a pixel.
+fn grain(m: u32, w: vec2<f32>, z: f32) -> f32 {
+    let barrier = m == 3u;
+    let q = select(select(w * 5.0 + z, vec2<f32>(w.x + w.y, z) * 6.0, barrier), w * 31.0, m == 2u);
+    let n = value_noise(q);
+    return select(0.9 + 0.2 * n, 0.8 + 0.4 * n, barrier);
 }
 
 // The bake: the ground's albedo seen from above, into the baked texture (linear RGB into sRGB).
@@ -175,19 +183,11 @@ fn fs_scene(v: VertexOut) -> @location(0) vec4<f32> {
     // grazing angles, where one mip level for both directions blurs along the view: the bias
     // keeps the distant tyre marks about as sharp as the procedural shading had them.
     let ground = textureSampleBias(ground_tex, ground_smp, uv, -1.0).rgb;
-    var albedo = v.albedo;
-    switch v.material {
-        case 1u: {
-            albedo = ground;
-        }
-        case 2u: {
-            albedo = ground * dirt_grain(w);
-        }
-        case 3u: {
-            albedo = albedo * (0.8 + 0.4 * value_noise(vec2<f32>(w.x + w.y, v.world.z) * 6.0));
-        }
-        default: { albedo = albedo * (0.9 + 0.2 * value_noise(w * 5.0 + v.world.z)); }
-    }
+    // The ground is the baked albedo; the track, the baked albedo times its grain; barriers
+    // and landmarks, their own albedo times theirs.
+    let m = v.material;
+    let g = grain(m, w, v.world.z);
+    let albedo = select(select(v.albedo, ground, m == 2u) * g, ground, m == 1u);
     let c = mix(albedo * v.light + frame.sun_colour.rgb * v.spec, frame.haze.rgb, v.haze);
     return vec4<f32>(clamp(c * frame.gain.rgb, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
 }
