@@ -1,37 +1,41 @@
 """The pipelined closed loop beside the bound its kernels allow on this machine.
 
-    python3 scripts/loop-bound.py --floor ../shared/floor [--rounds 2] [--seconds 20]
+    python3 scripts/loop-bound.py --floor ../shared/floor [--rounds N (1)] [--seconds S (20)]
 
 The bound is the arithmetic of the pipelined loop's issue, with tight kernels in place of rally's
 own: per simulated second of the default vision scenario (gtarf-6ms-pf-edrs), the 50 MPPI
 optimisations and the 20 image updates (the 35 x 25 crop) at the yardstick's two-thread speed,
-plus half of the stages that run on one core (the camera, the network and the physics as the
-sequential loop measures them, and the 200 propagations at the yardstick's speed), as if those
-overlapped the two-core stages perfectly. No loop on the machine can beat it; the ratio of the
-loop's wall time to it says how much the loop loses to its kernels and to imperfect overlap.
+plus half of the stages that run on one core (rally's own camera, network and physics as the
+sequential loop measures them, and the 200 propagations at the yardstick's one-thread speed), as
+if those overlapped the two-core stages perfectly. The ratio of the loop's wall time to it says
+how much the loop loses to its kernels and to imperfect overlap. A ratio below 1 means the
+machine was faster while the loop ran than while the yardstick did.
 
 Each round runs the yardstick (a stand-alone benchmark of tight kernels, not part of rally:
 `--floor` names its directory, built here into target/floor) for the three cases the bound
 needs, then `cargo bench --bench closed_loop` (RALLY_BENCH_SECONDS=--seconds), and prints one
-markdown row. On a machine whose speed moves with other tenants, run several rounds: the
-yardstick and the loop are measured minutes apart, and each row is only as steady as the machine
-was for that round.
+markdown row, and at the end the median ratio. On a machine whose speed moves with other
+tenants, run several rounds: the yardstick and the loop run a few seconds apart, and each row is
+only as steady as the machine was for that round.
 """
 import argparse
 import os
 import statistics
-import re
 import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-# Rates of the default vision scenario (scenarios/gtarf-6ms-pf-edrs.yaml), per simulated second.
+# Rates of the default vision scenario (scenarios/gtarf-6ms-pf-edrs.yaml), per simulated second:
+# the controller's, the measurement's and the propagation's defaults (scenarios/README.md). They
+# must follow those defaults, as the yardstick's cases follow MPPI's 1920 x 100 and the filter's
+# 6400 particles.
 PLANS_HZ = 50
 IMAGE_UPDATES_HZ = 20
 PROPAGATIONS_HZ = 200
 
-# The yardstick's cases, at two threads.
+# The yardstick's cases: MPPI and the image update at two threads (rally runs them on a pool of
+# two), the propagation at one (rally propagates on the calling thread).
 MPPI_CASE = "mppi Lanes"
 UPDATE_CASE = "pf 35x25 near flat"
 PROPAGATE_CASE = "pf propagate fast"
@@ -48,6 +52,7 @@ def run(cmd, env=None):
 
 
 def build_floor(floor_dir):
+    floor_dir = os.path.abspath(floor_dir)
     manifest = os.path.join(floor_dir, "Cargo.toml")
     if not os.path.isfile(manifest):
         sys.exit(f"--floor {floor_dir}: no Cargo.toml there (the yardstick's directory)")
@@ -57,14 +62,14 @@ def build_floor(floor_dir):
     return os.path.join(ROOT, "target", "floor", "release", "floor")
 
 
-def floor_median_ms(binary, case):
-    """The median ms of `case` at two threads: the row `| case | 2 | median | min | ...`."""
+def floor_median_ms(binary, case, threads):
+    """The median ms of `case` at `threads`: the row `| case | threads | median | min | ...`."""
     text = run([binary, case])
     for line in text.splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if len(cells) >= 4 and cells[0] == case and cells[1] == "2":
+        if len(cells) >= 4 and cells[0] == case and cells[1] == str(threads):
             return float(cells[2])
-    sys.exit(f"the yardstick printed no two-thread row for `{case}`:\n{text}")
+    sys.exit(f"the yardstick printed no {threads}-thread row for `{case}`:\n{text}")
 
 
 def closed_loop(seconds):
@@ -76,8 +81,10 @@ def closed_loop(seconds):
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
         if cells and cells[0] in ("pipelined", "sequential") and len(cells) == len(LOOP_COLUMNS):
             rows[cells[0]] = dict(zip(LOOP_COLUMNS, cells))
-    if set(rows) != {"pipelined", "sequential"}:
-        sys.exit(f"the closed-loop bench printed no pipelined and sequential rows:\n{text}")
+    missing = {"pipelined", "sequential"} - set(rows)
+    if missing:
+        sys.exit(f"the closed-loop bench printed no {' and no '.join(sorted(missing))} row of "
+                 f"{len(LOOP_COLUMNS)} columns:\n{text}")
     return rows
 
 
@@ -96,15 +103,15 @@ def main():
     if a.rounds < 1 or not a.seconds > 0:
         sys.exit("--rounds must be at least 1 and --seconds above 0")
     floor = build_floor(a.floor)
-    print(f"| round | `{MPPI_CASE}` | `{UPDATE_CASE}` | `{PROPAGATE_CASE}` | bound, ms per "
+    print(f"| round | `{MPPI_CASE}` | `{UPDATE_CASE}` | `{PROPAGATE_CASE}` (one thread) | bound, ms per "
           "simulated s | loop, ms per simulated s | loop / bound | real-time factor | "
           "bound's real-time factor | cores busy |")
     print("| --- |" + " ---: |" * 9)
     ratios, factors = [], []
     for r in range(1, a.rounds + 1):
-        mppi = floor_median_ms(floor, MPPI_CASE)
-        update = floor_median_ms(floor, UPDATE_CASE)
-        propagate = floor_median_ms(floor, PROPAGATE_CASE)
+        mppi = floor_median_ms(floor, MPPI_CASE, 2)
+        update = floor_median_ms(floor, UPDATE_CASE, 2)
+        propagate = floor_median_ms(floor, PROPAGATE_CASE, 1)
         rows = closed_loop(a.seconds)
         bound = bound_ms(mppi, update, propagate, rows["sequential"])
         wall = float(rows["pipelined"]["wall"])
