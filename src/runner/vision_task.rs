@@ -277,3 +277,99 @@ impl Task for VisionTask {
         self.step(job)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::perception::{OracleFile, OraclePerception};
+    use stack::pf::{ParticleFilter, ParticleFilterConfig};
+    use tracks::{GlobalCostMap, LocalMapSpec, Track};
+
+    /// The vision stage scores a map at its frame's poses only when delivery will hand it over
+    /// as made: a clean map is scored, a corrupted one (or, for oracle perception, one of a
+    /// blacked-out or frozen camera) is left to the filter, which scores what it is given.
+    #[test]
+    fn maps_that_delivery_changes_are_not_scored_on_the_vision_stage() {
+        let track = Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/tracks/gtarf.yaml")).unwrap();
+        let map = GlobalCostMap::from_track(&track);
+        let p = track.centreline().point_at(10.0);
+        let heading = track.centreline().heading_at(10.0);
+        let config = ParticleFilterConfig {
+            particles: 64,
+            ..Default::default()
+        };
+        let mut filter = ParticleFilter::new(
+            config,
+            MapPatch::new(&map, LocalMapSpec::SMALL),
+            &track,
+            [p[0], p[1], heading, 6.0],
+            3,
+        );
+        let pool = Arc::new(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(1)
+                .build()
+                .unwrap(),
+        );
+        let oracle = OraclePerception::new(map, LocalMapSpec::SMALL, OracleFile::default(), 1);
+        let mut task = VisionTask::new(
+            None,
+            Some(PerceptionSource::Oracle(oracle)),
+            None,
+            PathBuf::from("test.yaml"),
+            false,
+            false,
+        )
+        .with_scorer(MapScorer {
+            patch: filter.patch().clone(),
+            pool,
+        });
+        let mut truth = TrueState::default();
+        truth.state.pose = msgs::Pose2 {
+            x: p[0],
+            y: p[1],
+            yaw: heading,
+        };
+        let mut measure = |id: u64, faults: MapFaults| {
+            let poses = filter.mark_frame(id);
+            let out = task
+                .step(VisionJob {
+                    t: SimTime(id * 50_000_000),
+                    camera_faults: None,
+                    render: None,
+                    perceive: Some(PerceiveJob {
+                        id,
+                        truth,
+                        faults,
+                        poses: Some(poses),
+                    }),
+                })
+                .unwrap();
+            let m = out.measurement.expect("a measurement was asked for");
+            assert!(m.map.is_some(), "the oracle makes a map");
+            (m.scored.is_some(), out.score_wall.is_some())
+        };
+        assert_eq!(
+            measure(1, MapFaults::default()),
+            (true, true),
+            "a clean map"
+        );
+        let corrupt = MapFaults {
+            corrupt: vec![(CorruptMode::Zero, 0.0)],
+            ..Default::default()
+        };
+        assert_eq!(measure(2, corrupt), (false, false), "a corrupted map");
+        for faults in [
+            MapFaults {
+                blackout: true,
+                ..Default::default()
+            },
+            MapFaults {
+                frozen: true,
+                ..Default::default()
+            },
+        ] {
+            assert_eq!(measure(3, faults.clone()), (false, false), "{faults:?}");
+        }
+    }
+}

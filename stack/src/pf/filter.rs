@@ -434,11 +434,8 @@ impl ParticleFilter {
                 let at_frame: &[f32] = match given {
                     Some(s) => s.sums(),
                     None => {
-                        let p = &m.poses;
-                        self.frame_sums.resize(p.len(), 0.0);
-                        abs_difference_sums(
+                        m.poses.abs_difference_sums_into(
                             &self.patch,
-                            [&p.px, &p.py, &p.psi],
                             observed,
                             &mut self.frame_sums,
                         );

@@ -35,7 +35,8 @@ pub struct FrameScore {
 impl FrameScore {
     /// Scores `observed` on `patch` at `poses`, on the rayon pool the caller is in.
     pub fn of(poses: Arc<FramePoses>, patch: &MapPatch, observed: &[f32]) -> Self {
-        let sums = poses.abs_difference_sums(patch, observed);
+        let mut sums = Vec::new();
+        poses.abs_difference_sums_into(patch, observed, &mut sums);
         FrameScore { poses, sums }
     }
 
@@ -62,11 +63,16 @@ impl FramePoses {
     }
 
     /// The sum of absolute differences between `observed` and each particle's slice of the
-    /// map, over `patch`'s window, in the particles' order: see [`abs_difference_sums`].
-    pub fn abs_difference_sums(&self, patch: &MapPatch, observed: &[f32]) -> Vec<f32> {
-        let mut out = vec![0.0; self.len()];
-        abs_difference_sums(patch, [&self.px, &self.py, &self.psi], observed, &mut out);
-        out
+    /// map, over `patch`'s window, in the particles' order, into `out` (resized to the
+    /// particles held, so a kept buffer serves every map): see [`abs_difference_sums`].
+    pub(super) fn abs_difference_sums_into(
+        &self,
+        patch: &MapPatch,
+        observed: &[f32],
+        out: &mut Vec<f32>,
+    ) {
+        out.resize(self.len(), 0.0);
+        abs_difference_sums(patch, [&self.px, &self.py, &self.psi], observed, out);
     }
 }
 
