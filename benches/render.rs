@@ -12,7 +12,7 @@ use tracks::Track;
 fn bench(c: &mut Criterion) {
     let track = Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/tracks/gtarf.yaml")).unwrap();
     let cl = track.centreline();
-    if let Some(n) = std::env::var("RALLY_RENDER_FRAMES").ok() {
+    if let Ok(n) = std::env::var("RALLY_RENDER_FRAMES") {
         fixed_frames(
             &track,
             n.parse().expect("RALLY_RENDER_FRAMES: a frame count"),
