@@ -15,17 +15,21 @@ estimation:
   mode: particle_filter
   particle_filter:
     particles: 6400
-    # Hard braking at the limit: the front wheels slip and read slow by metres a second, and
-    # lock. The front-axle wheel model compares them with the front axle's speed, which they read
-    # in a slide; the wheel-lock gate keeps the samples of locked wheels out and carries the
-    # particles' speeds through the lock with the IMU; with the locked samples gone, the paper's
-    # symmetric likelihood (slip sigma = wheel sigma, 2.5) and less speed diffusion track best
-    # (scenarios/README.md; vision stack, single-track planning, seeds 1 to 5, 5 laps each: mean
-    # error 0.33 m and one filter lost without the gate, 0.23 m and none with it; the earlier
-    # wide slow side, 10 m/s, with the shipped sigma_v of 0.75, lost the car on gtarf).
-    wheel_model: front_axle
-    sigma_v: 0.4
+    # The front wheels at the limit. Off the brakes they roll freely and read the front axle's
+    # velocity along their own heading (`front_wheel`, with the servo's steering angle), to
+    # about 0.1 m/s in bends and slides alike, so the wheel term is tight both ways (sigma
+    # 0.5 m/s). Under the brakes they slip and read slow by metres a second, and lock: there the
+    # slow side is wide (2.5, the paper's) and the wheel-lock gate keeps the samples of locked
+    # wheels out and carries the particles' speeds through the lock with the IMU. Less speed
+    # diffusion tracks best with it (scenarios/README.md; vision stack, single-track planning,
+    # seeds 1 to 5, 5 laps each: mean error 0.10 to 0.12 m and never lost, where the body's
+    # or the front axle's speed with the wide 2.5 both ways gave 0.23 to 0.31 m and, with the
+    # AVX2 kernels, lost seed 2 for 3.4 s after a slide).
+    wheel_model: front_wheel
+    wheel_sigma: 0.5
     wheel_slip_sigma: 2.5
+    wheel_slip_sigma_braking_only: true
+    sigma_v: 0.4
     wheel_lock_gate: { margin_mps: 1.5, max_hold_s: 1.0 }
     # Every pixel of the local map, not the default 35 x 25 crop: at race speed the far rows are
     # the look-ahead the filter places the car with (vision stack, seeds 1 to 5 on an AVX-512

@@ -241,7 +241,8 @@ fn every_shipped_sweep_loads_and_every_run_of_it_resolves() {
     }
     assert!(n >= 10, "{n} sweep files");
     // The latency table runs the shipped race settings; the older tables pin what they were
-    // measured with: the paper's wheel likelihood, the velocity diffusion of then and no gate.
+    // measured with: the paper's wheel likelihood (or the front axle's), the velocity
+    // diffusion of then, no gate, and the wide slow side whatever the brakes do.
     use stack::pf::WheelModel;
     let wheels = |s: &rally::scenario::Scenario| {
         let pf = &s.file.estimation.particle_filter;
@@ -252,6 +253,10 @@ fn every_shipped_sweep_loads_and_every_run_of_it_resolves() {
             pf.wheel_lock_gate.is_some(),
         )
     };
+    let fast_side = |s: &rally::scenario::Scenario| {
+        let pf = &s.file.estimation.particle_filter;
+        (pf.wheel_sigma, pf.wheel_slip_sigma_braking_only)
+    };
     let latency = rally::sweep::Sweep::load(&dir.join("latency-vision.yaml")).unwrap();
     let s = latency.scenario(&latency.points[0]).unwrap();
     let race = rally::scenario::Scenario::load(
@@ -260,8 +265,10 @@ fn every_shipped_sweep_loads_and_every_run_of_it_resolves() {
     .unwrap();
     assert!(matches!(race.model, stack::PlanningModel::SingleTrack(_)));
     assert!(matches!(s.model, stack::PlanningModel::SingleTrack(_)));
-    assert_eq!(wheels(&race), (WheelModel::FrontAxle, 2.5, 0.4, true));
+    assert_eq!(wheels(&race), (WheelModel::FrontWheel, 2.5, 0.4, true));
+    assert_eq!(fast_side(&race), (0.5, true));
     assert_eq!(wheels(&s), wheels(&race));
+    assert_eq!(fast_side(&s), fast_side(&race));
     for name in [
         "filter-wheels-vision-race.yaml",
         "filter-race-candidate.yaml",
@@ -274,8 +281,13 @@ fn every_shipped_sweep_loads_and_every_run_of_it_resolves() {
         );
         assert_eq!(wheels(&s).2, 0.75, "{name}");
         assert!(!wheels(&s).3, "{name}");
+        assert_eq!(fast_side(&s), (2.5, false), "{name}");
     }
+    let candidate = rally::sweep::Sweep::load(&dir.join("filter-race-candidate.yaml")).unwrap();
+    let c = candidate.scenario(&candidate.points[0]).unwrap();
+    assert_eq!(wheels(&c).0, WheelModel::FrontAxle);
     let dynamics = rally::sweep::Sweep::load(&dir.join("dynamics-race-vision.yaml")).unwrap();
     let d = dynamics.scenario(&dynamics.points[0]).unwrap();
     assert_eq!(wheels(&d), (WheelModel::BodyForward, 2.5, 0.75, false));
+    assert_eq!(fast_side(&d), (2.5, false));
 }

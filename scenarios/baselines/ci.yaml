@@ -96,15 +96,15 @@ scenarios:
   gtarf-race-pf-edrs:
     runs: 4
     laps: 4
-    lap_time_mean_s: 27.491249999999997
-    lap_time_sd_s: 0.6332637023126031
+    lap_time_mean_s: 27.406875
+    lap_time_sd_s: 0.1249228928846366
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.26456123442923396
-    position_error_sd_m: 0.05977122895766614
-    position_error_p95_m: 0.7511948989340742
-    position_error_p95_sd_m: 0.3467112005873178
+    position_error_mean_m: 0.1253417849357234
+    position_error_sd_m: 0.034617258985424997
+    position_error_p95_m: 0.2836959459552877
+    position_error_p95_sd_m: 0.07249728040946071
     lost_runs: 0
   oval-6ms-truth:
     runs: 3

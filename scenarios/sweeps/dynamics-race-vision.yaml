@@ -16,6 +16,8 @@ overrides:
   # front wheels read slow under the brakes: scenarios/README.md).
   estimation.particle_filter.wheel_model: body_forward
   estimation.particle_filter.wheel_slip_sigma: 2.5
+  estimation.particle_filter.wheel_sigma: 2.5
+  estimation.particle_filter.wheel_slip_sigma_braking_only: false
   # ... and the velocity diffusion and no wheel-lock gate, as then (the race scenarios now set
   # both: scenarios/README.md).
   estimation.particle_filter.sigma_v: 0.75

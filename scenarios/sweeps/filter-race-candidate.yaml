@@ -7,9 +7,11 @@ description: Race-mode filter settings on the vision stack, tuning tracks 2001 t
 base: ../gtarf-race-pf-edrs.yaml
 grid:
   estimation.particle_filter:
-    # Laid over the race scenarios' filter settings (front_axle); no gate, as when measured.
-    - { sigma_v: 0.75, wheel_slip_sigma: 10.0, wheel_lock_gate: null }
-    - { sigma_v: 0.4, wheel_slip_sigma: 2.5, wheel_lock_gate: null }
+    # Laid over the race scenarios' filter settings; no gate, the front axle's model and the
+    # fast side then (2.5 everywhere), as when measured (the race scenarios now read the steered
+    # wheels).
+    - { sigma_v: 0.75, wheel_slip_sigma: 10.0, wheel_lock_gate: null, wheel_model: front_axle, wheel_sigma: 2.5, wheel_slip_sigma_braking_only: false }
+    - { sigma_v: 0.4, wheel_slip_sigma: 2.5, wheel_lock_gate: null, wheel_model: front_axle, wheel_sigma: 2.5, wheel_slip_sigma_braking_only: false }
   track.generate.seed: [2001, 2002, 2003, 2004, 2005, 2006, 2007, 2008, 2009, 2010]
 seeds: 1
 overrides:

@@ -9,11 +9,12 @@ description: The filter's wheel likelihood on the vision stack in race mode, 10 
 base: ../gtarf-race-pf-edrs.yaml
 grid:
   estimation.particle_filter:
-    # Each value is laid over the race scenarios' filter settings; sigma_v and the gate as they
-    # were when the table was measured.
-    - { wheel_model: body_forward, wheel_slip_sigma: 2.5, sigma_v: 0.75, wheel_lock_gate: null }
-    - { wheel_model: body_forward, wheel_slip_sigma: 10.0, sigma_v: 0.75, wheel_lock_gate: null }
-    - { wheel_model: front_axle, wheel_slip_sigma: 10.0, sigma_v: 0.75, wheel_lock_gate: null }
+    # Each value is laid over the race scenarios' filter settings (and replaces the whole
+    # mapping an override would set); sigma_v, the gate and the fast side (2.5 everywhere) as
+    # they were when the table was measured.
+    - { wheel_model: body_forward, wheel_slip_sigma: 2.5, sigma_v: 0.75, wheel_lock_gate: null, wheel_sigma: 2.5, wheel_slip_sigma_braking_only: false }
+    - { wheel_model: body_forward, wheel_slip_sigma: 10.0, sigma_v: 0.75, wheel_lock_gate: null, wheel_sigma: 2.5, wheel_slip_sigma_braking_only: false }
+    - { wheel_model: front_axle, wheel_slip_sigma: 10.0, sigma_v: 0.75, wheel_lock_gate: null, wheel_sigma: 2.5, wheel_slip_sigma_braking_only: false }
   track.generate.seed: [2001, 2002, 2003, 2004, 2005, 2006, 2007, 2008, 2009, 2010]
 seeds: 1
 overrides:

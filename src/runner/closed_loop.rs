@@ -16,7 +16,7 @@ use sim::camera::{Camera, ChassisPose};
 use sim::{Simulator, TrueState};
 use stack::cost::MapView;
 use stack::perception::OnnxPerception;
-use stack::pf::{MapPatch, ParticleFilter};
+use stack::pf::{MapPatch, ParticleFilter, WheelContext};
 use stack::{GaussianSampler, ImuForward, ModelState, Mppi, MppiStats, PaperCost};
 use std::collections::VecDeque;
 use std::sync::Arc;
@@ -399,6 +399,7 @@ impl ClosedLoop {
         );
         let latency = f.latency.clone();
         let guard = f.estimation.image_guard.clone();
+        let max_steer_rad = f.vehicle.steering.max_angle_deg.to_radians();
         let mut imu_rate = Rate::new(200.0);
         let mut wheel_rate = Rate::new(super::WHEEL_HZ);
         // What a recording samples: the truth and the frame tree at 50 Hz, the cloud at 10 Hz.
@@ -633,6 +634,12 @@ impl ClosedLoop {
             let produced = match &mut self.estimator {
                 Estimation::Truth(gt) => estimate_due.then(|| gt.estimate(&truth)),
                 Estimation::Filter(fe) => {
+                    // The steering as the servo reports it and the brakes as commanded over
+                    // the step the wheels were read in: what the car itself knows.
+                    tick.wheel_context = wheels.as_ref().map(|_| WheelContext {
+                        steering_rad: (truth.state.steering * max_steer_rad) as f32,
+                        braking: applied.throttle < 0.0,
+                    });
                     tick.wheels = wheels;
                     tick.resample = resample_rate.fire(now);
                     tick.estimate = estimate_due.then(|| EstimateTruth::of(&truth));

@@ -63,9 +63,14 @@ impl FilterEstimator {
     }
 
     /// A wheel-speed update, once per sample as it arrives from a sensor at `rate_hz` (a
-    /// dropped sample never reaches the filter).
-    pub fn on_wheels(&mut self, wheels: &msgs::WheelSpeeds, rate_hz: f32) {
-        self.filter.update_wheels_at(wheels, rate_hz);
+    /// dropped sample never reaches the filter), with what the actuators did meanwhile.
+    pub fn on_wheels(
+        &mut self,
+        wheels: &msgs::WheelSpeeds,
+        rate_hz: f32,
+        ctx: &stack::pf::WheelContext,
+    ) {
+        self.filter.update_wheels_in(wheels, rate_hz, ctx);
     }
 
     /// The estimate as the controller's state at the time of `truth` (its stamp, and steering

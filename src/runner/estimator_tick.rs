@@ -5,7 +5,7 @@ use super::{FilterEstimator, MapFaults};
 use crate::scoring_errors::{ErrorTracker, TrackContext};
 use msgs::{ImuSample, Pose2, SimTime, VehicleState, WheelSpeeds};
 use serde::{Deserialize, Serialize};
-use stack::pf::{FramePoses, FrameScore};
+use stack::pf::{FramePoses, FrameScore, WheelContext};
 use std::sync::Arc;
 use tracks::Track;
 
@@ -25,6 +25,10 @@ pub struct EstimatorTick {
     pub mark: Option<u64>,
     /// The wheel speeds delivered now.
     pub wheels: Option<WheelSpeeds>,
+    /// What the actuators did while they were taken: the steering angle at the wheels and the
+    /// brakes (absent in recordings made before it was kept: the filter then knows neither).
+    #[serde(default)]
+    pub wheel_context: Option<WheelContext>,
     /// The measurements whose maps arrive now, in order (the last one delivered is applied).
     pub arrived: Vec<Arrival>,
     /// Whether the filter resamples now.
@@ -157,7 +161,8 @@ impl FilterEstimator {
         pool: &rayon::ThreadPool,
     ) -> Option<VehicleState> {
         if let Some(w) = &tick.wheels {
-            self.on_wheels(w, super::WHEEL_HZ as f32);
+            let ctx = tick.wheel_context.unwrap_or(WheelContext::UNKNOWN);
+            self.on_wheels(w, super::WHEEL_HZ as f32, &ctx);
         }
         if let Some(m) = map {
             // The one part of the filter's work worth a hand-over to the pool (milliseconds,

@@ -3,7 +3,7 @@
 use msgs::{ImuSample, SimTime, SplitMix64, WheelSpeeds};
 use stack::pf::{
     mean_abs_difference, FrameScore, InitMode, InitSpec, MapPatch, ParticleFilter,
-    ParticleFilterConfig, WheelLockGate, WheelModel,
+    ParticleFilterConfig, WheelContext, WheelLockGate, WheelModel,
 };
 use tracks::{GlobalCostMap, LocalMapSpec, Track};
 
@@ -247,6 +247,100 @@ fn the_front_axle_wheel_model_reads_the_front_axle_s_speed_over_the_ground() {
     pf.update_wheels(&front_wheels(5.0));
     let lw = pf.log_weights();
     assert!(lw[0] < -0.07 && lw[1].abs() < 1e-9, "{lw:?}");
+}
+
+#[test]
+fn the_front_wheel_model_reads_the_axle_s_velocity_along_the_steered_wheels() {
+    let track = gtarf();
+    let config = still_with_wheels(WheelModel::FrontWheel, 2.5);
+    let (pf, _) = filter(&track, config.clone(), [0.0, 0.0, 0.0, 0.0]);
+    let mut pf = pf.with_front_axle(0.3);
+    // Cornering left at 6 m/s with 2 rad/s of yaw: the front axle moves sideways at
+    // v_y + 0.3 * 2 = 0.4 m/s; the wheels are steered 0.3 rad left.
+    pf.propagate(&imu([0.0, 0.0], 2.0), 0.0);
+    let steer = 0.3f32;
+    let read = |vx: f32, vy: f32| vx * steer.cos() + (vy + 0.6) * steer.sin();
+    pf.set_particles(&[[0.0, 0.0, 0.0, 6.0, -0.2], [0.0, 0.0, 0.0, 6.3, -0.2]]);
+    let w = read(6.0, -0.2);
+    let ctx = WheelContext {
+        steering_rad: steer,
+        braking: false,
+    };
+    pf.update_wheels_in(&front_wheels(w as f64), 20.0, &ctx);
+    let lw = pf.log_weights();
+    // The first particle reads what the wheels read (to the polynomial sine's rounding).
+    assert!(lw[0].abs() < 1e-6, "{}", lw[0]);
+    let e = read(6.3, -0.2) - w;
+    assert!(
+        (lw[1] - (-0.5 * (e / 2.5).powi(2))).abs() < 1e-5,
+        "{} against {}",
+        lw[1],
+        -0.5 * (e / 2.5).powi(2)
+    );
+    // The front axle's speed over the ground is sqrt(6^2 + 0.4^2), above what the steered
+    // wheels read: that model weighs the first particle down.
+    let (pf, _) = filter(
+        &track,
+        still_with_wheels(WheelModel::FrontAxle, 2.5),
+        [0.0, 0.0, 0.0, 0.0],
+    );
+    let mut pf = pf.with_front_axle(0.3);
+    pf.propagate(&imu([0.0, 0.0], 2.0), 0.0);
+    pf.set_particles(&[[0.0, 0.0, 0.0, 6.0, -0.2]]);
+    pf.update_wheels_in(&front_wheels(w as f64), 20.0, &ctx);
+    assert!(pf.log_weights()[0] < -1e-3, "{}", pf.log_weights()[0]);
+    // Without a context the steering is unknown and taken as straight ahead: |v_x|'s reading.
+    let (pf, _) = filter(&track, config, [0.0, 0.0, 0.0, 0.0]);
+    let mut pf = pf.with_front_axle(0.3);
+    pf.set_particles(&[[0.0, 0.0, 0.0, 5.0, -0.2]]);
+    pf.update_wheels(&front_wheels(5.0));
+    assert!(pf.log_weights()[0].abs() < 1e-9, "{}", pf.log_weights()[0]);
+}
+
+#[test]
+fn with_braking_only_the_slow_side_is_wide_only_under_the_brakes() {
+    let track = gtarf();
+    let config = ParticleFilterConfig {
+        wheel_sigma: 0.5,
+        wheel_slip_sigma_braking_only: true,
+        ..still_with_wheels(WheelModel::BodyForward, 2.5)
+    };
+    // A particle 1 m/s faster than the wheels read, off the brakes, under them, and with
+    // nothing known (the brakes may be on: the slow side's sigma, as without the setting).
+    let weigh = |ctx: Option<WheelContext>| {
+        let (mut pf, _) = filter(&track, config.clone(), [0.0, 0.0, 0.0, 0.0]);
+        pf.set_particles(&[[0.0, 0.0, 0.0, 6.0, 0.0]]);
+        match ctx {
+            Some(ctx) => pf.update_wheels_in(&front_wheels(5.0), 20.0, &ctx),
+            None => pf.update_wheels(&front_wheels(5.0)),
+        }
+        pf.log_weights()[0]
+    };
+    let rolling = WheelContext {
+        steering_rad: 0.0,
+        braking: false,
+    };
+    let braking = WheelContext {
+        braking: true,
+        ..rolling
+    };
+    let tight = -0.5 * (1.0f32 / 0.5).powi(2);
+    let wide = -0.5 * (1.0f32 / 2.5).powi(2);
+    assert!((weigh(Some(rolling)) - tight).abs() < 1e-6);
+    assert!((weigh(Some(braking)) - wide).abs() < 1e-6);
+    assert!((weigh(None) - wide).abs() < 1e-6);
+    // Without the setting the slow side is wide whatever the brakes do.
+    let (mut pf, _) = filter(
+        &track,
+        ParticleFilterConfig {
+            wheel_slip_sigma_braking_only: false,
+            ..config.clone()
+        },
+        [0.0, 0.0, 0.0, 0.0],
+    );
+    pf.set_particles(&[[0.0, 0.0, 0.0, 6.0, 0.0]]);
+    pf.update_wheels_in(&front_wheels(5.0), 20.0, &rolling);
+    assert!((pf.log_weights()[0] - wide).abs() < 1e-6);
 }
 
 #[test]

@@ -116,6 +116,36 @@ pub enum WheelModel {
     /// pulls every particle's speed up by that much. Rolling backwards the wheels read a
     /// negative speed, as the signed model says.
     FrontAxle,
+    /// The front axle's velocity along the steered front wheels' heading,
+    /// v_x cos(delta) + (v_y + l_f r) sin(delta), delta the steering angle at the wheels (a
+    /// [`WheelContext`] with each sample): what an undriven front wheel rolling without
+    /// longitudinal slip reads at any slip angle. [`FrontAxle`](Self::FrontAxle) ignores the
+    /// slip angle, so in a bend it predicts more than the wheels read (race mode on the true
+    /// state: 0.13 m/s above them at up to 5 deg of body slip, 0.44 m/s at 5 to 15 deg, off the
+    /// brakes), where this model is within 0.02 to 0.05 m/s of them (spread 0.09 to 0.13 m/s).
+    /// Without a context (steering unknown) it is the body's forward speed.
+    FrontWheel,
+}
+
+/// What the car's own actuators did while a wheel-speed sample was taken: the steering angle at
+/// the front wheels (the servo's feedback) and whether the brakes were on. The car knows both;
+/// [`WheelModel::FrontWheel`] needs the angle and `wheel_slip_sigma_braking_only` the brakes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WheelContext {
+    /// Steering angle at the front wheels, rad, positive left.
+    pub steering_rad: f32,
+    /// Whether the brakes were applied.
+    pub braking: bool,
+}
+
+impl WheelContext {
+    /// Nothing known: wheels straight ahead, and the brakes possibly on (so the slow side's
+    /// `wheel_slip_sigma` holds, as it always does without a context).
+    pub const UNKNOWN: WheelContext = WheelContext {
+        steering_rad: 0.0,
+        braking: true,
+    };
 }
 
 /// A gate on the front wheels' speed: a sample that reads more than `margin_mps` slower than
@@ -167,6 +197,13 @@ pub struct ParticleFilterConfig {
     /// every particle back by the slip, and the estimate falls behind the car under braking
     /// (race mode: 0.3 to 1.5 m/s of along-track drift while the wheels read 2 to 4 m/s slow).
     pub wheel_slip_sigma: f32,
+    /// Whether `wheel_slip_sigma` holds only while the brakes are on (off: whenever the wheels
+    /// read slow). Off the brakes the undriven front wheels roll freely and read what
+    /// [`WheelModel::FrontWheel`] predicts to about 0.1 m/s, so a particle faster than they
+    /// read is as unlikely as a slower one; the slow side's wide sigma there let a filter whose
+    /// speed had drifted high after a slide stay fast along a straight, where the cost map
+    /// cannot place the car along the track.
+    pub wheel_slip_sigma_braking_only: bool,
     /// A gate that keeps the samples of locked front wheels out of the filter (none by default,
     /// so the paper's filter is what is tested).
     pub wheel_lock_gate: Option<WheelLockGate>,
@@ -188,6 +225,7 @@ impl Default for ParticleFilterConfig {
             wheel_sigma_rate_hz: 20.0,
             wheel_model: WheelModel::BodyForward,
             wheel_slip_sigma: 2.5,
+            wheel_slip_sigma_braking_only: false,
             wheel_lock_gate: None,
             lambda: 30.0,
             init: InitSpec::default(),

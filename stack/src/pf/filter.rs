@@ -1,5 +1,7 @@
 use super::frame_poses::abs_difference_sums;
-use super::{FramePoses, FrameScore, InitMode, MapPatch, ParticleFilterConfig, WheelModel};
+use super::{
+    FramePoses, FrameScore, InitMode, MapPatch, ParticleFilterConfig, WheelContext, WheelModel,
+};
 use crate::fastmath;
 use crate::sampling::{hash32, irwin_hall_normal32, keyed_hash32};
 use crate::simd::Kernel;
@@ -74,14 +76,17 @@ struct GateState {
 }
 
 /// The front wheels' mean speed that `model` predicts for a particle moving at (v_x, v_y), with
-/// the front axle moving sideways `lever` faster than the body (l_f r).
-fn wheel_reading(model: WheelModel, vx: f32, vy: f32, lever: f32) -> f32 {
+/// the front axle moving sideways `lever` faster than the body (l_f r) and the wheels steered
+/// by an angle of sine and cosine `steer` (used by [`WheelModel::FrontWheel`] only).
+#[inline(always)]
+fn wheel_reading(model: WheelModel, vx: f32, vy: f32, lever: f32, steer: (f32, f32)) -> f32 {
     match model {
         WheelModel::BodyForward => vx.abs(),
         WheelModel::FrontAxle => {
             let side = vy + lever;
             (vx * vx + side * side).sqrt().copysign(vx)
         }
+        WheelModel::FrontWheel => vx * steer.1 + (vy + lever) * steer.0,
     }
 }
 
@@ -144,7 +149,8 @@ impl ParticleFilter {
     }
 
     /// The filter for a car whose front axle is `metres` ahead of its centre of mass (the
-    /// lever of the yaw rate in [`WheelModel::FrontAxle`]; 0 until set).
+    /// lever of the yaw rate in [`WheelModel::FrontAxle`] and [`WheelModel::FrontWheel`]; 0
+    /// until set).
     pub fn with_front_axle(mut self, metres: f32) -> Self {
         self.front_axle_m = metres;
         self
@@ -262,8 +268,17 @@ impl ParticleFilter {
     /// The wheel update of a sample from a sensor that delivers `rate_hz` samples a second:
     /// the log-likelihood is tempered by `wheel_sigma_rate_hz / rate_hz` (see the setting).
     pub fn update_wheels_at(&mut self, wheels: &WheelSpeeds, rate_hz: f32) {
+        self.update_wheels_in(wheels, rate_hz, &WheelContext::UNKNOWN);
+    }
+
+    /// [`update_wheels_at`](Self::update_wheels_at) with what the actuators did meanwhile: the
+    /// steering angle [`WheelModel::FrontWheel`] reads, and the brakes, on which
+    /// `wheel_slip_sigma_braking_only` makes the slow side's sigma depend.
+    pub fn update_wheels_in(&mut self, wheels: &WheelSpeeds, rate_hz: f32, ctx: &WheelContext) {
         let w = wheels.front_mean() as f32;
-        if !self.wheel_gate_passes(w, rate_hz) {
+        // The project's own polynomial: the same bits on every machine (|angle| <= pi).
+        let steer = fastmath::sin_cos_pi(fastmath::wrap_pi(ctx.steering_rad));
+        if !self.wheel_gate_passes(w, rate_hz, steer) {
             self.updates.wheels_gated += 1;
             return;
         }
@@ -276,7 +291,13 @@ impl ParticleFilter {
         };
         // e = predicted - W: positive where the wheels read slower than the particle moves.
         let inv_fast = temper / (self.config.wheel_sigma * self.config.wheel_sigma);
-        let inv_slow = temper / (self.config.wheel_slip_sigma * self.config.wheel_slip_sigma);
+        let slip_side = ctx.braking || !self.config.wheel_slip_sigma_braking_only;
+        let slow_sigma = if slip_side {
+            self.config.wheel_slip_sigma
+        } else {
+            self.config.wheel_sigma
+        };
+        let inv_slow = temper / (slow_sigma * slow_sigma);
         let inv_of = move |e: f32| if e > 0.0 { inv_slow } else { inv_fast };
         // On the calling thread, as the propagation (a few multiply-adds a particle).
         let (model, lever) = (self.config.wheel_model, self.wheel_lever());
@@ -284,17 +305,17 @@ impl ParticleFilter {
             .iter_mut()
             .zip(self.vx.iter().zip(self.vy.iter()))
             .for_each(|(lw, (&vx, &vy))| {
-                let e = wheel_reading(model, vx, vy, lever) - w;
+                let e = wheel_reading(model, vx, vy, lever, steer) - w;
                 *lw += -0.5 * e * e * inv_of(e);
             });
     }
 
     /// Whether the wheel-lock gate lets a sample reading `w` through (always without a gate).
-    fn wheel_gate_passes(&mut self, w: f32, rate_hz: f32) -> bool {
+    fn wheel_gate_passes(&mut self, w: f32, rate_hz: f32, steer: (f32, f32)) -> bool {
         let Some(gate) = self.config.wheel_lock_gate else {
             return true;
         };
-        let short = self.predicted_front_speed() - w;
+        let short = self.predicted_front_speed(steer) - w;
         if short <= gate.margin_mps {
             self.gate = GateState::default();
             return true;
@@ -313,13 +334,13 @@ impl ParticleFilter {
     }
 
     /// The weighted mean of the speed the wheel model predicts the front wheels read, m/s.
-    fn predicted_front_speed(&self) -> f32 {
+    fn predicted_front_speed(&self, steer: (f32, f32)) -> f32 {
         let (w, _) = self.weights();
         let (model, lever) = (self.config.wheel_model, self.wheel_lever());
         let sum: f64 = w
             .iter()
             .zip(self.vx.iter().zip(self.vy.iter()))
-            .map(|(wi, (&vx, &vy))| wi * wheel_reading(model, vx, vy, lever) as f64)
+            .map(|(wi, (&vx, &vy))| wi * wheel_reading(model, vx, vy, lever, steer) as f64)
             .sum();
         sum as f32
     }

@@ -8,7 +8,8 @@ mod frame_poses;
 mod image_likelihood;
 
 pub use config::{
-    ImageWindow, InitMode, InitSpec, ParticleFilterConfig, WheelLockGate, WheelModel, WindowBounds,
+    ImageWindow, InitMode, InitSpec, ParticleFilterConfig, WheelContext, WheelLockGate, WheelModel,
+    WindowBounds,
 };
 pub use filter::{Estimate, ParticleFilter, UpdateCounts};
 pub use frame_poses::{FramePoses, FrameScore};
