@@ -548,18 +548,13 @@ impl Kernel for PartialMean<'_> {
             .zip(self.weights.chunks_exact(LANES))
         {
             let w: &[f32; LANES] = w.try_into().unwrap();
-            for (a, e) in acc.chunks_exact_mut(LANES).zip(block.chunks_exact(LANES)) {
-                // Read into locals, summed, written back: with every lane read before any is
-                // written, the lanes vectorise (summed in place, the compiler cannot rule out
-                // that the accumulator overlaps the noise, and the loop stayed scalar: a load,
-                // multiply, add and store per element).
-                let a: &mut [f32; LANES] = a.try_into().unwrap();
-                let e: [f32; LANES] = e.try_into().unwrap();
-                let mut sum = *a;
-                for l in 0..LANES {
-                    sum[l] += w[l] * e[l];
-                }
-                *a = sum;
+            // One flat loop over the block, each element's weight that of its lane: the loop
+            // vectorises along the contiguous elements, a vector of weights per vector of
+            // noise. Written per lane group (a loop over the groups, 16 lanes inside) the
+            // compiler vectorised the loop over the groups instead, with gathers and
+            // scatters, and this sum took a fifth of a one-thread optimisation.
+            for (i, (a, &e)) in acc.iter_mut().zip(block).enumerate() {
+                *a += w[i % LANES] * e;
             }
         }
         acc
@@ -579,15 +574,15 @@ impl Kernel for Weights<'_> {
     type Output = (f64, f64);
     #[inline(always)]
     fn run(self) -> (f64, f64) {
-        let (mut s, mut s2) = (0.0f64, 0.0f64);
+        // The weights first, then their sums: in one loop the sums' order (fixed, so the bits
+        // are) kept the exponentials scalar too; apart, the exponentials vectorise.
         for (w, &c) in self.out.iter_mut().zip(self.costs) {
             // exp_neg maps an infinite cost (argument -inf) to its floor, e^-87: zero it.
-            let v = if c.is_finite() {
-                crate::fastmath::exp_neg(-(self.gamma * (c - self.min_cost)))
-            } else {
-                0.0
-            };
-            *w = v;
+            let v = crate::fastmath::exp_neg(-(self.gamma * (c - self.min_cost)));
+            *w = if c.is_finite() { v } else { 0.0 };
+        }
+        let (mut s, mut s2) = (0.0f64, 0.0f64);
+        for &v in self.out.iter() {
             s += v as f64;
             s2 += v as f64 * v as f64;
         }
