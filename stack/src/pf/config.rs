@@ -121,9 +121,9 @@ pub enum WheelModel {
     /// [`WheelContext`] with each sample): what an undriven front wheel rolling without
     /// longitudinal slip reads at any slip angle. [`FrontAxle`](Self::FrontAxle) ignores the
     /// slip angle, so in a bend it predicts more than the wheels read (race mode on the true
-    /// state: 0.13 m/s above them at up to 5 deg of body slip, 0.44 m/s at 5 to 15 deg, off the
+    /// state: 0.14 m/s above them at up to 5 deg of body slip, 0.44 m/s at 5 to 15 deg, off the
     /// brakes), where this model is within 0.02 to 0.05 m/s of them (spread 0.09 to 0.13 m/s).
-    /// Without a context (steering unknown) it is the body's forward speed.
+    /// Without a context (steering unknown) it is v_x, the body's signed forward speed.
     FrontWheel,
 }
 
