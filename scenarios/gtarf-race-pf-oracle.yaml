@@ -20,11 +20,11 @@ estimation:
     # about 0.1 m/s in bends and slides alike, so the wheel term is tight both ways (sigma
     # 0.5 m/s). Under the brakes they slip and read slow by metres a second, and lock: there the
     # slow side is wide (2.5, the paper's) and the wheel-lock gate keeps the samples of locked
-    # wheels out and carries the particles' speeds through the lock with the IMU. Less speed
-    # diffusion tracks best with it (scenarios/README.md; vision stack, single-track planning,
-    # seeds 1 to 5, 5 laps each: mean error 0.10 to 0.12 m and never lost, where the body's
-    # or the front axle's speed with the wide 2.5 both ways gave 0.23 to 0.31 m and, with the
-    # AVX2 kernels, lost seed 2 for 3.4 s after a slide).
+    # wheels out and carries the particles' speeds through the lock with the IMU. The speed
+    # diffusion is the one chosen with the gate (scenarios/README.md; vision stack, single-track planning,
+    # seeds 1 to 5, 5 laps each: mean error 0.10 to 0.14 m and never lost, where the front
+    # axle's speed with the wide 2.5 both ways gave 0.20 to 0.31 m and, with the AVX2 kernels,
+    # lost seed 2 for 3.4 s after a slide).
     wheel_model: front_wheel
     wheel_sigma: 0.5
     wheel_slip_sigma: 2.5

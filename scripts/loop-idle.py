@@ -1,6 +1,6 @@
 """Where the pipelined closed loop leaves a core idle, from the scheduler's own record.
 
-    python3 scripts/loop-idle.py [--seconds 10] [--bench PATH]
+    python3 scripts/loop-idle.py [--seconds 10] [--cpus 0,1] [--bench PATH]
 
 Runs `cargo bench --bench closed_loop` (the default vision scenario, pipelined then sequential)
 under `perf sched record`, keeps the pipelined run's stretch of wall time (from the first to the
@@ -13,6 +13,10 @@ last switch of its `rally-planner` thread, which only the pipelined loop has), a
   while only `rally-vision` runs means the loop waits for a frame's map (the planner's next job
   needs the estimate that map updates); idle while only a pool runs means a serial or
   unbalanced part of that stage is what the loop waits for.
+
+Only the bench's own threads count as the loop's; anything else shows as "other". The cores
+are those the bench may run on: `--cpus` pins it (with `taskset`) and records only those, which a
+machine with more cores than the loop's two needs for the idle time to mean anything.
 
 Needs `perf` (linux-perf) with the right to record scheduler events (root, or
 kernel.perf_event_paranoid at -1). Timing only: results never depend on it.
@@ -43,7 +47,8 @@ def bench_binary():
 
 
 def switches(data):
-    """(end s, cpu, task, run s) for every scheduler switch in `perf sched timehist`."""
+    """(end s, cpu, task, tid, pid, run s) for every scheduler switch in `perf sched timehist`
+    (pid None where the line names none: a process's main thread, the idle task)."""
     out = subprocess.run(
         ["perf", "sched", "timehist", "-i", data], capture_output=True, text=True, check=True
     ).stdout
@@ -54,23 +59,33 @@ def switches(data):
         if not m:
             continue
         t, cpu, name, _wait, _delay, run = m.groups()
-        task = re.sub(r"\[.*", "", name.strip())
-        recs.append((float(t), int(cpu), "<idle>" if task.startswith("<idle>") else task, float(run) / 1e3))
+        name = name.strip()
+        task = re.sub(r"\[.*", "", name)
+        ids = re.search(r"\[(-?\d+)(?:/(-?\d+))?\]", name)
+        tid = int(ids.group(1)) if ids else None
+        pid = int(ids.group(2)) if ids and ids.group(2) else None
+        if task.startswith("<idle>"):
+            task = "<idle>"
+        recs.append((float(t), int(cpu), task, tid, pid, float(run) / 1e3))
     return recs
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seconds", type=float, default=10.0, help="simulated seconds each way (RALLY_BENCH_SECONDS)")
+    ap.add_argument("--cpus", help="CPUs to pin the bench to and record, as taskset takes them (default: every CPU this process may use)")
     ap.add_argument("--bench", help="the closed_loop bench binary (default: build it)")
     args = ap.parse_args()
+    if args.cpus and not re.fullmatch(r"\d+(-\d+)?(,\d+(-\d+)?)*", args.cpus):
+        sys.exit(f"loop-idle: --cpus {args.cpus!r} is not a CPU list such as 0,1 or 0-1")
     bench = args.bench or bench_binary()
     env = dict(os.environ, RALLY_BENCH_SECONDS=str(args.seconds))
     env.setdefault("LP_NUM_THREADS", "0")
     with tempfile.TemporaryDirectory() as d:
         data = os.path.join(d, "sched.data")
+        pin = ["-C", args.cpus, "--", "taskset", "-c", args.cpus] if args.cpus else ["--"]
         rec = subprocess.run(
-            ["perf", "sched", "record", "-o", data, "--", bench, "--bench"],
+            ["perf", "sched", "record", "-o", data, *pin, bench, "--bench"],
             cwd=ROOT, env=env, capture_output=True, text=True,
         )
         if rec.returncode != 0:
@@ -79,14 +94,28 @@ def main():
             if line.startswith("| pipelined") or line.startswith("| loop"):
                 print(line)
         recs = switches(data)
-    planner = [r[0] for r in recs if r[2] == "rally-planner"]
+    planner = [r for r in recs if r[2] == "rally-planner" and r[4] is not None]
     if not planner:
         sys.exit("loop-idle: no rally-planner thread in the record (was the loop pipelined?)")
-    t0, t1 = min(planner), max(planner)
-    cpus = sorted({r[1] for r in recs})
+    bench_pid = planner[0][4]
+    t0, t1 = min(r[0] for r in planner), max(r[0] for r in planner)
     wall = t1 - t0
+
+    def label(task, tid, pid):
+        """The bench's threads by name, the idle task, and everything else as "other"."""
+        if task == "<idle>":
+            return task
+        return task if bench_pid in (pid, tid) else "other"
+
+    if args.cpus:
+        cpus = sorted({r[1] for r in recs})
+    else:
+        cpus = sorted(os.sched_getaffinity(0))
     # Each switch closes a slice [end - run, end] of its task on its CPU.
-    lanes = {c: sorted((t - r, t, task) for t, cc, task, r in recs if cc == c) for c in cpus}
+    lanes = {
+        c: sorted((t - r, t, label(task, tid, pid)) for t, cc, task, tid, pid, r in recs if cc == c)
+        for c in cpus
+    }
     starts = {c: [s for s, _, _ in lanes[c]] for c in cpus}
 
     def on(c, t):
@@ -108,8 +137,9 @@ def main():
             n = max(1, int((e - s) / 50e-6))
             for j in range(n):
                 t = s + (j + 0.5) * (e - s) / n
-                others = tuple(sorted(on(o, t) for o in cpus if o != c))
-                idle_with[" + ".join(others)] += (e - s) / n
+                # The loop's threads running on the other cores at that moment.
+                others = sorted({on(o, t) for o in cpus if o != c} - {"<idle>", "<none>", "other"})
+                idle_with[" + ".join(others) or "(none of the loop's)"] += (e - s) / n
     idle = cpu_time.pop("<idle>", 0.0)
     print(f"\npipelined stretch: {wall * 1e3:.0f} ms of wall on {len(cpus)} cores")
     print("\n| thread | CPU ms | share of the cores |\n| --- | ---: | ---: |")

@@ -274,18 +274,23 @@ fn every_shipped_sweep_loads_and_every_run_of_it_resolves() {
         "filter-race-candidate.yaml",
     ] {
         let sweep = rally::sweep::Sweep::load(&dir.join(name)).unwrap();
+        for p in &sweep.points {
+            let s = sweep.scenario(p).unwrap();
+            assert!(
+                matches!(s.model, stack::PlanningModel::Network(_)),
+                "{name}"
+            );
+            assert!(!wheels(&s).3, "{name}");
+            assert_eq!(fast_side(&s), (2.5, false), "{name}");
+        }
         let s = sweep.scenario(&sweep.points[0]).unwrap();
-        assert!(
-            matches!(s.model, stack::PlanningModel::Network(_)),
-            "{name}"
-        );
         assert_eq!(wheels(&s).2, 0.75, "{name}");
-        assert!(!wheels(&s).3, "{name}");
-        assert_eq!(fast_side(&s), (2.5, false), "{name}");
     }
     let candidate = rally::sweep::Sweep::load(&dir.join("filter-race-candidate.yaml")).unwrap();
-    let c = candidate.scenario(&candidate.points[0]).unwrap();
-    assert_eq!(wheels(&c).0, WheelModel::FrontAxle);
+    for p in &candidate.points {
+        let c = candidate.scenario(p).unwrap();
+        assert_eq!(wheels(&c).0, WheelModel::FrontAxle);
+    }
     let dynamics = rally::sweep::Sweep::load(&dir.join("dynamics-race-vision.yaml")).unwrap();
     let d = dynamics.scenario(&dynamics.points[0]).unwrap();
     assert_eq!(wheels(&d), (WheelModel::BodyForward, 2.5, 0.75, false));

@@ -576,6 +576,7 @@ impl Kernel for Weights<'_> {
     fn run(self) -> (f64, f64) {
         // The weights first, then their sums: in one loop the sums' order (fixed, so the bits
         // are) kept the exponentials scalar too; apart, the exponentials vectorise.
+        debug_assert_eq!(self.out.len(), self.costs.len(), "a weight per cost");
         for (w, &c) in self.out.iter_mut().zip(self.costs) {
             // exp_neg maps an infinite cost (argument -inf) to its floor, e^-87: zero it.
             let v = crate::fastmath::exp_neg(-(self.gamma * (c - self.min_cost)));

@@ -289,11 +289,12 @@ fn the_front_wheel_model_reads_the_axle_s_velocity_along_the_steered_wheels() {
     pf.set_particles(&[[0.0, 0.0, 0.0, 6.0, -0.2]]);
     pf.update_wheels_in(&front_wheels(w as f64), 20.0, &ctx);
     assert!(pf.log_weights()[0] < -1e-3, "{}", pf.log_weights()[0]);
-    // Without a context the steering is unknown and taken as straight ahead: |v_x|'s reading.
+    // Without a context the steering is unknown and taken as straight ahead: the signed v_x
+    // (rolling backwards at 5 m/s the wheels read -5, which |v_x| would put 10 m/s off).
     let (pf, _) = filter(&track, config, [0.0, 0.0, 0.0, 0.0]);
     let mut pf = pf.with_front_axle(0.3);
-    pf.set_particles(&[[0.0, 0.0, 0.0, 5.0, -0.2]]);
-    pf.update_wheels(&front_wheels(5.0));
+    pf.set_particles(&[[0.0, 0.0, 0.0, -5.0, -0.2]]);
+    pf.update_wheels(&front_wheels(-5.0));
     assert!(pf.log_weights()[0].abs() < 1e-9, "{}", pf.log_weights()[0]);
 }
 
@@ -329,6 +330,12 @@ fn with_braking_only_the_slow_side_is_wide_only_under_the_brakes() {
     assert!((weigh(Some(rolling)) - tight).abs() < 1e-6);
     assert!((weigh(Some(braking)) - wide).abs() < 1e-6);
     assert!((weigh(None) - wide).abs() < 1e-6);
+    // A particle 1 m/s slower than the wheels read is weighed by the tight sigma under the
+    // brakes too: the wheels do not read fast.
+    let (mut pf, _) = filter(&track, config.clone(), [0.0, 0.0, 0.0, 0.0]);
+    pf.set_particles(&[[0.0, 0.0, 0.0, 4.0, 0.0]]);
+    pf.update_wheels_in(&front_wheels(5.0), 20.0, &braking);
+    assert!((pf.log_weights()[0] - tight).abs() < 1e-6);
     // Without the setting the slow side is wide whatever the brakes do.
     let (mut pf, _) = filter(
         &track,

@@ -123,7 +123,8 @@ pub enum WheelModel {
     /// slip angle, so in a bend it predicts more than the wheels read (race mode on the true
     /// state: 0.14 m/s above them at up to 5 deg of body slip, 0.44 m/s at 5 to 15 deg, off the
     /// brakes), where this model is within 0.02 to 0.05 m/s of them (spread 0.09 to 0.13 m/s).
-    /// Without a context (steering unknown) it is v_x, the body's signed forward speed.
+    /// Without a context (steering unknown) it is v_x, the body's signed forward speed (to the
+    /// polynomial cosine's rounding, a few parts per million).
     FrontWheel,
 }
 
