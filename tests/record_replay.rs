@@ -151,6 +151,69 @@ fn a_recording_is_the_same_bytes_for_any_thread_count_and_changes_no_result() {
 }
 
 #[test]
+fn each_wheel_sample_carries_the_servo_s_steering_and_the_brakes_as_applied() {
+    // Race mode on oracle perception (no camera), 8 s: full steering both ways and hard braking.
+    let text = "extends: gtarf-race-pf-oracle.yaml\nlaps: null\nduration_s: 8.0\noutput: { plot: false }\n";
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/test-record.yaml");
+    let s = Scenario::from_yaml_str(text, &path).unwrap();
+    let max_rad = s.file.vehicle.steering.max_angle_deg.to_radians();
+    let dir = temp("wheel-context");
+    let file = dir.join("race.mcap");
+    let run = record(&s, &file, 2);
+    let rec = Recording::open(&file).unwrap();
+    // The command over the step before each tick. Commands change only at plan ticks (every
+    // 20 ms; the race scenario has no feedback and no dither), and a trace row, every 20 ms, is
+    // stamped at the end of its physics step with that step's command: the one the plan tick
+    // before it set. So the first row at or after the tick's time.
+    let rows: Vec<(u64, f64, f64)> = run
+        .trace
+        .iter()
+        .map(|r| (msgs::SimTime::from_secs_f64(r.t).0, r.steering, r.throttle))
+        .collect();
+    let (mut samples, mut brakes_agree, mut braking) = (0usize, 0usize, 0usize);
+    let (mut sxy, mut sxx, mut syy, mut widest) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for tick in &rec.ticks {
+        let Some(ctx) = tick.wheel_context else {
+            assert!(
+                tick.wheels.is_none(),
+                "a wheel sample without its context at {:?}",
+                tick.t
+            );
+            continue;
+        };
+        assert!(tick.wheels.is_some(), "a context without a wheel sample");
+        let Some(&(_, steering, throttle)) = rows.iter().find(|r| r.0 >= tick.t.0) else {
+            continue;
+        };
+        samples += 1;
+        braking += usize::from(ctx.braking);
+        brakes_agree += usize::from(ctx.braking == (throttle < 0.0));
+        // The servo's angle follows the command at its rate: same sign and scale, lagging.
+        let (x, y) = (ctx.steering_rad as f64, steering * max_rad);
+        assert!(x.abs() <= max_rad + 1e-6, "{x} rad beyond the lock");
+        sxy += x * y;
+        sxx += x * x;
+        syy += y * y;
+        widest = widest.max(x.abs());
+    }
+    assert!(samples > 400, "{samples} wheel samples");
+    assert!(
+        braking > 10 && braking < samples - 10,
+        "{braking} of {samples} braking"
+    );
+    assert!(
+        brakes_agree as f64 >= 0.99 * samples as f64,
+        "brakes as commanded in {brakes_agree} of {samples}"
+    );
+    let correlation = sxy / (sxx * syy).sqrt();
+    assert!(
+        correlation > 0.9,
+        "steering against the command: {correlation}"
+    );
+    assert!(widest > 0.5 * max_rad, "the widest angle {widest} rad");
+}
+
+#[test]
 fn replay_with_the_recorded_settings_gives_the_recorded_estimates_bit_for_bit() {
     let s = vision(5.0);
     let dir = temp("replay");
