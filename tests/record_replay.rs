@@ -182,7 +182,8 @@ fn each_wheel_sample_carries_the_servo_s_steering_and_the_brakes_as_applied() {
             continue;
         };
         assert!(tick.wheels.is_some(), "a context without a wheel sample");
-        let Some(&(_, steering, throttle)) = rows.iter().find(|r| r.0 >= tick.t.0) else {
+        let Some(&(_, steering, throttle)) = rows.get(rows.partition_point(|r| r.0 < tick.t.0))
+        else {
             continue;
         };
         samples += 1;
