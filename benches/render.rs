@@ -72,13 +72,18 @@ fn bench(c: &mut Criterion) {
 /// headings varied) and prints a hash of their bytes, then exits. Two builds hash the same when
 /// their frames are bit for bit the same, and the run is a fixed workload for counting the
 /// renderer's instructions (valgrind's callgrind, `--toggle-collect='*Renderer*render*'`), which
-/// do not move with the machine's load as wall time does.
+/// do not move with the machine's load as wall time does. `RALLY_RENDER_DUMP=FILE` also writes
+/// the frames' bytes there, one after another (N x 128 x 160 x 3, sRGB, rows top down), to
+/// compare two builds' pictures pixel by pixel.
 fn fixed_frames(track: &Track, n: usize) {
     let params = CameraParams::default();
     let mut r = Renderer::new(track, &SceneParams::default(), &params).unwrap();
     let cl = track.centreline();
     // FNV-1a over every byte of every frame.
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut dump = std::env::var("RALLY_RENDER_DUMP").ok().map(|p| {
+        std::fs::File::create(&p).unwrap_or_else(|e| panic!("RALLY_RENDER_DUMP {p}: {e}"))
+    });
     for k in 0..n {
         let s = (k as f64 * 0.77) % cl.length();
         let p = cl.point_at(s);
@@ -94,6 +99,9 @@ fn fixed_frames(track: &Track, n: usize) {
             .unwrap();
         for b in &frame.rgb {
             hash = (hash ^ *b as u64).wrapping_mul(0x0100_0000_01b3);
+        }
+        if let Some(f) = dump.as_mut() {
+            std::io::Write::write_all(f, &frame.rgb).expect("RALLY_RENDER_DUMP: writing a frame");
         }
     }
     println!("{n} frames, hash {hash:016x}");

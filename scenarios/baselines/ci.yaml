@@ -5,15 +5,15 @@ scenarios:
   gtarf-6ms-pf-edrs:
     runs: 4
     laps: 12
-    lap_time_mean_s: 31.8425
-    lap_time_sd_s: 0.18716788768861517
+    lap_time_mean_s: 31.766666666666666
+    lap_time_sd_s: 0.14114118227269054
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.22109114797929807
-    position_error_sd_m: 0.04258871406468535
-    position_error_p95_m: 0.6445904497485778
-    position_error_p95_sd_m: 0.2579600721488354
+    position_error_mean_m: 0.22269603999888088
+    position_error_sd_m: 0.03470396089184471
+    position_error_p95_m: 0.5972599860978288
+    position_error_p95_sd_m: 0.12757435404399822
     lost_runs: 0
   gtarf-6ms-pf-oracle:
     runs: 2
@@ -57,15 +57,15 @@ scenarios:
   gtarf-blackout-vision-guard:
     runs: 4
     laps: 4
-    lap_time_mean_s: 31.884999999999998
-    lap_time_sd_s: 0.18733881961124108
+    lap_time_mean_s: 31.685000000000002
+    lap_time_sd_s: 0.1651766730907653
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.21309431939415788
-    position_error_sd_m: 0.03575223663429538
-    position_error_p95_m: 0.5002644693338765
-    position_error_p95_sd_m: 0.11961360726865755
+    position_error_mean_m: 0.22096404029407454
+    position_error_sd_m: 0.05609747351594916
+    position_error_p95_m: 0.6015654777337835
+    position_error_p95_sd_m: 0.191125018494851
     lost_runs: 0
   gtarf-cw-6ms-truth:
     runs: 2
@@ -96,15 +96,15 @@ scenarios:
   gtarf-race-pf-edrs:
     runs: 4
     laps: 4
-    lap_time_mean_s: 27.406875
-    lap_time_sd_s: 0.1249228928846366
+    lap_time_mean_s: 27.3675
+    lap_time_sd_s: 0.3505531343462777
     crashed_runs: 0
     crash_rate: 0.0
     stalled_runs: 0
-    position_error_mean_m: 0.1253417849357234
-    position_error_sd_m: 0.034617258985424997
-    position_error_p95_m: 0.2836959459552877
-    position_error_p95_sd_m: 0.07249728040946071
+    position_error_mean_m: 0.10915955467722077
+    position_error_sd_m: 0.016027550792747924
+    position_error_p95_m: 0.29707591123853516
+    position_error_p95_sd_m: 0.12400725268261124
     lost_runs: 0
   oval-6ms-truth:
     runs: 3

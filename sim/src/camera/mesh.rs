@@ -124,7 +124,7 @@ impl Mesh {
     }
 
     /// Adds a cone standing on `base` with `radius` and height `h`, `sides` facets, smooth
-    /// normals (foliage of a conifer).
+    /// normals (foliage of a conifer), closed underneath.
     pub fn cone(
         &mut self,
         base: [f64; 3],
@@ -152,6 +152,24 @@ impl Mesh {
             let i1 = self.vertex(rim(a1), nrm(a1), material, albedo, [0.0; 4]);
             let i2 = self.vertex(apex, nrm(am), material, albedo, [0.0; 4]);
             self.triangle(i0, i1, i2);
+        }
+        // Its base, facing down: the renderer culls back faces, so without it a cone seen from
+        // below (a tree from a camera under its foliage) would show the sky through it.
+        let down = [0.0, 0.0, -1.0];
+        let rim: Vec<u32> = (0..sides)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / sides as f64;
+                let p = [
+                    base[0] + radius * a.cos(),
+                    base[1] + radius * a.sin(),
+                    base[2],
+                ];
+                self.vertex(p, down, material, albedo, [0.0; 4])
+            })
+            .collect();
+        for k in 1..sides.saturating_sub(1) {
+            // Clockwise seen from above is counter-clockwise seen from below.
+            self.triangle(rim[0], rim[k + 1], rim[k]);
         }
     }
 

@@ -326,7 +326,10 @@ impl Renderer {
                     },
                     primitive: wgpu::PrimitiveState {
                         topology: wgpu::PrimitiveTopology::TriangleList,
-                        cull_mode: None,
+                        // Every closed surface of the scene is wound counter-clockwise seen
+                        // from outside; culling what faces away saves a software rasteriser
+                        // the set-up of a third of a frame's triangles.
+                        cull_mode: Some(wgpu::Face::Back),
                         ..Default::default()
                     },
                     depth_stencil: Some(wgpu::DepthStencilState {
@@ -512,9 +515,13 @@ impl Renderer {
             let data = slice
                 .get_mapped_range()
                 .map_err(|e| CameraError::Readback(e.to_string()))?;
-            for row in data.chunks(self.padded_row as usize).take(h) {
-                for px in row[..w * 4].chunks_exact(4) {
-                    rgb.extend_from_slice(&px[..3]);
+            rgb.resize(w * h * 3, 0);
+            for (row, out) in data
+                .chunks(self.padded_row as usize)
+                .zip(rgb.chunks_exact_mut(w * 3))
+            {
+                for (px, o) in row[..w * 4].chunks_exact(4).zip(out.chunks_exact_mut(3)) {
+                    o.copy_from_slice(&px[..3]);
                 }
             }
         }

@@ -17,8 +17,20 @@ const LANDMARK_MARGIN_M: f64 = 30.0;
 /// The ground grid sits this far below the terrain so that the track surface always wins the
 /// depth test (the grid interpolates the terrain linearly between its nodes).
 const GROUND_DROP_M: f64 = 0.03;
-/// Station spacing of the track surface along the centreline, m.
+/// Finest station spacing of the track surface and the barriers along the centreline, m.
 const TRACK_STATION_M: f64 = 0.5;
+/// The track surface's stations are thinned where the surface stays this close (m) to the terrain
+/// and its edges to their curve between the stations kept: on a software rasteriser a frame's
+/// time goes with its triangle count, most of them far away and smaller than a pixel.
+const TRACK_SURFACE_TOLERANCE_M: f64 = 0.005;
+/// Most stations of the finest spacing one track-surface segment may span.
+const TRACK_SURFACE_MAX_SPAN: usize = 4;
+/// A barrier piece of the picture spans several physics pieces where its straight face stays
+/// this close (m) to their centres and the terrain under it this close to its height at the
+/// piece's middle.
+const BARRIER_TOLERANCE_M: f64 = 0.01;
+/// Longest barrier piece of the picture, m.
+const BARRIER_MAX_PIECE_M: f64 = 3.0;
 /// Lateral vertices across the track surface.
 const TRACK_LATERAL_VERTICES: usize = 5;
 /// The track surface reaches this far past the barrier's inner face, m.
@@ -140,13 +152,26 @@ fn horizon_plane(track: &Track, mesh: &mut Mesh) {
             );
         }
     }
+    // The ground grid covers the disc inside its rectangle from every view above the ground:
+    // triangles wholly inside it are never seen and are left out.
+    let g = ground_bounds(track);
+    let hidden = |mesh: &Mesh, t: [u32; 3]| {
+        t.iter().all(|&v| {
+            let p = mesh.vertices[v as usize].position;
+            let (x, y) = (p[0] as f64, p[1] as f64);
+            x > g[0] && x < g[2] && y > g[1] && y < g[3]
+        })
+    };
     for ring in 0..radii.len() - 1 {
         for k in 0..n {
             let i = |ring: usize, k: usize| first + (ring * n + k % n) as u32;
             let (a, b1) = (i(ring, k), i(ring, k + 1));
             let (c, d) = (i(ring + 1, k + 1), i(ring + 1, k));
-            mesh.triangle(a, d, c);
-            mesh.triangle(a, c, b1);
+            for t in [[a, d, c], [a, c, b1]] {
+                if !hidden(mesh, t) {
+                    mesh.triangle(t[0], t[1], t[2]);
+                }
+            }
         }
     }
 }
@@ -182,33 +207,65 @@ fn ground_grid(track: &Track, mesh: &mut Mesh) {
 /// progress and lateral offset for the shader's marks and edge texture.
 fn track_surface(track: &Track, params: &SceneParams, mesh: &mut Mesh) {
     let c = track.centreline();
-    let stations = (c.length() / TRACK_STATION_M).ceil() as usize;
+    let fine = (c.length() / TRACK_STATION_M).ceil() as usize;
     let phase = (SplitMix64::new(derive_seed(params.seed, "camera.marks")).next_f64()
         * std::f64::consts::TAU) as f32;
-    let first = mesh.vertices.len() as u32;
     let n = TRACK_LATERAL_VERTICES;
-    // One more station than segments: the last repeats the first so that progress in the
-    // attributes never jumps inside a triangle.
-    for k in 0..=stations {
-        let s = c.length() * k as f64 / stations as f64;
+    // The surface's vertices at fine station k: world position and attributes' d.
+    let row = |k: usize| -> Vec<([f64; 3], f64)> {
+        let s = c.length() * k as f64 / fine as f64;
         let p = c.point_at(s);
         let t = c.tangent_at(s);
-        let half = c.width_at(s) / 2.0;
         let reach = track.barrier_distance_at(s) + TRACK_OVERLAP_M;
-        for j in 0..n {
-            let d = -reach + 2.0 * reach * j as f64 / (n - 1) as f64;
-            let (x, y) = (p[0] - t[1] * d, p[1] + t[0] * d);
-            let z = track.terrain().height(x, y);
+        (0..n)
+            .map(|j| {
+                let d = -reach + 2.0 * reach * j as f64 / (n - 1) as f64;
+                let (x, y) = (p[0] - t[1] * d, p[1] + t[0] * d);
+                ([x, y, track.terrain().height(x, y)], d)
+            })
+            .collect()
+    };
+    // Whether the segment from fine station a to b stays within the tolerance of the surface
+    // the fine stations between them describe.
+    let fits = |a: usize, b: usize| {
+        let (ra, rb) = (row(a), row(b));
+        (a + 1..b).all(|k| {
+            let f = (k - a) as f64 / (b - a) as f64;
+            row(k).iter().enumerate().all(|(j, (q, _))| {
+                let lerp = |i: usize| ra[j].0[i] + f * (rb[j].0[i] - ra[j].0[i]);
+                let (x, y) = (lerp(0), lerp(1));
+                let off = (x - q[0]).hypot(y - q[1]);
+                let dz = (lerp(2) - track.terrain().height(x, y)).abs();
+                off <= TRACK_SURFACE_TOLERANCE_M * 4.0 && dz <= TRACK_SURFACE_TOLERANCE_M
+            })
+        })
+    };
+    // The stations kept, greedily the farthest that fits; the last repeats the first so that
+    // progress in the attributes never jumps inside a triangle.
+    let mut kept = vec![0];
+    while *kept.last().unwrap() < fine {
+        let a = *kept.last().unwrap();
+        let mut b = a + 1;
+        while b < fine && b - a < TRACK_SURFACE_MAX_SPAN && fits(a, b + 1) {
+            b += 1;
+        }
+        kept.push(b);
+    }
+    let first = mesh.vertices.len() as u32;
+    for &k in &kept {
+        let s = c.length() * k as f64 / fine as f64;
+        let half = c.width_at(s) / 2.0;
+        for (p, d) in row(k) {
             mesh.vertex(
-                [x, y, z],
-                terrain_normal(track, x, y),
+                p,
+                terrain_normal(track, p[0], p[1]),
                 Material::Track,
                 [0.0; 3],
                 [s as f32, d as f32, half as f32, phase],
             );
         }
     }
-    for k in 0..stations {
+    for k in 0..kept.len() - 1 {
         for j in 0..n - 1 {
             let a = first + (k * n + j) as u32;
             let (b, cc, d) = (a + n as u32, a + n as u32 + 1, a + 1);
@@ -219,28 +276,49 @@ fn track_surface(track: &Track, params: &SceneParams, mesh: &mut Mesh) {
     }
 }
 
-/// Black box pieces along one edge, placed as in the physics world.
+/// Black box pieces along one edge, placed as in the physics world: where the edge runs straight
+/// and the ground flat, several of the physics world's pieces make one piece of the picture.
 fn barrier(track: &Track, side: f64, mesh: &mut Mesh) {
     let spec = &track.spec().barrier;
     let c = track.centreline();
     let n = (c.length() / BARRIER_PIECE_M).ceil() as usize;
-    let point = |s: f64| {
+    let point = |k: usize| {
+        let s = c.length() * k as f64 / n as f64;
         let p = c.point_at(s);
         let t = c.tangent_at(s);
         let d = (track.barrier_distance_at(s) + spec.thickness / 2.0) * side;
         [p[0] - t[1] * d, p[1] + t[0] * d]
     };
-    for k in 0..n {
-        let (a, b) = (
-            point(c.length() * k as f64 / n as f64),
-            point(c.length() * (k + 1) as f64 / n as f64),
-        );
+    let height = |p: [f64; 2]| track.terrain().height(p[0], p[1]);
+    // Whether one piece from station a to b stands where the physics pieces between them do.
+    let fits = |a: usize, b: usize| {
+        let (pa, pb) = (point(a), point(b));
+        let len = (pb[0] - pa[0]).hypot(pb[1] - pa[1]);
+        if len > BARRIER_MAX_PIECE_M {
+            return false;
+        }
+        let mid = height([(pa[0] + pb[0]) / 2.0, (pa[1] + pb[1]) / 2.0]);
+        (a..=b).all(|k| {
+            let q = point(k);
+            let off = ((pb[0] - pa[0]) * (q[1] - pa[1]) - (pb[1] - pa[1]) * (q[0] - pa[0])).abs()
+                / len.max(1e-9);
+            off <= BARRIER_TOLERANCE_M && (height(q) - mid).abs() <= BARRIER_TOLERANCE_M
+        })
+    };
+    let mut k = 0;
+    while k < n {
+        let mut end = k + 1;
+        while end < n && fits(k, end + 1) {
+            end += 1;
+        }
+        let (a, b) = (point(k), point(end));
+        k = end;
         let len = (b[0] - a[0]).hypot(b[1] - a[1]);
         if len < 1e-3 {
             continue;
         }
         let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
-        let ground = track.terrain().height(mid[0], mid[1]) - 0.05;
+        let ground = height(mid) - 0.05;
         mesh.upright_box(
             [mid[0], mid[1], ground],
             [len / 2.0 + spec.thickness / 2.0, spec.thickness / 2.0],
@@ -357,15 +435,121 @@ fn landmarks(track: &Track, params: &SceneParams, mesh: &mut Mesh) {
             );
         }
         for z in [0.45, 0.95] {
-            mesh.upright_box(
+            let (base, half, colour) = (
                 [p[0], p[1], ground(p) + z],
                 [length / 2.0, 0.03],
-                0.08,
-                yaw,
-                Material::Plain,
                 [0.35, 0.24, 0.12],
-                true,
             );
+            mesh.upright_box(base, half, 0.08, yaw, Material::Plain, colour, true);
+            // The rail's underside, which a camera lower than the rail sees.
+            let (s, c) = yaw.sin_cos();
+            let at = |u: f64, v: f64| [base[0] + c * u - s * v, base[1] + s * u + c * v, base[2]];
+            let (a, b) = (half[0], half[1]);
+            mesh.quad(
+                [at(-a, -b), at(-a, b), at(a, b), at(a, -b)],
+                Material::Plain,
+                colour,
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gtarf() -> Track {
+        Track::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../tracks/gtarf.yaml")).unwrap()
+    }
+
+    #[test]
+    fn the_thinned_track_surface_stays_on_the_terrain_and_is_thinner() {
+        let track = gtarf();
+        let mut mesh = Mesh::default();
+        track_surface(&track, &SceneParams::default(), &mut mesh);
+        let fine = (track.centreline().length() / TRACK_STATION_M).ceil() as usize + 1;
+        let kept = mesh.vertices.len() / TRACK_LATERAL_VERTICES;
+        assert!(kept < fine * 3 / 4, "{kept} of {fine} stations kept");
+        // Every triangle's centroid lies within the tolerance of the terrain under it.
+        for t in mesh.indices.chunks_exact(3) {
+            let p = |i: u32| mesh.vertices[i as usize].position;
+            let c: Vec<f64> = (0..3)
+                .map(|k| (p(t[0])[k] + p(t[1])[k] + p(t[2])[k]) as f64 / 3.0)
+                .collect();
+            let dz = (c[2] - track.terrain().height(c[0], c[1])).abs();
+            assert!(
+                dz <= 2.0 * TRACK_SURFACE_TOLERANCE_M,
+                "{dz} m off the terrain"
+            );
+        }
+    }
+
+    #[test]
+    fn the_picture_s_barrier_pieces_stand_where_the_physics_pieces_do() {
+        let track = gtarf();
+        let spec = &track.spec().barrier;
+        let c = track.centreline();
+        let n = (c.length() / BARRIER_PIECE_M).ceil() as usize;
+        let mut mesh = Mesh::default();
+        barrier(&track, 1.0, &mut mesh);
+        // Each piece is three quads (two sides and the top): 6 triangles, 12 vertices.
+        let pieces = mesh.vertices.len() / 12;
+        assert!(pieces < n * 3 / 4, "{pieces} pieces for {n} physics pieces");
+        // The centre of every physics piece (the middle of its two stations) lies inside some
+        // piece of the picture, within the tolerance of its middle plane.
+        let station = |k: usize| {
+            let s = c.length() * k as f64 / n as f64;
+            let (p, t) = (c.point_at(s), c.tangent_at(s));
+            let d = track.barrier_distance_at(s) + spec.thickness / 2.0;
+            [p[0] - t[1] * d, p[1] + t[0] * d]
+        };
+        let centres: Vec<[f64; 2]> = (0..n)
+            .map(|k| {
+                let (a, b) = (station(k), station(k + 1));
+                [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0]
+            })
+            .collect();
+        let tops: Vec<[[f32; 3]; 4]> = (0..pieces)
+            .map(|k| {
+                let v = |i: usize| mesh.vertices[12 * k + 8 + i].position;
+                [v(0), v(1), v(2), v(3)]
+            })
+            .collect();
+        for q in &centres {
+            let inside = tops.iter().any(|r| {
+                // The top quad's corners: (-a,-b), (a,-b), (a,b), (-a,b) in the piece's frame.
+                let (o, ex, ey) = (r[0], r[1], r[3]);
+                let u = [(ex[0] - o[0]) as f64, (ex[1] - o[1]) as f64];
+                let v = [(ey[0] - o[0]) as f64, (ey[1] - o[1]) as f64];
+                let w = [q[0] - o[0] as f64, q[1] - o[1] as f64];
+                let fu = (w[0] * u[0] + w[1] * u[1]) / (u[0] * u[0] + u[1] * u[1]);
+                let (lv, dv) = (
+                    (v[0] * v[0] + v[1] * v[1]).sqrt(),
+                    (w[0] * v[0] + w[1] * v[1]),
+                );
+                let off = (dv / lv - lv / 2.0).abs();
+                (0.0..=1.0).contains(&fu) && off <= BARRIER_TOLERANCE_M + 1e-4
+            });
+            assert!(inside, "no piece of the picture stands at {q:?}");
+        }
+    }
+
+    #[test]
+    fn the_horizon_disc_leaves_out_only_what_the_ground_grid_covers() {
+        let track = gtarf();
+        let g = ground_bounds(&track);
+        let mut mesh = Mesh::default();
+        horizon_plane(&track, &mut mesh);
+        let full = 2 * HORIZON_SECTORS * (mesh.vertices.len() / HORIZON_SECTORS - 1);
+        let drawn = mesh.indices.len() / 3;
+        assert!(drawn < full, "{drawn} of {full}");
+        for t in mesh.indices.chunks_exact(3) {
+            let outside = t.iter().any(|&i| {
+                let p = mesh.vertices[i as usize].position;
+                let (x, y) = (p[0] as f64, p[1] as f64);
+                !(x > g[0] && x < g[2] && y > g[1] && y < g[3])
+            });
+            assert!(outside, "a triangle wholly under the ground grid is drawn");
         }
     }
 }

@@ -48,16 +48,17 @@ struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) world: vec3<f32>,
     @location(1) @interpolate(flat) material: u32,
-    @location(2) albedo: vec3<f32>,
-    @location(3) attr: vec4<f32>,
-    // Light reaching the surface (ambient plus the sun's diffuse term), its specular highlight
-    // and the haze towards the horizon colour. They vary slowly over a surface, so they are
-    // computed per vertex: per pixel, their square roots, exponentials and powers were a third
-    // of a frame's time on a software rasteriser. (The horizon plane is cut into rings so that
-    // its haze interpolates well.)
-    @location(4) light: vec3<f32>,
-    @location(5) spec: f32,
-    @location(6) haze: f32,
+    @location(2) attr: vec4<f32>,
+    // Light reaching the surface (ambient plus the sun's diffuse term), times the vertex albedo
+    // on surfaces that have one (barriers, landmarks), its specular highlight and the haze
+    // towards the horizon colour. They vary slowly over a surface, so they are computed per
+    // vertex: per pixel, their square roots, exponentials and powers were a third of a frame's
+    // time on a software rasteriser, and each value passed to the pixels costs that rasteriser
+    // set-up per triangle and interpolation per pixel. (The horizon plane is cut into rings so
+    // that its haze interpolates well.)
+    @location(3) light: vec3<f32>,
+    @location(4) spec: f32,
+    @location(5) haze: f32,
 };
 
 @vertex
@@ -66,12 +67,13 @@ fn vs_scene(v: VertexIn) -> VertexOut {
     out.clip = frame.view_proj * vec4<f32>(v.position, 1.0);
     out.world = v.position;
     out.material = u32(v.material + 0.5);
-    out.albedo = v.albedo.rgb;
     out.attr = v.attr;
     let n = normalize(v.normal);
     let l = frame.sun_dir.xyz;
     let diffuse = max(dot(n, l), 0.0) * frame.sun_dir.w;
-    out.light = frame.ambient.rgb + frame.sun_colour.rgb * diffuse;
+    let own_albedo = out.material == 0u || out.material == 3u;
+    out.light = (frame.ambient.rgb + frame.sun_colour.rgb * diffuse)
+        * select(vec3<f32>(1.0), v.albedo.rgb, own_albedo);
     let to_cam = frame.cam_pos.xyz - v.position;
     let dist = length(to_cam);
     var shine = 0.0;
@@ -184,10 +186,10 @@ fn fs_scene(v: VertexOut) -> @location(0) vec4<f32> {
     // keeps the distant tyre marks about as sharp as the procedural shading had them.
     let ground = textureSampleBias(ground_tex, ground_smp, uv, -1.0).rgb;
     // The ground is the baked albedo; the track, the baked albedo times its grain; barriers
-    // and landmarks, their own albedo times theirs.
+    // and landmarks, their grain (their own albedo is in the light).
     let m = v.material;
-    let g = grain(m, w, v.world.z);
-    let albedo = select(select(v.albedo, ground, m == 2u) * g, ground, m == 1u);
+    let g = select(grain(m, w, v.world.z), 1.0, m == 1u);
+    let albedo = select(ground, vec3<f32>(1.0), m == 0u || m == 3u) * g;
     let c = mix(albedo * v.light + frame.sun_colour.rgb * v.spec, frame.haze.rgb, v.haze);
     return vec4<f32>(clamp(c * frame.gain.rgb, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
 }
