@@ -123,6 +123,30 @@ impl Mesh {
         );
     }
 
+    /// Adds the bottom face of an upright box (as [`Mesh::upright_box`] places it), facing down:
+    /// for a box off the ground that a lower camera sees from below.
+    pub fn underside(
+        &mut self,
+        base: [f64; 3],
+        half: [f64; 2],
+        yaw: f64,
+        material: Material,
+        albedo: [f32; 3],
+    ) {
+        let at = placer(base, yaw);
+        let (a, b) = (half[0], half[1]);
+        self.quad(
+            [
+                at(-a, -b, 0.0),
+                at(-a, b, 0.0),
+                at(a, b, 0.0),
+                at(a, -b, 0.0),
+            ],
+            material,
+            albedo,
+        );
+    }
+
     /// Adds a cone standing on `base` with `radius` and height `h`, `sides` facets, smooth
     /// normals (foliage of a conifer), closed underneath.
     pub fn cone(

@@ -326,9 +326,10 @@ impl Renderer {
                     },
                     primitive: wgpu::PrimitiveState {
                         topology: wgpu::PrimitiveTopology::TriangleList,
-                        // Every closed surface of the scene is wound counter-clockwise seen
-                        // from outside; culling what faces away saves a software rasteriser
-                        // the set-up of a third of a frame's triangles.
+                        // Every surface of the scene is wound counter-clockwise seen from the
+                        // side its normal points to (scene.rs tests it), so the faces turned
+                        // away are never seen where nothing is open; culling them cut a
+                        // frame's instructions on llvmpipe by 12% (docs/camera/README.md).
                         cull_mode: Some(wgpu::Face::Back),
                         ..Default::default()
                     },

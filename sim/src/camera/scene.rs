@@ -225,13 +225,14 @@ fn track_surface(track: &Track, params: &SceneParams, mesh: &mut Mesh) {
             })
             .collect()
     };
+    let rows: Vec<Vec<([f64; 3], f64)>> = (0..=fine).map(row).collect();
     // Whether the segment from fine station a to b stays within the tolerance of the surface
     // the fine stations between them describe.
     let fits = |a: usize, b: usize| {
-        let (ra, rb) = (row(a), row(b));
+        let (ra, rb) = (&rows[a], &rows[b]);
         (a + 1..b).all(|k| {
             let f = (k - a) as f64 / (b - a) as f64;
-            row(k).iter().enumerate().all(|(j, (q, _))| {
+            rows[k].iter().enumerate().all(|(j, (q, _))| {
                 let lerp = |i: usize| ra[j].0[i] + f * (rb[j].0[i] - ra[j].0[i]);
                 let (x, y) = (lerp(0), lerp(1));
                 let off = (x - q[0]).hypot(y - q[1]);
@@ -255,7 +256,7 @@ fn track_surface(track: &Track, params: &SceneParams, mesh: &mut Mesh) {
     for &k in &kept {
         let s = c.length() * k as f64 / fine as f64;
         let half = c.width_at(s) / 2.0;
-        for (p, d) in row(k) {
+        for &(p, d) in &rows[k] {
             mesh.vertex(
                 p,
                 terrain_normal(track, p[0], p[1]),
@@ -282,13 +283,17 @@ fn barrier(track: &Track, side: f64, mesh: &mut Mesh) {
     let spec = &track.spec().barrier;
     let c = track.centreline();
     let n = (c.length() / BARRIER_PIECE_M).ceil() as usize;
-    let point = |k: usize| {
-        let s = c.length() * k as f64 / n as f64;
-        let p = c.point_at(s);
-        let t = c.tangent_at(s);
-        let d = (track.barrier_distance_at(s) + spec.thickness / 2.0) * side;
-        [p[0] - t[1] * d, p[1] + t[0] * d]
-    };
+    // The physics pieces' stations: piece k runs from station k to station k + 1.
+    let stations: Vec<[f64; 2]> = (0..=n)
+        .map(|k| {
+            let s = c.length() * k as f64 / n as f64;
+            let p = c.point_at(s);
+            let t = c.tangent_at(s);
+            let d = (track.barrier_distance_at(s) + spec.thickness / 2.0) * side;
+            [p[0] - t[1] * d, p[1] + t[0] * d]
+        })
+        .collect();
+    let point = |k: usize| stations[k];
     let height = |p: [f64; 2]| track.terrain().height(p[0], p[1]);
     // Whether one piece from station a to b stands where the physics pieces between them do.
     let fits = |a: usize, b: usize| {
@@ -442,14 +447,7 @@ fn landmarks(track: &Track, params: &SceneParams, mesh: &mut Mesh) {
             );
             mesh.upright_box(base, half, 0.08, yaw, Material::Plain, colour, true);
             // The rail's underside, which a camera lower than the rail sees.
-            let (s, c) = yaw.sin_cos();
-            let at = |u: f64, v: f64| [base[0] + c * u - s * v, base[1] + s * u + c * v, base[2]];
-            let (a, b) = (half[0], half[1]);
-            mesh.quad(
-                [at(-a, -b), at(-a, b), at(a, b), at(a, -b)],
-                Material::Plain,
-                colour,
-            );
+            mesh.underside(base, half, yaw, Material::Plain, colour);
         }
     }
 }
@@ -532,6 +530,48 @@ mod tests {
             });
             assert!(inside, "no piece of the picture stands at {q:?}");
         }
+    }
+
+    #[test]
+    fn every_triangle_faces_where_its_normal_points_so_back_face_culling_hides_none_in_view() {
+        let track = gtarf();
+        let mesh = build_scene(&track, &SceneParams::default());
+        let (mut checked, total) = (0, mesh.indices.len() / 3);
+        for t in mesh.indices.chunks_exact(3) {
+            let v = |i: u32| mesh.vertices[i as usize];
+            let p = |i: u32| v(i).position.map(f64::from);
+            let wound = crate::camera::mesh::normal_of(p(t[0]), p(t[1]), p(t[2]));
+            if wound == [0.0; 3] {
+                continue;
+            }
+            for &i in t {
+                let n = v(i).normal.map(f64::from);
+                let dot = wound[0] * n[0] + wound[1] * n[1] + wound[2] * n[2];
+                assert!(dot > 0.0, "a triangle wound against its normal: {t:?}");
+            }
+            checked += 1;
+        }
+        // Only triangles of no area (none in today's scene) go unchecked.
+        assert!(
+            checked * 100 >= total * 99,
+            "{checked} of {total} triangles checked"
+        );
+    }
+
+    #[test]
+    fn a_cone_is_closed_underneath() {
+        let mut mesh = Mesh::default();
+        mesh.cone([0.0, 0.0, 1.0], 1.0, 3.0, 9, Material::Plain, [0.1; 3]);
+        let down: Vec<_> = mesh
+            .indices
+            .chunks_exact(3)
+            .filter(|t| {
+                let p = |i: u32| mesh.vertices[i as usize].position.map(f64::from);
+                crate::camera::mesh::normal_of(p(t[0]), p(t[1]), p(t[2]))[2] < -0.999
+            })
+            .collect();
+        // A fan over the nine-sided rim: seven triangles, wound to face down.
+        assert_eq!(down.len(), 7);
     }
 
     #[test]

@@ -61,6 +61,12 @@ struct VertexOut {
     @location(5) haze: f32,
 };
 
+// Whether surfaces of material `m` carry their own albedo in the vertices (landmarks and
+// barriers) rather than reading the baked ground (the ground and the track).
+fn has_own_albedo(m: u32) -> bool {
+    return m == 0u || m == 3u;
+}
+
 @vertex
 fn vs_scene(v: VertexIn) -> VertexOut {
     var out: VertexOut;
@@ -71,9 +77,8 @@ fn vs_scene(v: VertexIn) -> VertexOut {
     let n = normalize(v.normal);
     let l = frame.sun_dir.xyz;
     let diffuse = max(dot(n, l), 0.0) * frame.sun_dir.w;
-    let own_albedo = out.material == 0u || out.material == 3u;
     out.light = (frame.ambient.rgb + frame.sun_colour.rgb * diffuse)
-        * select(vec3<f32>(1.0), v.albedo.rgb, own_albedo);
+        * select(vec3<f32>(1.0), v.albedo.rgb, has_own_albedo(out.material));
     let to_cam = frame.cam_pos.xyz - v.position;
     let dist = length(to_cam);
     var shine = 0.0;
@@ -189,7 +194,7 @@ fn fs_scene(v: VertexOut) -> @location(0) vec4<f32> {
     // and landmarks, their grain (their own albedo is in the light).
     let m = v.material;
     let g = select(grain(m, w, v.world.z), 1.0, m == 1u);
-    let albedo = select(ground, vec3<f32>(1.0), m == 0u || m == 3u) * g;
+    let albedo = select(ground, vec3<f32>(1.0), has_own_albedo(m)) * g;
     let c = mix(albedo * v.light + frame.sun_colour.rgb * v.spec, frame.haze.rgb, v.haze);
     return vec4<f32>(clamp(c * frame.gain.rgb, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
 }
