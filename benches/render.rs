@@ -74,7 +74,7 @@ fn bench(c: &mut Criterion) {
 /// renderer's instructions (valgrind's callgrind, `--toggle-collect='*Renderer*render*'`), which
 /// do not move with the machine's load as wall time does. `RALLY_RENDER_DUMP=FILE` also writes
 /// the frames' bytes there, one after another (N x 128 x 160 x 3, sRGB, rows top down), to
-/// compare two builds' pictures pixel by pixel.
+/// compare two builds' pictures pixel by pixel (`scripts/frame-diff.py`).
 fn fixed_frames(track: &Track, n: usize) {
     let params = CameraParams::default();
     let mut r = Renderer::new(track, &SceneParams::default(), &params).unwrap();
